@@ -1,0 +1,42 @@
+# MARCER for Python: every target sets up what it needs on a fresh Debian 12 machine.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+SCENARIO ?= examples/scenarios/00_move_and_settle.yaml
+
+.PHONY: setup demo run test test-fast lint bench clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml scripts/system-deps.sh
+	bash scripts/system-deps.sh
+	$(PYTHON) -c 'import sys; assert sys.version_info[:2] == (3, 11), "MARCER needs Python 3.11, found " + sys.version'
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q -e '.[dev]'
+	touch $(STAMP)
+
+## demo: the whole system, paced to wall time (the browser interface arrives with the UI issue)
+demo: $(STAMP)
+	$(BIN)/marcer demo
+
+## run: one scenario, headless, as fast as possible; prints its result
+run: $(STAMP)
+	$(BIN)/marcer scenario run $(SCENARIO)
+
+lint: $(STAMP)
+	$(BIN)/ruff check src tests
+	$(BIN)/mypy
+
+## test: lint, types and the whole test suite (slow physics tests included)
+test: lint
+	$(BIN)/pytest -q
+
+test-fast: lint
+	$(BIN)/pytest -q -m 'not slow'
+
+bench: $(STAMP)
+	$(BIN)/marcer bench
+
+clean:
+	rm -rf $(VENV) build src/*.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,209 @@
+"""The `marcer` command line: scene, scenario, run, demo, bench."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+
+from rich.console import Console
+
+from marcer.config import Settings, load_settings
+
+err = Console(stderr=True)
+EXIT_OK, EXIT_FAILED, EXIT_UNUSABLE = 0, 1, 2
+
+
+def _print_json(obj: object) -> None:
+    sys.stdout.write(json.dumps(obj) + "\n")
+    sys.stdout.flush()
+
+
+def cmd_scene_check(args: argparse.Namespace) -> int:
+    """Validate scene files; exit 1 if any is invalid."""
+    from marcer.scene.spec import SceneError, load_scene
+
+    worst = EXIT_OK
+    for path in args.files:
+        try:
+            spec = load_scene(path)
+        except SceneError as exc:
+            worst = EXIT_FAILED
+            if args.json:
+                _print_json({"file": path, "ok": False, "error": str(exc), "entry": exc.entry,
+                             "field": exc.field})
+            else:
+                err.print(f"[red]invalid[/red] {exc}", highlight=False)
+            continue
+        if args.json:
+            _print_json({"file": path, "ok": True, "error": None})
+        else:
+            print(f"ok  {path}: {len(spec.surfaces)} surfaces, {len(spec.zones)} zones, "
+                  f"{len(spec.objects)} objects")
+    return worst
+
+
+def cmd_scene_show(args: argparse.Namespace) -> int:
+    """Build a scene in the simulator and save a camera image of it."""
+    from PIL import Image
+
+    from marcer.scene.spec import SceneError, load_scene
+    from marcer.sim.camera import CameraSpec
+    from marcer.sim.world import World
+
+    try:
+        spec = load_scene(args.file)
+    except SceneError as exc:
+        err.print(f"[red]invalid[/red] {exc}", highlight=False)
+        return EXIT_UNUSABLE
+    cams = {
+        "person": CameraSpec.facing(spec.user.position, width=args.width, height=args.height),
+        "robot": CameraSpec(eye=(-0.35, 0.0, 0.9), target=(0.5, 0.0, 0.0), width=args.width,
+                            height=args.height),
+        "top": CameraSpec(eye=(0.45, 0.0, 1.8), target=(0.45, 0.0, 0.0), up=(1.0, 0.0, 0.0),
+                          width=args.width, height=args.height),
+    }
+    with World(spec) as world:
+        image = world.render(cams[args.camera])
+    Image.fromarray(image.rgb).save(args.png)
+    print(f"wrote {args.png} ({args.width}x{args.height}, {args.camera} camera)")
+    return EXIT_OK
+
+
+def _scenario_settings(args: argparse.Namespace) -> Settings:
+
+    return load_settings().merged(perception=args.perception, language=args.language)
+
+
+def cmd_scenario_run(args: argparse.Namespace) -> int:
+    """Run scenario files; exit 0 if all pass, 1 if an expectation failed, 2 if unusable."""
+    from marcer.scenario.report import print_result
+    from marcer.scenario.runner import Runner
+    from marcer.scenario.spec import ScenarioError, load_scenario
+
+    worst = EXIT_OK
+    for path in args.files:
+        try:
+            scenario = load_scenario(path)
+        except ScenarioError as exc:
+            err.print(f"[red]cannot run[/red] {exc}", highlight=False)
+            if args.json:
+                _print_json({"scenario": path, "passed": False, "error": str(exc)})
+            worst = EXIT_UNUSABLE
+            continue
+        result = Runner(scenario, _scenario_settings(args), realtime=args.realtime).run()
+        if args.json:
+            _print_json(result.to_json())
+        else:
+            print_result(result)
+        if not result.passed and worst == EXIT_OK:
+            worst = EXIT_FAILED
+    return worst
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """Run commands against a scene headless and print what happened."""
+    from marcer.scenario.report import print_result
+    from marcer.scenario.runner import Runner
+    from marcer.scenario.spec import ScenarioError, inline_scenario
+
+    try:
+        scenario = inline_scenario(args.scene, args.commands)
+    except ScenarioError as exc:
+        err.print(f"[red]cannot run[/red] {exc}", highlight=False)
+        return EXIT_UNUSABLE
+    result = Runner(scenario, _scenario_settings(args)).run()
+    if args.json:
+        _print_json(result.to_json())
+    else:
+        print_result(result)
+    return EXIT_OK if result.passed else EXIT_FAILED
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Run the demo scenario paced to wall time."""
+    args.files, args.realtime, args.json = [args.scenario], True, False
+    err.print("demo: the browser interface is not implemented yet; running headless in real "
+              "time", highlight=False)
+    return cmd_scenario_run(args)
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    """Run benchmark suites and print their metrics."""
+    from marcer.bench.runner import run_bench
+
+    return run_bench(args.suites, as_json=args.json, quick=args.quick, seed=args.seed,
+                     extra=dict(kv.split("=", 1) for kv in args.set or []))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    from marcer.bench import SUITES
+
+    parser = argparse.ArgumentParser(prog="marcer", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    scene = sub.add_parser("scene", help="check or render scene files").add_subparsers(
+        dest="scene_command", required=True)
+    check = scene.add_parser("check", help="validate scene files")
+    check.add_argument("files", nargs="+")
+    check.add_argument("--json", action="store_true")
+    check.set_defaults(func=cmd_scene_check)
+    show = scene.add_parser("show", help="render a scene to a PNG")
+    show.add_argument("file")
+    show.add_argument("--png", required=True)
+    show.add_argument("--camera", choices=["person", "robot", "top"], default="person")
+    show.add_argument("--width", type=int, default=640)
+    show.add_argument("--height", type=int, default=480)
+    show.set_defaults(func=cmd_scene_show)
+
+    def add_run_options(p: argparse.ArgumentParser) -> None:
+        p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
+        p.add_argument("--perception", choices=["mocap", "rgbd"])
+        p.add_argument("--language", choices=["grammar", "llm"])
+
+    scenario = sub.add_parser("scenario", help="run scenario files").add_subparsers(
+        dest="scenario_command", required=True)
+    srun = scenario.add_parser("run", help="run scenarios and check their expectations")
+    srun.add_argument("files", nargs="+")
+    srun.add_argument("--realtime", action="store_true", help="pace the simulation to wall time")
+    add_run_options(srun)
+    srun.set_defaults(func=cmd_scenario_run)
+
+    run = sub.add_parser("run", help="say commands to a scene, headless")
+    run.add_argument("--scene", required=True)
+    run.add_argument("commands", nargs="+")
+    add_run_options(run)
+    run.set_defaults(func=cmd_run)
+
+    demo = sub.add_parser("demo", help="the whole system, paced to wall time")
+    demo.add_argument("--scenario", default="examples/scenarios/00_move_and_settle.yaml")
+    add_run_options(demo)
+    demo.set_defaults(func=cmd_demo)
+
+    bench = sub.add_parser("bench", help="run benchmark suites")
+    bench.add_argument("suites", nargs="*", metavar="SUITE",
+                       help=f"one or more of {', '.join(sorted(SUITES))} (default: all)")
+    bench.add_argument("--json", action="store_true")
+    bench.add_argument("--quick", action="store_true", help="small sizes, to check the harness")
+    bench.add_argument("--seed", type=int, default=0)
+    bench.add_argument("--set", action="append", metavar="KEY=VALUE",
+                       help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
+    bench.set_defaults(func=cmd_bench)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the `marcer` command."""
+    args = build_parser().parse_args(argv)
+    func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        return func(args)
+    except KeyboardInterrupt:
+        err.print("interrupted")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,151 @@
+"""Run scenario files against the System and check their expectations in physics."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from marcer.config import Settings
+from marcer.events import Approve, Audio, Say
+from marcer.scenario.spec import Expect, MoveSpec, Scenario, Step
+from marcer.system import MoveError, System
+
+_SAY_PARTS = {"say": "language", "approve": "language", "audio": "speech"}
+
+
+@dataclass
+class StepResult:
+    """What one step did and whether its expectations held (the JSON `steps` entries)."""
+
+    index: int
+    kind: str
+    passed: bool
+    detail: str = ""
+    intent: dict[str, Any] | None = None
+    reply: str | None = None
+    error: str | None = None
+    actions: list[list[str]] = field(default_factory=list)
+
+
+@dataclass
+class RunResult:
+    """One scenario run (the JSON object `marcer scenario run --json` prints)."""
+
+    scenario: str
+    passed: bool
+    sim_seconds: float
+    wall_seconds: float
+    steps: list[StepResult]
+
+    def to_json(self) -> dict[str, Any]:
+        """As specified in the scenario format."""
+        return asdict(self)
+
+
+class Runner:
+    """Drives one System through a scenario's steps."""
+
+    def __init__(self, scenario: Scenario, settings: Settings | None = None,
+                 realtime: bool = False):
+        self.scenario = scenario
+        opts = scenario.options
+        base = settings or Settings()
+        self.settings = base.merged(perception=opts.perception, language=opts.language,
+                                    start_time=opts.start_time, seed=opts.seed,
+                                    step_timeout_s=opts.timeout)
+        self.system = System(scenario.scene, self.settings, realtime=realtime)
+        self._actions_mark = 0
+
+    def run(self) -> RunResult:
+        """Run every step in order (a failed step does not stop the run)."""
+        t0 = time.perf_counter()
+        try:
+            results = [self._run_step(step) for step in self.scenario.steps]
+        finally:
+            sim_s = self.system.clock.sim_s
+            self.system.close()
+        return RunResult(self.scenario.path, all(r.passed for r in results), round(sim_s, 3),
+                         round(time.perf_counter() - t0, 3), results)
+
+    def _run_step(self, step: Step) -> StepResult:
+        result = StepResult(step.index, step.kind, True)
+        timeout = self.settings.step_timeout_s
+        if step.kind in _SAY_PARTS:
+            missing = self.system.missing(_SAY_PARTS[step.kind])
+            if missing:
+                result.passed, result.detail = False, missing
+                return result
+            event: Say | Approve | Audio = (
+                Say(step.value) if step.kind == "say" else
+                Approve(step.value) if step.kind == "approve" else Audio(step.value))
+            self.system.submit(event)
+            self._settle(result, timeout)
+        elif step.kind == "move":
+            move: MoveSpec = step.value
+            try:
+                self.system.move_object(move.object, move.to)
+            except MoveError as exc:
+                result.passed, result.detail = False, str(exc)
+                return result
+            result.detail = f"moved {move.object} to {move.to}"
+            self._settle(result, timeout)
+        elif step.kind == "wait":
+            self.system.advance(step.value)
+            result.detail = f"waited {step.value:g} s"
+            self._settle(result, timeout)
+        else:
+            self._check(step.value, result)
+        out = self.system.outcome
+        result.reply = out.reply or None
+        result.error = out.error.value if out.error else None
+        return result
+
+    def _settle(self, result: StepResult, timeout: float) -> None:
+        if not self.system.run_until_idle(timeout):
+            result.passed = False
+            result.detail = (result.detail + "; " if result.detail else "") + (
+                f"still busy after the {timeout:g} s timeout")
+
+    def _check(self, expect: Expect, result: StepResult) -> None:
+        failures: list[str] = []
+        rel = self.system.relations()
+        for a, b in expect.on or []:
+            if not rel.on(a, b):
+                failures.append(f"{a} is not on {b} (it rests on {rel.support_of(a) or 'nothing'})")
+        for a, b in expect.not_on or []:
+            if rel.on(a, b):
+                failures.append(f"{a} is on {b}")
+        for a, z in expect.in_ or []:
+            if not rel.inside(a, z):
+                failures.append(f"{a} is not in {z}")
+        for a, z in expect.not_in or []:
+            if rel.inside(a, z):
+                failures.append(f"{a} is in {z}")
+        if expect.holding is not None:
+            held = rel.holding() or "nothing"
+            if held != expect.holding:
+                failures.append(f"holding {held}, expected {expect.holding}")
+        failures += self._check_outcome(expect)
+        executed = self.system.action_log[self._actions_mark:]
+        self._actions_mark = len(self.system.action_log)
+        result.actions = [list(a) for a in executed]
+        result.passed = not failures
+        result.detail = "; ".join(failures) if failures else "all expectations hold"
+
+    def _check_outcome(self, expect: Expect) -> list[str]:
+        """The non-physical expectations: error, reply, draft, rules, actions."""
+        needs = {"error": "dispatch", "actions": "dispatch", "reply": "language",
+                 "draft": "language", "rules": "rules"}
+        failures = []
+        for key, part in needs.items():
+            if getattr(expect, key) is not None:
+                missing = self.system.missing(part)
+                if missing:
+                    failures.append(f"{key}: {missing}")
+        return failures
+
+
+def run_scenario(scenario: Scenario, settings: Settings | None = None) -> RunResult:
+    """Run one parsed scenario headless and return its result."""
+    return Runner(scenario, settings).run()

@@ -1,0 +1,240 @@
+"""Scene file models (YAML → pydantic) with errors that name the file, the entry and the field."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from marcer.yamlio import load_yaml
+
+NAMED_COLORS: dict[str, tuple[float, float, float]] = {
+    "red": (0.85, 0.1, 0.1),
+    "green": (0.1, 0.7, 0.15),
+    "blue": (0.1, 0.25, 0.9),
+    "yellow": (0.95, 0.85, 0.1),
+    "orange": (1.0, 0.5, 0.05),
+    "purple": (0.5, 0.15, 0.7),
+    "pink": (1.0, 0.45, 0.7),
+    "cyan": (0.1, 0.8, 0.85),
+    "brown": (0.5, 0.3, 0.1),
+    "gray": (0.5, 0.5, 0.5),
+    "white": (0.95, 0.95, 0.95),
+    "black": (0.08, 0.08, 0.08),
+}
+
+SurfaceKind = Literal["table", "shelf", "tray", "area"]
+ObjectKind = Literal["block", "box", "cylinder", "cup", "bottle", "sponge"]
+BOX_KINDS: frozenset[str] = frozenset({"block", "box", "sponge"})
+ROUND_KINDS: frozenset[str] = frozenset({"cylinder", "cup", "bottle"})
+# Nothing is stacked on these in a scene file: their tops are round, open or soft.
+NOT_SUPPORTING_KINDS: frozenset[str] = frozenset({"cup", "bottle", "sponge"})
+
+Vec2 = tuple[float, float]
+Vec3 = tuple[float, float, float]
+
+
+def _clean_name(value: str) -> str:
+    name = " ".join(str(value).split()).lower()
+    if not name:
+        raise ValueError("a name must not be empty")
+    return name
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class UserSpec(_Model):
+    """Where the person stands; "left", "right", "far" and "close" are as they see it."""
+
+    position: Vec2 = (1.2, 0.0)
+
+
+class LevelSpec(_Model):
+    """One board of a shelf; a board is a surface of its own."""
+
+    name: str
+    top: float = Field(ge=0.0)
+    depth: float | None = Field(default=None, gt=0.0)
+    aliases: list[str] = []
+
+    _name = field_validator("name")(_clean_name)
+
+
+class SurfaceSpec(_Model):
+    """A table, shelf, tray or marked area that objects rest on."""
+
+    name: str
+    aliases: list[str] = []
+    kind: SurfaceKind
+    center: Vec2
+    size: Vec2
+    top: float = 0.0
+    levels: list[LevelSpec] | None = None
+    on: str | None = None
+
+    _name = field_validator("name")(_clean_name)
+
+    @field_validator("size")
+    @classmethod
+    def _positive(cls, v: Vec2) -> Vec2:
+        if min(v) <= 0:
+            raise ValueError("both extents must be positive")
+        return v
+
+
+class ZoneSpec(_Model):
+    """A virtual box the person can create and drag (a MARCER zone)."""
+
+    name: str
+    aliases: list[str] = []
+    on: str | None = None
+    center: Vec2
+    size: Vec3
+
+    _name = field_validator("name")(_clean_name)
+
+    @field_validator("size")
+    @classmethod
+    def _positive(cls, v: Vec3) -> Vec3:
+        if min(v) <= 0:
+            raise ValueError("all three extents must be positive")
+        return v
+
+
+class ObjectSpec(_Model):
+    """A movable object: what it is, what it looks like and where it starts."""
+
+    name: str
+    kind: ObjectKind
+    color: str | Vec3
+    size: float | list[float]
+    on: str
+    at: Vec2 | None = None
+    yaw: float = 0.0
+    mass: float | None = Field(default=None, gt=0.0)
+    friction: float | None = Field(default=None, gt=0.0)
+    categories: list[str] = []
+    aliases: list[str] = []
+    contains: str | None = None
+
+    _name = field_validator("name")(_clean_name)
+    _on = field_validator("on")(_clean_name)
+
+    @field_validator("color")
+    @classmethod
+    def _known_color(cls, v: str | Vec3) -> str | Vec3:
+        if isinstance(v, str):
+            if v.lower() not in NAMED_COLORS:
+                known = ", ".join(NAMED_COLORS)
+                raise ValueError(f"unknown colour {v!r} (expected one of {known}, or [r, g, b])")
+            return v.lower()
+        if not all(0.0 <= c <= 1.0 for c in v):
+            raise ValueError(f"colour {list(v)} must have r, g, b each in 0..1")
+        return v
+
+    @property
+    def rgb(self) -> Vec3:
+        """The colour as r, g, b in 0..1."""
+        return NAMED_COLORS[self.color] if isinstance(self.color, str) else self.color
+
+    @property
+    def color_name(self) -> str:
+        """The colour's name, or the nearest named colour for an r, g, b triple."""
+        if isinstance(self.color, str):
+            return self.color
+        r, g, b = self.color
+        return min(
+            NAMED_COLORS,
+            key=lambda n: sum((a - c) ** 2
+                              for a, c in zip(NAMED_COLORS[n], (r, g, b), strict=True)),
+        )
+
+    @property
+    def dims(self) -> Vec3:
+        """Bounding extents x, y, z in the object's own frame (cylinders: d, d, h)."""
+        s = self.size
+        if isinstance(s, int | float):
+            return (float(s), float(s), float(s))
+        if self.kind in ROUND_KINDS:
+            return (s[0], s[0], s[1])
+        return (s[0], s[1], s[2])
+
+
+class SceneSpec(_Model):
+    """A whole workspace: the robot, the person, surfaces, zones and objects."""
+
+    name: str = "scene"
+    robot: str = "panda"
+    user: UserSpec = UserSpec()
+    surfaces: list[SurfaceSpec] = Field(min_length=1)
+    zones: list[ZoneSpec] = []
+    objects: list[ObjectSpec] = []
+
+
+class SceneError(ValueError):
+    """A scene file that cannot be used; names the file, the entry and the field."""
+
+    def __init__(self, message: str, *, file: str = "", entry: str = "", field: str = ""):
+        self.file, self.entry, self.field, self.reason = file, entry, field, message
+        parts = [p for p in (file, entry, field) if p]
+        super().__init__(": ".join([*parts, message]))
+
+
+def _entry_label(raw: Any, loc: tuple[Any, ...]) -> tuple[str, str]:
+    """Split a pydantic error location into ("objects[2] 'green block'", "color")."""
+    entry, field, node = "", "", raw
+    i = 0
+    while i < len(loc):
+        key = loc[i]
+        if isinstance(key, str) and i + 1 < len(loc) and isinstance(loc[i + 1], int):
+            idx = loc[i + 1]
+            node = node.get(key, []) if isinstance(node, dict) else []
+            node = node[idx] if isinstance(node, list) and idx < len(node) else {}
+            name = node.get("name") if isinstance(node, dict) else None
+            entry = f"{entry}." if entry else ""
+            entry += f"{key}[{idx}]" + (f" {name!r}" if name else "")
+            i += 2
+            continue
+        field = ".".join(str(k) for k in loc[i:])
+        break
+    return entry, field
+
+
+def parse_scene(raw: Any, file: str = "<scene>") -> SceneSpec:
+    """Validate a parsed YAML mapping into a SceneSpec (models and cross-checks)."""
+    from marcer.scene.checks import check_scene  # the cross-entry checks need the layout
+
+    if not isinstance(raw, dict):
+        raise SceneError("a scene must be a mapping with surfaces and objects", file=file)
+    try:
+        spec = SceneSpec.model_validate(raw)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        entry, field = _entry_label(raw, tuple(err["loc"]))
+        msg = str(err["msg"]).removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown field"
+        raise SceneError(msg, file=file, entry=entry, field=field) from None
+    check_scene(spec, file=file)
+    return spec
+
+
+def load_scene(path: str | Path) -> SceneSpec:
+    """Read, parse and validate a scene YAML file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SceneError(f"cannot read: {exc.strerror}", file=str(path)) from None
+    try:
+        raw = load_yaml(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark else ""
+        raise SceneError(f"not valid YAML: {getattr(exc, 'problem', exc)}", file=str(path),
+                         entry=where) from None
+    return parse_scene(raw, file=str(path))

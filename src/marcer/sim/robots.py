@@ -1,0 +1,71 @@
+"""Robot models by key: joints, limits, end effector, gripper. Pure data, no simulator."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    """What the rest of the system needs to know about one arm and its gripper."""
+
+    key: str
+    urdf: str
+    """Path relative to pybullet_data."""
+    arm_joints: tuple[str, ...]
+    lower_limits: tuple[float, ...]
+    upper_limits: tuple[float, ...]
+    velocity_limits: tuple[float, ...]
+    """rad/s, per arm joint."""
+    effort_limits: tuple[float, ...]
+    ee_link: str
+    """The grasp point between the fingertips."""
+    gripper_joints: tuple[str, ...]
+    gripper_opening_m: float
+    """Widest object the open gripper fits around."""
+    finger_force_n: float
+    home: tuple[float, ...]
+    """The ready pose, arm joints in radians."""
+    reach_m: float
+    """Horizontal distance from the base within which objects may be placed in a scene."""
+
+
+_ROBOTS: dict[str, RobotModel] = {}
+
+
+def register(model: RobotModel) -> RobotModel:
+    """Add a robot model; a key is registered once."""
+    if model.key in _ROBOTS:
+        raise ValueError(f"robot {model.key!r} is already registered")
+    _ROBOTS[model.key] = model
+    return model
+
+
+def get(key: str) -> RobotModel:
+    """The robot model for a key, or a KeyError naming the known ones."""
+    try:
+        return _ROBOTS[key]
+    except KeyError:
+        raise KeyError(f"unknown robot {key!r} (known: {', '.join(sorted(_ROBOTS))})") from None
+
+
+def keys() -> list[str]:
+    """The registered robot keys."""
+    return sorted(_ROBOTS)
+
+
+PANDA = register(RobotModel(
+    key="panda",
+    urdf="franka_panda/panda.urdf",
+    arm_joints=tuple(f"panda_joint{i}" for i in range(1, 8)),
+    lower_limits=(-2.9671, -1.8326, -2.9671, -3.1416, -2.9671, -0.0873, -2.9671),
+    upper_limits=(2.9671, 1.8326, 2.9671, 0.0, 2.9671, 3.8223, 2.9671),
+    velocity_limits=(2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61),
+    effort_limits=(87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0),
+    ee_link="panda_grasptarget",
+    gripper_joints=("panda_finger_joint1", "panda_finger_joint2"),
+    gripper_opening_m=0.08,
+    finger_force_n=40.0,
+    home=(0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785),
+    reach_m=0.85,
+))

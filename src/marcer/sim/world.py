@@ -1,0 +1,427 @@
+"""The PyBullet world built from a scene spec: static surfaces, dynamic objects, the robot.
+
+Headless (DIRECT). The world is the physical truth; the rest of the system reads it
+only through perception, except tests and scenario expectations.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+from marcer.scene.layout import (
+    BOARD_THICKNESS_M,
+    SHELF_PANEL_M,
+    TABLE_THICKNESS_M,
+    TRAY_RIM_HEIGHT_M,
+    TRAY_RIM_M,
+    Layout,
+    ZoneBox,
+)
+from marcer.scene.spec import ROUND_KINDS, ObjectSpec, SceneSpec, SurfaceSpec
+from marcer.scene.state import GripperState, ObjectState, WorldState
+from marcer.sim import robots
+from marcer.sim.camera import CameraImage, CameraSpec
+
+TIME_STEP_S = 1.0 / 240.0
+FLOOR_Z_M = -0.72
+WOOD = (0.62, 0.47, 0.32, 1.0)
+SHELF_WOOD = (0.55, 0.38, 0.22, 1.0)
+AREA_RGBA = (0.3, 0.3, 0.35, 1.0)
+ZONE_RGBA = (0.2, 0.45, 1.0, 1.0)
+ZONE_EDGE_M = 0.004
+
+DEFAULT_MASS_KG = {"block": 0.1, "box": 0.2, "cylinder": 0.15, "cup": 0.12, "bottle": 0.2,
+                   "sponge": 0.02}
+DEFAULT_FRICTION = 0.8
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A rigid pose in the world frame: position (m) and quaternion x, y, z, w."""
+
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float]
+
+    @property
+    def yaw_deg(self) -> float:
+        """Rotation about z, in degrees."""
+        return math.degrees(p.getEulerFromQuaternion(self.orientation)[2])
+
+
+class Robot:
+    """The arm in the world: joint indices, state, and low-level commands."""
+
+    def __init__(self, client: int, model: robots.RobotModel):
+        self.client, self.model = client, model
+        self.body = p.loadURDF(model.urdf, [0, 0, 0], useFixedBase=True,
+                               flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        by_name = {}
+        self.link_index: dict[str, int] = {"base": -1}
+        for j in range(p.getNumJoints(self.body, physicsClientId=client)):
+            info = p.getJointInfo(self.body, j, physicsClientId=client)
+            by_name[info[1].decode()] = j
+            self.link_index[info[12].decode()] = j
+        self.arm = [by_name[n] for n in model.arm_joints]
+        self.fingers = [by_name[n] for n in model.gripper_joints]
+        self.ee = self.link_index[model.ee_link]
+        for f in self.fingers:
+            p.changeDynamics(self.body, f, lateralFriction=1.0, spinningFriction=0.02,
+                             frictionAnchor=True, physicsClientId=client)
+        # Keep the two fingers symmetric, as the real gripper's mechanism does.
+        gear = p.createConstraint(self.body, self.fingers[0], self.body, self.fingers[1],
+                                  p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
+                                  physicsClientId=client)
+        p.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50, physicsClientId=client)
+        self.reset(model.home, model.gripper_opening_m)
+
+    def reset(self, q: tuple[float, ...] | list[float], width_m: float | None = None) -> None:
+        """Teleport the arm (and fingers) to a configuration and hold it there."""
+        for j, v in zip(self.arm, q, strict=True):
+            p.resetJointState(self.body, j, v, physicsClientId=self.client)
+        self.command_arm(list(q))
+        if width_m is not None:
+            for f in self.fingers:
+                p.resetJointState(self.body, f, width_m / 2, physicsClientId=self.client)
+            self.command_gripper(width_m)
+
+    def joint_positions(self) -> list[float]:
+        """Current arm joint angles (rad)."""
+        return [s[0] for s in p.getJointStates(self.body, self.arm, physicsClientId=self.client)]
+
+    def joint_velocities(self) -> list[float]:
+        """Current arm joint velocities (rad/s)."""
+        return [s[1] for s in p.getJointStates(self.body, self.arm, physicsClientId=self.client)]
+
+    def command_arm(self, q: list[float], velocities: list[float] | None = None) -> None:
+        """Position-control the arm toward q (held until the next command)."""
+        kw = {"targetVelocities": velocities} if velocities is not None else {}
+        p.setJointMotorControlArray(self.body, self.arm, p.POSITION_CONTROL, targetPositions=q,
+                                    forces=list(self.model.effort_limits),
+                                    physicsClientId=self.client, **kw)
+
+    def command_gripper(self, width_m: float, force_n: float | None = None) -> None:
+        """Drive the fingers toward an opening with bounded force (grasps hold by friction)."""
+        force = self.model.finger_force_n if force_n is None else force_n
+        half = max(0.0, min(width_m, self.model.gripper_opening_m)) / 2
+        p.setJointMotorControlArray(self.body, self.fingers, p.POSITION_CONTROL,
+                                    targetPositions=[half, half], forces=[force, force],
+                                    physicsClientId=self.client)
+
+    def gripper_width(self) -> float:
+        """Current distance between the fingers (m)."""
+        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
+        return float(sum(s[0] for s in states))
+
+    def ee_pose(self) -> Pose:
+        """The grasp point's pose in the world frame."""
+        s = p.getLinkState(self.body, self.ee, computeForwardKinematics=True,
+                           physicsClientId=self.client)
+        return Pose(tuple(s[4]), tuple(s[5]))
+
+
+class World:
+    """A PyBullet world for one scene: build, step, read true poses, teleport, render."""
+
+    def __init__(self, spec: SceneSpec, *, layout: Layout | None = None,
+                 settle_s: float = 1.5, show_zones: bool = True):
+        self.spec = spec
+        self.layout = layout or Layout(spec)
+        self.client = p.connect(p.DIRECT)
+        p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
+        p.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        p.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP_S, numSolverIterations=50,
+                                    physicsClientId=self.client)
+        self.steps = 0
+        self.labels: dict[int, str] = {}
+        self.objects: dict[str, int] = {}
+        self.static: dict[str, list[int]] = {}
+        self.zone_bodies: dict[str, list[int]] = {}
+        self.zones: dict[str, ZoneBox] = dict(self.layout.zones)
+        self.show_zones = show_zones
+        self._build_static()
+        self.robot = Robot(self.client, robots.get(spec.robot))
+        self.labels[self.robot.body] = "robot"
+        for obj in spec.objects:
+            self._add_object(obj)
+        for zone in self.zones.values():
+            self._draw_zone(zone)
+        if settle_s > 0:
+            self.settle(settle_s)
+
+    # -- building -------------------------------------------------------------------------
+    def _box(self, name: str, center: tuple[float, float, float],
+             size: tuple[float, float, float], rgba: tuple[float, ...], collide: bool = True,
+             mass: float = 0.0, yaw_deg: float = 0.0) -> int:
+        half = [s / 2 for s in size]
+        col = (p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+               if collide else -1)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba),
+                                  physicsClientId=self.client)
+        orn = p.getQuaternionFromEuler([0, 0, math.radians(yaw_deg)])
+        body = p.createMultiBody(mass, col, vis, list(center), orn, physicsClientId=self.client)
+        self.labels[body] = name
+        return body
+
+    def _static(self, name: str, center: tuple[float, float, float],
+                size: tuple[float, float, float], rgba: tuple[float, ...],
+                collide: bool = True) -> None:
+        body = self._box(name, center, size, rgba, collide)
+        if collide:
+            p.changeDynamics(body, -1, lateralFriction=DEFAULT_FRICTION,
+                             physicsClientId=self.client)
+        self.static.setdefault(name, []).append(body)
+
+    def _build_static(self) -> None:
+        floor = p.loadURDF("plane.urdf", [0, 0, FLOOR_Z_M], physicsClientId=self.client)
+        self.labels[floor] = "floor"
+        for s in self.spec.surfaces:
+            if s.kind == "table":
+                self._static(s.name, (s.center[0], s.center[1], s.top - TABLE_THICKNESS_M / 2),
+                             (s.size[0], s.size[1], TABLE_THICKNESS_M), WOOD)
+            elif s.kind == "tray":
+                self._build_tray(s)
+            elif s.kind == "shelf":
+                self._build_shelf(s)
+        for s in self.spec.surfaces:
+            if s.kind == "area":
+                region = self.layout.regions[s.name]
+                # A marked patch, drawn only: objects rest on the surface underneath.
+                self._static(s.name, (s.center[0], s.center[1], region.top + 0.0008),
+                             (s.size[0], s.size[1], 0.0015), AREA_RGBA, collide=False)
+
+    def _build_tray(self, s: SurfaceSpec) -> None:
+        cx, cy = s.center
+        sx, sy = s.size
+        self._static(s.name, (cx, cy, s.top - 0.005), (sx, sy, 0.01), (0.3, 0.3, 0.3, 1))
+        zc = s.top + TRAY_RIM_HEIGHT_M / 2
+        for dx, dy, size in [(sx / 2 - TRAY_RIM_M / 2, 0, (TRAY_RIM_M, sy, TRAY_RIM_HEIGHT_M)),
+                             (-sx / 2 + TRAY_RIM_M / 2, 0, (TRAY_RIM_M, sy, TRAY_RIM_HEIGHT_M)),
+                             (0, sy / 2 - TRAY_RIM_M / 2, (sx, TRAY_RIM_M, TRAY_RIM_HEIGHT_M)),
+                             (0, -sy / 2 + TRAY_RIM_M / 2, (sx, TRAY_RIM_M, TRAY_RIM_HEIGHT_M))]:
+            self._static(s.name, (cx + dx, cy + dy, zc), size, (0.3, 0.3, 0.3, 1))
+
+    def _build_shelf(self, s: SurfaceSpec) -> None:
+        frame = self.layout.shelves[s.name]
+        a, sign = frame.front_axis, frame.front_sign
+        across = 1 - a
+        height = frame.height
+        for board in frame.boards:
+            r = self.layout.regions[board]
+            size3 = [r.size[0], r.size[1], BOARD_THICKNESS_M]
+            size3[a] += SHELF_PANEL_M * 0.0  # boards end at the back panel
+            self._static(s.name, (r.center[0], r.center[1], r.top - BOARD_THICKNESS_M / 2),
+                         (size3[0], size3[1], size3[2]), SHELF_WOOD)
+        # Back panel and two side panels, from the base up to the highest board.
+        back = [s.center[0], s.center[1], height / 2]
+        back[a] = s.center[a] - sign * (s.size[a] / 2 - SHELF_PANEL_M / 2)
+        back_size = [0.0, 0.0, height]
+        back_size[a], back_size[across] = SHELF_PANEL_M, s.size[across]
+        self._static(s.name, (back[0], back[1], back[2]),
+                     (back_size[0], back_size[1], back_size[2]), SHELF_WOOD)
+        for side in (-1, 1):
+            c = [s.center[0], s.center[1], height / 2]
+            c[across] = s.center[across] + side * (s.size[across] / 2 - SHELF_PANEL_M / 2)
+            size = [0.0, 0.0, height]
+            size[a], size[across] = s.size[a], SHELF_PANEL_M
+            self._static(s.name, (c[0], c[1], c[2]), (size[0], size[1], size[2]), SHELF_WOOD)
+
+    def _add_object(self, obj: ObjectSpec) -> None:
+        placement = self.layout.placements[obj.name]
+        rgba = [*obj.rgb, 1.0]
+        dx, dy, dz = placement.dims
+        if obj.kind in ROUND_KINDS:
+            col = p.createCollisionShape(p.GEOM_CYLINDER, radius=dx / 2, height=dz,
+                                         physicsClientId=self.client)
+            vis = p.createVisualShape(p.GEOM_CYLINDER, radius=dx / 2, length=dz, rgbaColor=rgba,
+                                      physicsClientId=self.client)
+        else:
+            half = [dx / 2, dy / 2, dz / 2]
+            col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=rgba,
+                                      physicsClientId=self.client)
+        mass = obj.mass or DEFAULT_MASS_KG[obj.kind]
+        orn = p.getQuaternionFromEuler([0, 0, math.radians(placement.yaw_deg)])
+        # A hair above its support so that nothing starts in contact.
+        pos = list(placement.position)
+        pos[2] += 0.0005
+        body = p.createMultiBody(mass, col, vis, pos, orn, physicsClientId=self.client)
+        # Bodies at rest may sleep (skipped by the solver) until something touches them.
+        p.changeDynamics(body, -1, lateralFriction=obj.friction or DEFAULT_FRICTION,
+                         spinningFriction=0.002, rollingFriction=0.0002, restitution=0.0,
+                         activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
+                         physicsClientId=self.client)
+        self.objects[obj.name] = body
+        self.labels[body] = obj.name
+
+    def _draw_zone(self, zone: ZoneBox) -> None:
+        """A zone as a wireframe of thin visual-only bars: seen, never touched."""
+        if not self.show_zones:
+            return
+        cx, cy = zone.center
+        sx, sy, sz = zone.size
+        z0, e = zone.bottom, ZONE_EDGE_M
+        bars = []
+        for dy in (-sy / 2, sy / 2):
+            for dz in (0.0, sz):
+                bars.append(((cx, cy + dy, z0 + dz), (sx, e, e)))
+        for dx in (-sx / 2, sx / 2):
+            for dz in (0.0, sz):
+                bars.append(((cx + dx, cy, z0 + dz), (e, sy, e)))
+            for dy in (-sy / 2, sy / 2):
+                bars.append(((cx + dx, cy + dy, z0 + sz / 2), (e, e, sz)))
+        self.zone_bodies[zone.name] = [
+            self._box(zone.name, c, s, ZONE_RGBA, collide=False) for c, s in bars]
+
+    # -- zones at run time ---------------------------------------------------------------
+    def set_zone(self, zone: ZoneBox) -> None:
+        """Add or replace a zone's box (the person created, dragged or resized it)."""
+        self.remove_zone(zone.name)
+        self.zones[zone.name] = zone
+        self._draw_zone(zone)
+
+    def remove_zone(self, name: str) -> None:
+        """Remove a zone's box, if it exists."""
+        self.zones.pop(name, None)
+        for body in self.zone_bodies.pop(name, []):
+            p.removeBody(body, physicsClientId=self.client)
+            self.labels.pop(body, None)
+
+    # -- stepping ------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        """Simulated seconds since the world was built."""
+        return self.steps * TIME_STEP_S
+
+    def step(self, n: int = 1) -> None:
+        """Advance physics by n fixed steps of 1/240 s."""
+        for _ in range(n):
+            p.stepSimulation(physicsClientId=self.client)
+        self.steps += n
+
+    def max_object_speed(self) -> float:
+        """The fastest object's linear speed (m/s)."""
+        speeds = [np.linalg.norm(p.getBaseVelocity(b, physicsClientId=self.client)[0])
+                  for b in self.objects.values()]
+        return float(max(speeds, default=0.0))
+
+    def settle(self, max_s: float = 2.0, speed_m_s: float = 0.002, min_s: float = 0.1) -> float:
+        """Step until every object is at rest (or max_s passes); return the seconds stepped."""
+        start = self.steps
+        while self.time_s - start * TIME_STEP_S < max_s:
+            self.step(12)
+            if (self.steps - start) * TIME_STEP_S >= min_s and self.max_object_speed() < speed_m_s:
+                break
+        return (self.steps - start) * TIME_STEP_S
+
+    # -- truth ----------------------------------------------------------------------------
+    def object_pose(self, name: str) -> Pose:
+        """An object's true pose."""
+        pos, orn = p.getBasePositionAndOrientation(self._body(name), physicsClientId=self.client)
+        return Pose(tuple(pos), tuple(orn))
+
+    def _body(self, name: str) -> int:
+        try:
+            return self.objects[name]
+        except KeyError:
+            raise KeyError(f"no object named {name!r} in the world") from None
+
+    def object_state(self, name: str) -> ObjectState:
+        """One object's true pose, extents and speeds."""
+        body = self._body(name)
+        pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        lin, ang = p.getBaseVelocity(body, physicsClientId=self.client)
+        placement = self.layout.placements[name]
+        return ObjectState(name, self.layout.objects[name].kind, tuple(pos),
+                           tuple(orn), placement.dims,
+                           float(np.linalg.norm(lin)), float(np.linalg.norm(ang)))
+
+    def touching(self, link: int) -> frozenset[str]:
+        """Names of the objects in contact with one robot link."""
+        out = set()
+        for c in p.getContactPoints(bodyA=self.robot.body, linkIndexA=link,
+                                    physicsClientId=self.client):
+            name = self.labels.get(c[2])
+            if name in self.objects:
+                out.add(name)
+        return frozenset(out)
+
+    def state(self) -> WorldState:
+        """A snapshot of every object and the gripper, for relations and expectations."""
+        gripper = GripperState(self.touching(self.robot.fingers[0]),
+                               self.touching(self.robot.fingers[1]), self.robot.gripper_width())
+        return WorldState(self.time_s, {n: self.object_state(n) for n in self.objects}, gripper)
+
+    def teleport(self, name: str, position: tuple[float, float, float],
+                 yaw_deg: float | None = None) -> None:
+        """Put an object somewhere at once, at rest (what a person does when they move it)."""
+        body = self._body(name)
+        if yaw_deg is None:
+            yaw_deg = self.object_pose(name).yaw_deg
+        orn = p.getQuaternionFromEuler([0, 0, math.radians(yaw_deg)])
+        p.resetBasePositionAndOrientation(body, list(position), orn, physicsClientId=self.client)
+        p.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+        self.wake()
+
+    def wake(self) -> None:
+        """Wake every sleeping object: after a teleport, what rested on the moved one must fall."""
+        for b in self.objects.values():
+            p.changeDynamics(b, -1, activationState=p.ACTIVATION_STATE_WAKE_UP,
+                             physicsClientId=self.client)
+
+    # -- pictures -------------------------------------------------------------------------
+    def _park_zones(self, away: bool) -> None:
+        """Move the zones' visual-only bars out of sight (or back), e.g. for a sensor frame."""
+        for bodies in self.zone_bodies.values():
+            for body in bodies:
+                pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+                z = pos[2] + (-100.0 if away else 100.0)
+                p.resetBasePositionAndOrientation(body, [pos[0], pos[1], z], orn,
+                                                  physicsClientId=self.client)
+
+    def render(self, camera: CameraSpec | None = None, *, hide_zones: bool = False) -> CameraImage:
+        """Render RGB, metric depth and segmentation from a camera (the person's by default).
+
+        hide_zones leaves out the zones' wireframes: they are drawn for people, and a real
+        camera would not see them (perception renders with it).
+        """
+        cam = camera or CameraSpec.facing(self.spec.user.position)
+        view = p.computeViewMatrix(cam.eye, cam.target, cam.up)
+        proj = p.computeProjectionMatrixFOV(cam.fov_deg, cam.width / cam.height, cam.near_m,
+                                            cam.far_m)
+        if hide_zones:
+            self._park_zones(True)
+        t0 = time.perf_counter()
+        try:
+            _, _, rgba, depth, seg = p.getCameraImage(cam.width, cam.height, view, proj,
+                                                      renderer=p.ER_TINY_RENDERER,
+                                                      physicsClientId=self.client)
+        finally:
+            if hide_zones:
+                self._park_zones(False)
+        ms = (time.perf_counter() - t0) * 1000
+        rgb = np.asarray(rgba, dtype=np.uint8).reshape(cam.height, cam.width, 4)[..., :3]
+        buf = np.asarray(depth, dtype=np.float32).reshape(cam.height, cam.width)
+        n, f = cam.near_m, cam.far_m
+        depth_m = (f * n / (f - (f - n) * buf)).astype(np.float32)
+        segm = np.asarray(seg, dtype=np.int32).reshape(cam.height, cam.width)
+        return CameraImage(cam, rgb.copy(), depth_m, segm,
+                           np.asarray(view, dtype=np.float64).reshape(4, 4).T,
+                           np.asarray(proj, dtype=np.float64).reshape(4, 4).T,
+                           dict(self.labels), ms)
+
+    def close(self) -> None:
+        """Disconnect from the physics server."""
+        if p.isConnected(self.client):
+            p.disconnect(self.client)
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
