@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 from rich.console import Console
 
@@ -129,6 +130,61 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return cmd_scenario_run(args)
 
 
+def cmd_plan(args: argparse.Namespace) -> int:
+    """Plan a goal over a scene, or a PDDL domain / problem pair."""
+    from marcer.planning.goals import GoalSyntaxError, parse_goal
+    from marcer.planning.planner import input_from_layout, plan_files, plan_goal
+    from marcer.planning.problem import domain_text
+    from marcer.scene.checks import check_scene
+    from marcer.scene.spec import SceneError, load_scene
+
+    if args.domain or args.problem:
+        if not (args.domain and args.problem) or args.scene or args.goal:
+            err.print("marcer plan: give --domain and --problem, or --scene and --goal")
+            return EXIT_UNUSABLE
+        try:
+            out = plan_files(Path(args.domain), Path(args.problem), engine=args.engine,
+                             timeout_s=args.timeout)
+        except OSError as exc:
+            err.print(f"marcer plan: cannot read {exc.filename}: {exc.strerror}")
+            return EXIT_UNUSABLE
+        _print_plan(out, args.json)
+        return EXIT_OK if out["error"] is None else EXIT_FAILED
+    if not (args.scene and args.goal):
+        err.print("marcer plan: give --scene and --goal (or --domain and --problem)")
+        return EXIT_UNUSABLE
+    try:
+        spec = load_scene(args.scene)
+        goal = parse_goal(args.goal)
+    except (SceneError, GoalSyntaxError) as exc:
+        err.print(f"marcer plan: {exc}", highlight=False)
+        return EXIT_UNUSABLE
+    plan = plan_goal(input_from_layout(check_scene(spec, file=args.scene)), goal,
+                     engine=args.engine, timeout_s=args.timeout)
+    if args.pddl_out and plan.problem is not None:
+        out_dir = Path(args.pddl_out)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        (out_dir / "domain.pddl").write_text(domain_text())
+        (out_dir / "problem.pddl").write_text(plan.problem.text)
+        err.print(f"wrote {out_dir}/domain.pddl and problem.pddl")
+    _print_plan(plan.to_json(), args.json)
+    return EXIT_OK if plan.failure is None else EXIT_FAILED
+
+
+def _print_plan(out: dict[str, object], as_json: bool) -> None:
+    if as_json:
+        _print_json(out)
+        return
+    if out["error"]:
+        print(f"{out['error']}: {out.get('reason')}")
+        return
+    steps = out["plan"]
+    assert isinstance(steps, list)
+    for i, step in enumerate(steps, 1):
+        print(f"{i:>3}. {' '.join(step)}")
+    print(f"{out['length']} steps, {out['engine']}, {out['seconds']} s")
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     """Run benchmark suites and print their metrics."""
     from marcer.bench.runner import run_bench
@@ -181,6 +237,19 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--scenario", default="examples/scenarios/00_move_and_settle.yaml")
     add_run_options(demo)
     demo.set_defaults(func=cmd_demo)
+
+    from marcer.planning.engines import DEFAULT_ENGINE, ENGINES
+
+    plan = sub.add_parser("plan", help="task-plan a goal over a scene, or a PDDL pair")
+    plan.add_argument("--scene")
+    plan.add_argument("--goal", help='e.g. "on(red block, blue block), clear(green block)"')
+    plan.add_argument("--domain")
+    plan.add_argument("--problem")
+    plan.add_argument("--engine", choices=sorted(ENGINES), default=DEFAULT_ENGINE)
+    plan.add_argument("--timeout", type=float, default=60.0, help="seconds")
+    plan.add_argument("--pddl-out", metavar="DIR", help="write domain.pddl and problem.pddl")
+    plan.add_argument("--json", action="store_true")
+    plan.set_defaults(func=cmd_plan)
 
     bench = sub.add_parser("bench", help="run benchmark suites")
     bench.add_argument("suites", nargs="*", metavar="SUITE",

@@ -1,0 +1,89 @@
+"""Benchmark suite `planning`: random blocks worlds of 4 to 60 blocks, per engine setting."""
+
+from __future__ import annotations
+
+import random
+import statistics
+
+from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.planning.goals import Goal, Literal
+from marcer.planning.planner import TaskPlan, plan_goal
+from marcer.planning.problem import PlanningInput, Thing
+from marcer.scene.layout import Region
+
+EDGE_M = 0.05
+SIZES = [4, 6, 8, 12, 20, 40, 60]
+# Which engines run on which sizes: the optimal one and pyperplan only where they can finish.
+ENGINE_MAX_BLOCKS = {"fd-auto": 60, "fd-lama": 60, "fd-lmcut": 12, "pyperplan": 8}
+
+
+def _towers(names: list[str], rng: random.Random) -> list[list[str]]:
+    order = names[:]
+    rng.shuffle(order)
+    towers: list[list[str]] = []
+    for n in order:
+        if towers and rng.random() < 0.6:
+            rng.choice(towers).append(n)
+        else:
+            towers.append([n])
+    return towers
+
+
+def random_problem(n: int, seed: int) -> tuple[PlanningInput, Goal]:
+    """Random initial towers on a large table and random goal towers."""
+    rng = random.Random(seed)
+    names = [f"b{i + 1}" for i in range(n)]
+    side = 0.12 * (int(n ** 0.5) + 3)
+    table = Region("table", "table", (0.0, 0.0), (side * 2, side * 2), 0.0)
+    things: dict[str, Thing] = {}
+    for k, tower in enumerate(_towers(names, rng)):
+        x, y = -side + 0.1 + 0.12 * (k % 10), -side + 0.1 + 0.12 * (k // 10)
+        for level, name in enumerate(tower):
+            support = "table" if level == 0 else tower[level - 1]
+            things[name] = Thing(name, "block", (x, y, EDGE_M * (level + 0.5)), 0.0,
+                                 (EDGE_M, EDGE_M, EDGE_M), support)
+    literals = []
+    for tower in _towers(names, rng):
+        literals.append(Literal("on", (tower[0], "table")))
+        literals += [Literal("on", (a, b)) for b, a in zip(tower, tower[1:], strict=False)]
+    return PlanningInput(things, None, {"table": table}), Goal(tuple(literals))
+
+
+def _solve(n: int, seed: int, engine: str) -> TaskPlan:
+    state, goal = random_problem(n, seed)
+    return plan_goal(state, goal, engine=engine, timeout_s=120.0, reachable=lambda r, xy: True)
+
+
+@suite("planning")
+def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    """Solve time, plan length, solved rate and optimality ratio per size and engine."""
+    sizes = [4, 8] if opts.quick else SIZES
+    per_size = 2 if opts.quick else 5
+    jobs = [(n, e) for n in sizes for e, cap in ENGINE_MAX_BLOCKS.items() if n <= cap]
+    progress.start("planning", len(jobs) * per_size)
+    metrics: list[Metric] = []
+    lengths: dict[tuple[int, str], list[int | None]] = {}
+    for n, engine in jobs:
+        times, lens = [], []
+        for k in range(per_size):
+            plan = _solve(n, opts.seed * 1000 + n * 10 + k, engine)
+            times.append(plan.seconds)
+            lens.append(len(plan.steps) if plan.failure is None else None)
+            progress.advance()
+        lengths[(n, engine)] = lens
+        solved = [x for x in lens if x is not None]
+        params = {"blocks": n, "engine": engine}
+        metrics.append(Metric("solve_seconds_median", round(statistics.median(times), 3), "s",
+                              params))
+        metrics.append(Metric("solved_rate", len(solved) / per_size, "ratio", params))
+        if solved:
+            metrics.append(Metric("plan_length", statistics.mean(solved), "actions", params))
+    for n in sizes:
+        optimal, default = lengths.get((n, "fd-lmcut")), lengths.get((n, "fd-auto"))
+        if not optimal or not default:
+            continue
+        ratios = [d / o for d, o in zip(default, optimal, strict=True) if d and o]
+        if ratios:
+            metrics.append(Metric("plan_length_ratio_to_optimal", round(max(ratios), 3), "ratio",
+                                  {"blocks": n, "engine": "fd-auto"}))
+    return metrics
