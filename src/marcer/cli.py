@@ -185,6 +185,39 @@ def _print_plan(out: dict[str, object], as_json: bool) -> None:
     print(f"{out['length']} steps, {out['engine']}, {out['seconds']} s")
 
 
+def cmd_interpret(args: argparse.Namespace) -> int:
+    """Print what utterances mean over a scene, without moving any robot."""
+    from marcer.language.interpreter import Interpreter
+    from marcer.scene.graph import SceneGraph
+    from marcer.scene.spec import SceneError, load_scene
+
+    try:
+        spec = load_scene(args.scene)
+    except SceneError as exc:
+        err.print(f"marcer interpret: {exc}", highlight=False)
+        return EXIT_UNUSABLE
+    interpreter = Interpreter(SceneGraph(spec), wake_word=load_settings().wake_word)
+    worst = EXIT_OK
+    for text in args.utterances:
+        result = interpreter.interpret(text)
+        if result.error is not None and result.error.code.value != "AMBIGUOUS_REFERENCE":
+            worst = EXIT_FAILED
+        if args.json:
+            _print_json(result.to_json())
+        else:
+            print(f"{text!r}\n  intent: {json.dumps(result.to_json()['intent'])}")
+            if result.reply:
+                print(f"  reply:  {result.reply}")
+    return worst
+
+
+def cmd_rules(args: argparse.Namespace) -> int:
+    """Manage the rule store (list, show, enable, ...) or check a rule program file."""
+    from marcer.rules.commands import run_command
+
+    return run_command(args)
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     """Run benchmark suites and print their metrics."""
     from marcer.bench.runner import run_bench
@@ -251,6 +284,12 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--json", action="store_true")
     plan.set_defaults(func=cmd_plan)
 
+    interp = sub.add_parser("interpret", help="what utterances mean over a scene (no motion)")
+    interp.add_argument("--scene", required=True)
+    interp.add_argument("utterances", nargs="+")
+    interp.add_argument("--json", action="store_true")
+    interp.set_defaults(func=cmd_interpret)
+
     bench = sub.add_parser("bench", help="run benchmark suites")
     bench.add_argument("suites", nargs="*", metavar="SUITE",
                        help=f"one or more of {', '.join(sorted(SUITES))} (default: all)")
@@ -260,6 +299,10 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
     bench.set_defaults(func=cmd_bench)
+
+    from marcer.rules.commands import add_parser as add_rules_parser
+
+    add_rules_parser(sub, cmd_rules)  # list show enable disable remove move export import check
     return parser
 
 

@@ -9,12 +9,37 @@ from __future__ import annotations
 
 import queue
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Any
 
+from marcer.actions import Action
 from marcer.clock import SimClock, parse_start_time
 from marcer.config import Settings
+from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
 from marcer.errors import ErrorCode
 from marcer.events import Approve, Audio, Event, MoveObject, Say
+from marcer.language.answers import answer
+from marcer.language.approval import ApprovalSession
+from marcer.language.intents import (
+    ActionsIntent,
+    ApprovalIntent,
+    GoalIntent,
+    Interpretation,
+    QueryIntent,
+    RuleAdminIntent,
+    RuleDraftIntent,
+    StopIntent,
+)
+from marcer.language.interpreter import Interpreter
+from marcer.language.reference import Resolver
+from marcer.language.rulegen import draft_rule
+from marcer.rules import RuleMonitor, RuleStore
+from marcer.rules_admin import administer, list_rules
+from marcer.manipulation.manipulator import Manipulator
+from marcer.manipulation.node import ManipulationNode
+from marcer.perception import Tracker, create_mode
+from marcer.planning.goals import Goal
+from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout, Region
 from marcer.scene.placement import Footprint, free_spot
 from marcer.scene.relations import Relations, world_aabb
@@ -26,9 +51,6 @@ IDLE_SPEED_M_S = 0.01
 
 # Parts that later issues add; until then the runner reports them as not implemented yet.
 PARTS = {
-    "language": "understanding what the person says (the language issue)",
-    "rules": "the rule monitor (the rules issue)",
-    "dispatch": "the action dispatcher (the planning and dispatch issue)",
     "speech": "speech to text (the speech issue)",
 }
 
@@ -43,14 +65,16 @@ class Outcome:
 
     error: ErrorCode | None = None
     reply: str = ""
-    actions: list[tuple[str, ...]] = field(default_factory=list)
+    intent: dict[str, Any] | None = None
+    """The last utterance's interpretation (goal literals, rule draft, ...)."""
 
 
 class System:
     """The whole robot system for one scene, advanced one physics step per tick."""
 
     def __init__(self, spec: SceneSpec, settings: Settings | None = None,
-                 layout: Layout | None = None, realtime: bool = False):
+                 layout: Layout | None = None, realtime: bool = False,
+                 rule_store: RuleStore | None = None):
         self.settings = settings or Settings()
         self.spec = spec
         self.layout = layout or Layout(spec)
@@ -58,10 +82,26 @@ class System:
         self.clock = SimClock(start=parse_start_time(self.settings.start_time))
         self.events: queue.Queue[Event] = queue.Queue()
         self.outcome = Outcome()
-        self.action_log: list[tuple[str, ...]] = []
-        """Every primitive action executed, in order."""
         self.replies: list[str] = []
+        self.feedback: list[Feedback] = []
+        """Every dispatcher report, in order (the UI and speech read these too)."""
         self.parts: dict[str, object] = {}
+        self.graph = SceneGraph(spec, self.layout)
+        self.perception = create_mode(self.settings.perception, self.world)
+        self.tracker = Tracker()
+        self.tracker.seed(self.graph.detections())
+        self.motion = ManipulationNode(self.world, Manipulator(spec, self.layout,
+                                                               seed=self.settings.seed))
+        self.dispatcher = ActionDispatcher(DispatchPorts(
+            self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback))
+        self.interpreter = Interpreter(self.graph, wake_word=self.settings.wake_word,
+                                       rule_parser=draft_rule)
+        self.rules = RuleMonitor(rule_store)
+        """The Rule Monitor; with a store, rules and timers survive restarts."""
+        self.approval = ApprovalSession(self.rules, self.graph)
+        self._firings: dict[int, int] = {}
+        """Dispatcher job id → the rule firing it carries out."""
+        self.parts.update(language=self.interpreter, rules=self.rules)
         self.realtime = realtime
         """Pace ticks to wall time (demo) instead of running as fast as possible."""
         self._wall_start: float | None = None
@@ -81,8 +121,54 @@ class System:
     def tick(self) -> None:
         """Advance everything by one simulation step."""
         self._drain_events()
+        if self.perception.due(self.clock.sim_s):
+            self.perceive(paced=True)
+        for firing in self.rules.tick(self.clock.sim_s, self.clock.now, self.graph,
+                                      busy=self.dispatcher.busy):
+            job = self.dispatcher.submit(list(firing.actions), source=f"rule {firing.rule}")
+            self._firings[job] = firing.id
+        self.dispatcher.step(TIME_STEP_S)
         self.world.step()
         self.clock.advance(TIME_STEP_S)
+
+    def perceive(self, paced: bool = False) -> None:
+        """Take a perception frame into the scene graph (now, or as the mode's rate allows)."""
+        if not paced:
+            self.perception.due(self.clock.sim_s)  # restarts the mode's rate from now
+        detections = self.tracker.update(self.perception.detect(), self.clock.sim_s)
+        self.graph.update(detections, self.clock.sim_s)
+        held = self.motion.holding()
+        if held != self.graph.held() and (held is None or held in self.graph.objects()):
+            self.graph.set_held(held)
+
+    def _on_feedback(self, fb: Feedback) -> None:
+        self.feedback.append(fb)
+        if fb.message:
+            self.replies.append(fb.message)
+        if fb.done:
+            self.outcome = Outcome(error=fb.error, reply=fb.message, intent=self.outcome.intent)
+            firing = self._firings.pop(fb.job, None)
+            if firing is not None:
+                self.rules.finished(firing, fb.error)
+
+    # -- commands in code (language builds on these) --------------------------------------
+    def do(self, actions: list[Action], source: str = "command") -> int:
+        """Queue primitive actions for the dispatcher; returns the job id."""
+        return self.dispatcher.submit(actions, source)
+
+    def achieve(self, goal: Goal, source: str = "command") -> int:
+        """Queue a goal: it is task-planned, executed and verified."""
+        return self.dispatcher.submit([Action("achieve", goal=goal)], source)
+
+    def stop(self) -> None:
+        """Preempt whatever the robot is doing, and drop queued rule firings."""
+        self.rules.cancel()
+        self.dispatcher.stop()
+
+    @property
+    def action_log(self) -> list[tuple[str, ...]]:
+        """Every primitive action executed to the end, in order."""
+        return [tuple(a.to_json()) for a in self.dispatcher.log]
 
     def advance(self, seconds: float) -> None:
         """Tick for a span of simulated time."""
@@ -101,7 +187,8 @@ class System:
 
     def is_idle(self) -> bool:
         """Nothing queued, no action running, and the objects at rest."""
-        return self.events.empty() and self.world.max_object_speed() < IDLE_SPEED_M_S
+        return (self.events.empty() and not self.dispatcher.busy
+                and self.world.max_object_speed() < IDLE_SPEED_M_S)
 
     def run_until_idle(self, timeout_s: float) -> bool:
         """Tick until idle or until timeout_s passes; return whether it became idle."""
@@ -123,9 +210,49 @@ class System:
     def _handle(self, event: Event) -> None:
         if isinstance(event, MoveObject):
             self.move_object(event.object, event.to)
-        elif isinstance(event, Say | Approve | Audio):
-            part = "speech" if isinstance(event, Audio) else "language"
-            self.outcome = Outcome(reply=self.missing(part) or "")
+        elif isinstance(event, Say):
+            self.say(event.text)
+        elif isinstance(event, Approve):
+            self.say(event.text, approval=True)
+        elif isinstance(event, Audio):
+            self.outcome = Outcome(reply=self.missing("speech") or "")
+
+    # -- language -------------------------------------------------------------------------
+    def say(self, text: str, approval: bool = False) -> Interpretation:
+        """Interpret an utterance and act on it at once (call from the tick thread).
+
+        With approval, the text answers the pending rule draft whatever it looks like.
+        """
+        self.interpreter.draft_pending = self.approval.pending is not None
+        interp = (self.interpreter.interpret_approval(text) if approval
+                  else self.interpreter.interpret(text))
+        intent = interp.intent
+        reply, error = interp.reply, interp.error.code if interp.error else None
+        if isinstance(intent, GoalIntent):
+            self.achieve(intent.goal, source="speech")
+            reply = "Okay."
+        elif isinstance(intent, ActionsIntent):
+            self.do(list(intent.actions), source="speech")
+            reply = "Okay."
+        elif isinstance(intent, StopIntent):
+            self.stop()
+            reply = "Stopping."
+        elif isinstance(intent, QueryIntent):
+            reply = list_rules(self.rules) if intent.question == "rules" else \
+                answer(intent, self.graph)
+        elif isinstance(intent, RuleDraftIntent):
+            reply = self.approval.propose(intent)
+        elif isinstance(intent, ApprovalIntent):
+            result = self.approval.answer(intent, Resolver(self.graph), now_s=self.clock.sim_s)
+            reply, error = result.reply, result.error
+            intent = result.draft or intent
+        elif isinstance(intent, RuleAdminIntent):
+            reply, error = administer(self.rules, intent)
+        self.interpreter.draft_pending = self.approval.pending is not None
+        self.outcome = Outcome(error=error, reply=reply,
+                               intent=intent.to_json() if intent else None)
+        self.replies.append(reply)
+        return interp
 
     # -- truth (tests and scenario expectations) -----------------------------------------
     def relations(self) -> Relations:
@@ -196,7 +323,8 @@ class System:
         return out
 
     def close(self) -> None:
-        """Release the simulator."""
+        """Release the simulator and the planning copy."""
+        self.motion.close()
         self.world.close()
 
 

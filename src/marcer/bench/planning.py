@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import random
 import statistics
+import time
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.planning.goals import Goal, Literal
@@ -54,6 +55,32 @@ def _solve(n: int, seed: int, engine: str) -> TaskPlan:
     return plan_goal(state, goal, engine=engine, timeout_s=120.0, reachable=lambda r, xy: True)
 
 
+def goal_to_first_motion_s(runs: int, seed: int) -> list[float]:
+    """Wall seconds from a Goal to the first robot motion (task plan + first motion plan)."""
+    from marcer.bench.scenes import random_block_scene
+    from marcer.dispatch import State
+    from marcer.planning.goals import Goal, Literal
+    from marcer.system import System
+
+    out = []
+    for k in range(runs):
+        spec = random_block_scene(5, seed=seed * 100 + k, stack_prob=0.5)
+        supports = {o.on for o in spec.objects}
+        a, b = [o.name for o in spec.objects if o.name not in supports][:2]
+        system = System(spec)
+        try:
+            system.achieve(Goal((Literal("on", (a, b)),)))
+            t0 = time.perf_counter()
+            while system.dispatcher.state is not State.EXECUTING:
+                if not system.dispatcher.busy:
+                    raise RuntimeError(f"goal on({a}, {b}) did not start: {system.outcome}")
+                system.tick()
+            out.append(time.perf_counter() - t0)
+        finally:
+            system.close()
+    return out
+
+
 @suite("planning")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Solve time, plan length, solved rate and optimality ratio per size and engine."""
@@ -86,4 +113,7 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
         if ratios:
             metrics.append(Metric("plan_length_ratio_to_optimal", round(max(ratios), 3), "ratio",
                                   {"blocks": n, "engine": "fd-auto"}))
+    e2e = goal_to_first_motion_s(3 if opts.quick else 20, opts.seed)
+    metrics.append(Metric("goal_to_first_motion_seconds_median", round(statistics.median(e2e), 3),
+                          "s", {"runs": len(e2e), "scene": "blocks"}))
     return metrics

@@ -68,6 +68,10 @@ class Runner:
         return RunResult(self.scenario.path, all(r.passed for r in results), round(sim_s, 3),
                          round(time.perf_counter() - t0, 3), results)
 
+    def run_step(self, step: Step) -> StepResult:
+        """Run one step: act, advance until idle, or check expectations."""
+        return self._run_step(step)
+
     def _run_step(self, step: Step) -> StepResult:
         result = StepResult(step.index, step.kind, True)
         timeout = self.settings.step_timeout_s
@@ -81,6 +85,9 @@ class Runner:
                 Approve(step.value) if step.kind == "approve" else Audio(step.value))
             self.system.submit(event)
             self._settle(result, timeout)
+            intent = self.system.outcome.intent
+            said = f"{step.kind} {step.value!r}" + (f" → {intent['type']}" if intent else "")
+            result.detail = f"{said}; {result.detail}" if result.detail else said
         elif step.kind == "move":
             move: MoveSpec = step.value
             try:
@@ -97,6 +104,8 @@ class Runner:
         else:
             self._check(step.value, result)
         out = self.system.outcome
+        if step.kind in _SAY_PARTS:
+            result.intent = out.intent
         result.reply = out.reply or None
         result.error = out.error.value if out.error else None
         return result
@@ -126,24 +135,56 @@ class Runner:
             held = rel.holding() or "nothing"
             if held != expect.holding:
                 failures.append(f"holding {held}, expected {expect.holding}")
-        failures += self._check_outcome(expect)
-        executed = self.system.action_log[self._actions_mark:]
+        executed = [list(a) for a in self.system.action_log[self._actions_mark:]]
         self._actions_mark = len(self.system.action_log)
-        result.actions = [list(a) for a in executed]
+        result.actions = executed
+        failures += self._check_outcome(expect, executed)
         result.passed = not failures
         result.detail = "; ".join(failures) if failures else "all expectations hold"
 
-    def _check_outcome(self, expect: Expect) -> list[str]:
-        """The non-physical expectations: error, reply, draft, rules, actions."""
-        needs = {"error": "dispatch", "actions": "dispatch", "reply": "language",
-                 "draft": "language", "rules": "rules"}
+    def _check_outcome(self, expect: Expect, executed: list[list[str]]) -> list[str]:
+        """The non-physical expectations: error, reply, actions, draft, rules."""
+        out = self.system.outcome
         failures = []
-        for key, part in needs.items():
-            if getattr(expect, key) is not None:
-                missing = self.system.missing(part)
-                if missing:
-                    failures.append(f"{key}: {missing}")
+        if expect.error is not None:
+            got = out.error.value if out.error else "none"
+            if got != expect.error:
+                failures.append(f"error {got}, expected {expect.error}")
+        if expect.reply is not None and expect.reply.lower() not in out.reply.lower():
+            failures.append(f"reply {out.reply!r} does not contain {expect.reply!r}")
+        if expect.actions is not None and not _actions_match(expect.actions, executed):
+            failures.append(f"actions {executed}, expected {expect.actions}")
+        if expect.draft is not None:
+            failures += _draft_failures(expect, self.system)
+        if expect.rules is not None and self.system.rules.enabled_count() != expect.rules:
+            failures.append(f"{self.system.rules.enabled_count()} rules enabled, expected "
+                            f"{expect.rules}")
         return failures
+
+
+def _draft_failures(expect: Expect, system: System) -> list[str]:
+    """A draft is pending with the expected trigger class, place and seconds."""
+    draft = system.approval.pending
+    want = expect.draft
+    assert want is not None
+    if draft is None:
+        return ["no rule draft is pending"]
+    got = draft.trigger
+    out = []
+    if want.trigger is not None and got.get("class") != want.trigger:
+        out.append(f"draft trigger {got.get('class')}, expected {want.trigger}")
+    if want.where is not None and got.get("where") != want.where:
+        out.append(f"draft place {got.get('where')}, expected {want.where}")
+    if want.seconds is not None and (got.get("seconds") is None or
+                                     abs(float(got["seconds"]) - want.seconds) > 1e-6):
+        out.append(f"draft seconds {got.get('seconds')}, expected {want.seconds:g}")
+    return out
+
+
+def _actions_match(expected: list[list[str]], executed: list[list[str]]) -> bool:
+    """Same actions in the same order; each expected entry may leave out trailing fields."""
+    return len(expected) == len(executed) and all(
+        got[:len(want)] == want for want, got in zip(expected, executed, strict=True))
 
 
 def run_scenario(scenario: Scenario, settings: Settings | None = None) -> RunResult:

@@ -51,7 +51,7 @@ def _over_object(a: ObjectState, b: ObjectState) -> bool:
     """Whether a's centre lies over b's top face."""
     if is_upright(b):
         local = _rotation(b.orientation).T @ (np.asarray(a.position) - np.asarray(b.position))
-        return abs(local[0]) <= b.dims[0] / 2 and abs(local[1]) <= b.dims[1] / 2
+        return bool(abs(local[0]) <= b.dims[0] / 2 and abs(local[1]) <= b.dims[1] / 2)
     lo, hi = world_aabb(b)
     return bool(lo[0] <= a.position[0] <= hi[0] and lo[1] <= a.position[1] <= hi[1])
 

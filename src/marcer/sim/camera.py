@@ -70,7 +70,9 @@ class CameraImage:
             cam[:, 1] = (ys[rows] / proj[1, 1]).astype(np.float32) * depth
             cam[:, 2] = -depth
             rot, trans = view[:3, :3].astype(np.float32), view[:3, 3].astype(np.float32)
-            out = (cam - trans) @ rot
+            # (cam - t) @ R spelt out: a 3-wide matmul through BLAS threads is slower.
+            out = (cam[:, 0:1] * rot[0] + cam[:, 1:2] * rot[1] + cam[:, 2:3] * rot[2]
+                   - trans @ rot)
         else:
             n, f = self.spec.near_m, self.spec.far_m
             z_ndc = (f + n - 2.0 * n * f / np.maximum(depth.astype(np.float64), 1e-6)) / (f - n)

@@ -1,0 +1,166 @@
+"""The `manipulation` suite: pick-and-place and stacking on seeded random block scenes.
+
+Each scene has 3-8 blocks on one table, some stacked, with random yaw. In each scene the
+robot moves one clear block to a free spot on the table, then stacks another clear
+block on a third. Success is judged in physics (Relations after settling), never by a
+planner's return value.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import statistics
+from typing import Any
+
+from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.manipulation import Manipulator, RunResult, Solution, TaskRequest
+from marcer.scene.relations import Relations
+from marcer.scene.spec import NAMED_COLORS, SceneSpec, parse_scene
+from marcer.sim.world import World
+
+SCENES = 50
+QUICK_SCENES = 3
+TABLE = {"name": "table", "kind": "table", "center": [0.55, 0.0], "size": [0.6, 0.9]}
+
+
+def random_block_scene(rng: random.Random, index: int) -> SceneSpec:
+    """A table with 3-8 blocks at random spots and yaws, some of them stacked."""
+    n = rng.randint(3, 8)
+    colors = list(NAMED_COLORS)
+    objects: list[dict[str, Any]] = []
+    spots: list[tuple[float, float]] = []
+    clear_tops: list[str] = []
+    for i in range(n):
+        name = f"block {i + 1}"
+        size = round(rng.uniform(0.045, 0.055), 3)
+        obj: dict[str, Any] = {"name": name, "kind": "block", "color": colors[i % len(colors)],
+                               "size": size, "yaw": round(rng.uniform(-45, 45), 1)}
+        if clear_tops and rng.random() < 0.3:
+            base = rng.choice(clear_tops)
+            clear_tops.remove(base)
+            obj["on"] = base
+        else:
+            xy = _spot(rng, spots)
+            if xy is None:
+                break
+            spots.append(xy)
+            obj["on"], obj["at"] = "table", [round(xy[0], 3), round(xy[1], 3)]
+        clear_tops.append(name)
+        objects.append(obj)
+    raw = {"name": f"blocks-{index}", "surfaces": [TABLE], "objects": objects}
+    return parse_scene(raw, file=f"<random scene {index}>")
+
+
+def _spot(rng: random.Random, taken: list[tuple[float, float]]) -> tuple[float, float] | None:
+    for _ in range(200):
+        x, y = rng.uniform(0.35, 0.72), rng.uniform(-0.32, 0.32)
+        if math.hypot(x, y) < 0.75 and all(math.dist((x, y), t) > 0.11 for t in taken):
+            return (x, y)
+    return None
+
+
+def _clear_blocks(world: World) -> list[str]:
+    rel = Relations(world.layout, world.state())
+    return sorted(n for n in world.objects if rel.clear(n))
+
+
+class _Tally:
+    """Outcomes and costs collected over the scenes."""
+
+    def __init__(self) -> None:
+        self.pick_place: list[bool] = []
+        self.stack: list[bool] = []
+        self.free_moves: list[float] = []
+        self.task_plans: list[float] = []
+        self.checks: list[int] = []
+        self.robot_s: list[float] = []
+        self.penetration_mm = 0.0
+        self.failures: list[str] = []
+
+    def add(self, r: RunResult) -> None:
+        if isinstance(r.plan, Solution):
+            self.free_moves.extend(r.plan.free_move_seconds)
+            self.task_plans.append(r.plan.planning_seconds)
+            self.checks.append(r.plan.collision_checks)
+        if r.report is not None:
+            self.penetration_mm = max(self.penetration_mm, r.report.max_penetration_mm)
+        if not r.ok and r.failure is not None:
+            self.failures.append(f"{r.failure.code.value}: {r.failure.detail}")
+
+
+def _move(m: Manipulator, world: World, obj: str, target: str, tally: _Tally) -> bool:
+    """Pick obj and place it on target; True if physics then shows obj on target."""
+    results = [m.run(world, TaskRequest("pick", object=obj))]
+    if results[0].ok:
+        results.append(m.run(world, TaskRequest("place", target=target)))
+    for r in results:
+        tally.add(r)
+    m.reset()
+    if not all(r.ok for r in results) or len(results) < 2:
+        return False
+    tally.robot_s.append(sum(r.report.robot_seconds for r in results if r.report))
+    world.settle()
+    rel = Relations(world.layout, world.state())
+    return rel.on(obj, target) and (target in world.objects or rel.support_of(obj) == target)
+
+
+def run_scene(spec: SceneSpec, rng: random.Random, tally: _Tally, seed: int) -> None:
+    """One pick-and-place onto the table and one stacking in a fresh world."""
+    with World(spec) as world:
+        m = Manipulator(spec, seed=seed)
+        try:
+            clear = _clear_blocks(world)
+            a = rng.choice(clear)
+            tally.pick_place.append(_move(m, world, a, "table", tally))
+            m.run(world, TaskRequest("ready"))
+            clear = [c for c in _clear_blocks(world) if c != a] or _clear_blocks(world)
+            top, base = rng.sample(clear, 2) if len(clear) >= 2 else (clear[0], a)
+            tally.stack.append(_move(m, world, top, base, tally))
+        finally:
+            m.close()
+
+
+def rate(xs: list[bool]) -> float:
+    """The fraction of True values (0 when there are none)."""
+    return sum(xs) / len(xs) if xs else 0.0
+
+
+def med(xs: list[float]) -> float:
+    """The median (0 when there are none)."""
+    return float(statistics.median(xs)) if xs else 0.0
+
+
+def _p95(values: list[float]) -> float:
+    if not values:
+        return 0.0
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)]
+
+
+@suite("manipulation")
+def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    """Run the suite; metric names as in spec/cli-json.md."""
+    n = QUICK_SCENES if opts.quick else int(opts.extra.get("scenes", SCENES))
+    tally = _Tally()
+    progress.start("manipulation scenes", n)
+    for i in range(n):
+        rng = random.Random(opts.seed * 1000 + i)
+        run_scene(random_block_scene(rng, i), rng, tally, opts.seed)
+        progress.advance()
+    params = {"scenes": n, "blocks": "3-8", "seed": opts.seed}
+    return [
+        Metric("pick_place_success_rate", rate(tally.pick_place), "ratio", params),
+        Metric("stack_success_rate", rate(tally.stack), "ratio", params),
+        Metric("motion_plan_seconds_median", med(tally.free_moves), "s",
+               {**params, "per": "free move"}),
+        Metric("motion_plan_seconds_p95", _p95(tally.free_moves), "s",
+               {**params, "per": "free move"}),
+        Metric("motion_plan_seconds_median", med(tally.task_plans), "s",
+               {**params, "per": "task"}),
+        Metric("motion_plan_seconds_p95", _p95(tally.task_plans), "s", {**params, "per": "task"}),
+        Metric("robot_seconds_per_pick_place_median", med(tally.robot_s), "s", params),
+        Metric("max_penetration_mm", tally.penetration_mm, "mm", params),
+        Metric("collision_checks_per_plan_median", med([float(c) for c in tally.checks]),
+               "checks", params),
+    ]

@@ -1,0 +1,297 @@
+"""Benchmark suite `perception`: the RGB-D pipeline on seeded random scenes, and the tracker.
+
+Scenes: one table, 3-10 blocks and boxes at random yaw, some stacked, always a pair of
+identical twins. Each scene is rendered once and the pipeline run on that frame with 0,
+1 and 2 mm of depth noise; detections are matched to the true poses (Hungarian, 3 cm
+gate). Then a 200-frame sequence moves objects across the table (twins included) while
+the tracker follows them, and every change of the id matched to an object is a switch.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.perception.detection import Detection
+from marcer.perception.rgbd import RgbdConfig, RgbdPipeline
+from marcer.perception.segment import canonical_yaw
+from marcer.perception.tracker import Tracker
+from marcer.scene.graph import SceneGraph
+from marcer.scene.layout import Layout, Region
+from marcer.scene.placement import Footprint, free_spot
+from marcer.scene.spec import SceneSpec, parse_scene
+from marcer.scene.state import ObjectState
+from marcer.sim.camera import CameraImage
+from marcer.sim.world import World
+
+COLORS = ("red", "green", "blue", "yellow", "orange", "purple", "pink", "cyan")
+TABLE: dict[str, Any] = {"name": "table", "kind": "table", "center": [0.55, 0.0],
+                         "size": [0.6, 0.9]}
+WITHIN = (0.32, 0.78, -0.36, 0.36)
+"""Where objects may stand: on the table and within the arm's reach."""
+MATCH_GATE_M = 0.03
+CLEARANCE_M = 0.03
+
+
+def _random_xy(rng: np.random.Generator) -> tuple[float, float]:
+    return (float(rng.uniform(WITHIN[0], WITHIN[1])), float(rng.uniform(WITHIN[2], WITHIN[3])))
+
+
+def _dims(rng: np.random.Generator) -> tuple[str, list[float]]:
+    if rng.random() < 0.7:
+        edge = float(rng.choice([0.04, 0.05, 0.06]))
+        return "block", [edge, edge, edge]
+    while True:
+        d = [round(float(v), 3) for v in rng.uniform(0.035, 0.07, 3)]
+        if max(d) >= 1.25 * min(d):
+            return "box", d
+
+
+def random_scene(seed: int, n_objects: int | None = None) -> SceneSpec:
+    """A seeded table of 3-10 objects with random yaw, stacks and one pair of identical twins."""
+    rng = np.random.default_rng(seed)
+    n = int(n_objects or rng.integers(3, 11))
+    twin_color = str(rng.choice(COLORS))
+    twin_edge = float(rng.choice([0.04, 0.05, 0.06]))
+    region = Region("table", "table", (0.55, 0.0), (0.6, 0.9), 0.0)
+    objects: list[dict[str, Any]] = []
+    feet: list[Footprint] = []
+    tops: dict[str, tuple[str, list[float], int]] = {}  # tower top → colour, dims, height
+    for k in range(n):
+        if k < 2:
+            kind, dims, color = "block", [twin_edge] * 3, twin_color
+        else:
+            (kind, dims), color = _dims(rng), str(rng.choice(COLORS))
+        yaw = round(float(rng.uniform(0.0, 90.0)), 1)
+        name = f"{color} {kind} {k + 1}"
+        obj: dict[str, Any] = {"name": name, "kind": kind, "color": color,
+                               "size": dims if kind == "box" else dims[0], "yaw": yaw}
+        bases = [b for b, (c, d, h) in tops.items()
+                 if c != color and h < 3 and min(d[:2]) >= max(dims[:2])]
+        if k >= 2 and bases and rng.random() < 0.35:
+            base = str(rng.choice(bases))
+            obj["on"] = base
+            tops[name] = (color, dims, tops.pop(base)[2] + 1)
+        else:
+            spot = free_spot(region, (dims[0], dims[1], dims[2]), yaw, feet, near=_random_xy(rng),
+                             clearance_m=CLEARANCE_M, within=WITHIN)
+            if spot is None:
+                continue
+            feet.append(Footprint.of(spot, (dims[0], dims[1], dims[2]), yaw))
+            obj.update(on="table", at=[round(spot[0], 4), round(spot[1], 4)])
+            tops[name] = (color, dims, 1)
+        objects.append(obj)
+    return parse_scene({"name": f"perception-{seed}", "surfaces": [TABLE], "objects": objects},
+                       file=f"perception-{seed}")
+
+
+def _true_yaw(o: ObjectState) -> float:
+    x, y, z, w = o.orientation
+    return math.degrees(math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+
+
+def _yaw_error(yaw_det: float, dims_det: tuple[float, float], yaw_true: float,
+               dims_true: tuple[float, float]) -> float:
+    """Yaw difference modulo the true footprint's symmetry (90 deg square, 180 deg rectangle)."""
+    tx, ty = dims_true
+    if abs(tx - ty) <= 0.15 * max(tx, ty):
+        period, yd, yt = 90.0, yaw_det, yaw_true
+    else:  # compare the long axes
+        period = 180.0
+        yd = canonical_yaw(yaw_det, dims_det, square_tol=0.0)[0]
+        yt = canonical_yaw(yaw_true, dims_true, square_tol=0.0)[0]
+    d = abs(yd - yt) % period
+    return min(d, period - d)
+
+
+def match(truth: dict[str, ObjectState], dets: list[Detection]) -> list[tuple[str, int]]:
+    """Pairs (object name, detection index) by nearest position, within the 3 cm gate."""
+    names = list(truth)
+    if not names or not dets:
+        return []
+    cost = np.array([[float(np.linalg.norm(np.subtract(truth[n].position, d.position)))
+                      for d in dets] for n in names])
+    rows, cols = linear_sum_assignment(np.where(cost <= MATCH_GATE_M, cost, 1e3))
+    return [(names[i], int(j)) for i, j in zip(rows, cols, strict=True)
+            if cost[i, j] <= MATCH_GATE_M]
+
+
+@dataclass
+class _Scores:
+    truth: int = 0
+    detected: int = 0
+    matched: int = 0
+    right_color: int = 0
+    pos_mm: list[float] = field(default_factory=list)
+    yaw_deg: list[float] = field(default_factory=list)
+    size_mm: list[float] = field(default_factory=list)
+    pipeline_ms: list[float] = field(default_factory=list)
+    render_ms: list[float] = field(default_factory=list)
+
+    def add(self, world: World, truth: dict[str, ObjectState], dets: list[Detection]) -> None:
+        self.truth += len(truth)
+        self.detected += len(dets)
+        for name, j in match(truth, dets):
+            d, o = dets[j], truth[name]
+            self.matched += 1
+            self.right_color += d.color == world.layout.objects[name].color_name
+            self.pos_mm.append(1000 * float(np.linalg.norm(np.subtract(d.position, o.position))))
+            self.yaw_deg.append(_yaw_error(d.yaw_deg, d.size_m[:2], _true_yaw(o), o.dims[:2]))
+            key_d = [*sorted(d.size_m[:2]), d.size_m[2]]
+            key_o = [*sorted(o.dims[:2]), o.dims[2]]
+            self.size_mm.append(1000 * float(np.mean(np.abs(np.subtract(key_d, key_o)))))
+
+    def metrics(self, noise_mm: float) -> list[Metric]:
+        p = {"noise_mm": noise_mm}
+
+        def mean(v: list[float]) -> float:
+            return round(statistics.fmean(v), 3) if v else float("nan")
+
+        return [
+            Metric("recall", round(self.matched / max(self.truth, 1), 4), "ratio", p),
+            Metric("precision", round(self.matched / max(self.detected, 1), 4), "ratio", p),
+            Metric("color_accuracy", round(self.right_color / max(self.matched, 1), 4), "ratio", p),
+            Metric("position_error_mm_mean", mean(self.pos_mm), "mm", p),
+            Metric("position_error_mm_max", round(max(self.pos_mm, default=math.nan), 3), "mm", p),
+            Metric("yaw_error_deg_mean", mean(self.yaw_deg), "deg", p),
+            Metric("size_error_mm_mean", mean(self.size_mm), "mm", p),
+            Metric("pipeline_ms_median", round(statistics.median(self.pipeline_ms), 2), "ms", p),
+            Metric("render_ms_median", round(statistics.median(self.render_ms), 2), "ms", p),
+        ]
+
+
+def _scene_scores(seeds: list[int], noises_mm: list[float], progress: Progress) -> list[Metric]:
+    scores = {n: _Scores() for n in noises_mm}
+    for seed in seeds:
+        spec = random_scene(seed)
+        with World(spec) as world:
+            image: CameraImage | None = None
+            truth = world.state().objects
+            for noise in noises_mm:
+                pipe = RgbdPipeline(world.layout, RgbdConfig(depth_noise_m=noise / 1000, seed=seed))
+                image = image or world.render(pipe.camera, hide_zones=True)
+                t0 = time.perf_counter()
+                dets = pipe.run(image)
+                scores[noise].pipeline_ms.append((time.perf_counter() - t0) * 1000)
+                scores[noise].render_ms.append(image.render_ms)
+                scores[noise].add(world, truth, dets)
+        progress.advance()
+    return [m for n in noises_mm for m in scores[n].metrics(n)]
+
+
+@dataclass
+class _Move:
+    name: str
+    start: np.ndarray
+    goal: np.ndarray
+    yaw0: float
+    dyaw: float
+    frames: int
+    done: int = 0
+
+
+def _path_clear(a: np.ndarray, b: np.ndarray, half: float, others: list[tuple[np.ndarray, float]]
+                ) -> bool:
+    """Whether a disc of radius `half` slides from a to b without coming near the others."""
+    ab = b - a
+    for c, r in others:
+        t = float(np.clip(np.dot(c - a, ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+        if float(np.linalg.norm(a + t * ab - c)) < half + r + 0.02:
+            return False
+    return True
+
+
+def _plan_move(world: World, rng: np.random.Generator, movable: list[str], active: list[_Move],
+               speed_m_per_frame: float) -> _Move | None:
+    """Pick a free object and a free goal it can slide to in a straight line.
+
+    Objects must not touch (two of one colour would merge into one cluster), so the
+    goal and the path keep clear of every other object and of the paths still being run.
+    """
+    state = world.state().objects
+    layout: Layout = world.layout
+    region = layout.regions["table"]
+    busy = {m.name for m in active}
+    for _ in range(20):
+        name = str(rng.choice(movable))
+        if name in busy:
+            continue
+        o = state[name]
+        half = 0.5 * math.hypot(o.dims[0], o.dims[1])
+        others = [(np.asarray(s.position[:2]), 0.5 * math.hypot(s.dims[0], s.dims[1]))
+                  for n, s in state.items() if n != name]
+        for m in active:
+            r = 0.5 * math.hypot(*layout.placements[m.name].dims[:2])
+            others += [(m.start + (m.goal - m.start) * f, r) for f in np.linspace(0, 1, 12)]
+        feet = [Footprint((float(c[0]), float(c[1])), (r, r)) for c, r in others]
+        spot = free_spot(region, (2 * half, 2 * half, o.dims[2]), 0.0, feet, near=_random_xy(rng),
+                         clearance_m=0.03, within=WITHIN)
+        if spot is None:
+            continue
+        a, b = np.asarray(o.position[:2]), np.asarray(spot)
+        dist = float(np.linalg.norm(b - a))
+        if dist < 0.08 or not _path_clear(a, b, half, others):
+            continue
+        return _Move(name, a, b, _true_yaw(o), float(rng.uniform(-30, 30)),
+                     max(2, int(math.ceil(dist / speed_m_per_frame))))
+    return None
+
+
+def id_switches(seed: int, frames: int, progress: Progress, *, dt_s: float = 0.2,
+                speed_m_s: float = 0.1) -> int:
+    """Frames of rgbd + tracking while objects slide about; count the ids that change hands."""
+    spec = random_scene(seed, n_objects=6)
+    with World(spec) as world:
+        graph = SceneGraph(spec, world.layout)
+        tracker = Tracker()
+        tracker.seed(graph.detections())
+        pipe = RgbdPipeline(world.layout, RgbdConfig(seed=seed))
+        rng = np.random.default_rng(seed)
+        base = {n for n in world.layout.objects if world.layout.placements[n].support == "table"}
+        movable = sorted(n for n in base if not any(
+            p.support == n for p in world.layout.placements.values()))
+        moves: list[_Move] = []
+        last: dict[str, str] = {}
+        switches = 0
+        for frame in range(frames):
+            while len(moves) < 2 and len(movable) > len(moves):
+                mv = _plan_move(world, rng, movable, moves, speed_m_s * dt_s)
+                if mv is None:
+                    break
+                moves.append(mv)
+            for mv in moves:
+                mv.done += 1
+                t = mv.done / mv.frames
+                xy = mv.start + (mv.goal - mv.start) * t
+                z = world.layout.placements[mv.name].dims[2] / 2
+                world.teleport(mv.name, (float(xy[0]), float(xy[1]), z), mv.yaw0 + mv.dyaw * t)
+            moves = [m for m in moves if m.done < m.frames]
+            time_s = frame * dt_s
+            tracks = tracker.update(pipe.run(world.render(pipe.camera), time_s), time_s)
+            for name, j in match(world.state().objects, tracks):
+                if name in last and last[name] != tracks[j].id:
+                    switches += 1
+                last[name] = tracks[j].id
+            progress.advance()
+    return switches
+
+
+@suite("perception")
+def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    """Recall, precision and pose errors of rgbd at 0, 1, 2 mm depth noise; tracker id switches."""
+    n_scenes = 4 if opts.quick else 50
+    noises = [0.0, 2.0] if opts.quick else [0.0, 1.0, 2.0]
+    frames = 20 if opts.quick else 200
+    progress.start("scenes", n_scenes)
+    metrics = _scene_scores([opts.seed + i for i in range(n_scenes)], noises, progress)
+    progress.start("tracking", frames)
+    switches = id_switches(opts.seed + 1000, frames, progress)
+    metrics.append(Metric("id_switches", float(switches), "count", {"frames": frames}))
+    return metrics

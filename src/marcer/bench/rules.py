@@ -1,0 +1,189 @@
+"""Benchmark suite `rules`: Rule Monitor tick cost for 10 / 100 / 1000 enabled rules of
+mixed triggers on a 30-object scene, sandbox validation time per program, and the latency
+from a trigger becoming true to its action list reaching the dispatcher."""
+
+from __future__ import annotations
+
+import random
+import statistics
+import tempfile
+import time
+from dataclasses import replace
+from datetime import datetime, timedelta
+from pathlib import Path
+
+from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.scenes import random_block_scene
+from marcer.rules import (
+    Rule,
+    RuleMonitor,
+    RuleStore,
+    TimeTrigger,
+    Trigger,
+    ZoneTimeTrigger,
+    ZoneTrigger,
+    validate,
+)
+from marcer.scene.graph import SceneGraph
+
+TICK_S = 1.0 / 240.0
+START = datetime(2026, 12, 14, 8, 0)
+ZONES = {"zone 1": (0.40, -0.20), "zone 2": (0.55, 0.10), "zone 3": (0.66, 0.28)}
+ROBOT_BUSY_TICKS = 240
+"""How long the stand-in dispatcher takes per firing (1 s of robot time)."""
+
+PROGRAMS = [
+    "def r{i}(self):\n    for obj in self.objects_in('{zone}'):\n        self.pick(obj)\n"
+    "        self.place('table')\n",
+    "def r{i}(self):\n    if self.check_condition():\n        self.pick('{obj}')\n"
+    "        self.place('{zone}')\n        self.done()\n",
+    "def r{i}(self):\n    \"\"\"Tidy one colour.\"\"\"\n"
+    "    for obj in self.objects(color='{color}'):\n"
+    "        if not self.is_on(obj, 'table') or self.holding():\n            continue\n"
+    "        self.stack(obj, '{obj}')\n        break\n",
+    "def r{i}(self):\n    if self.is_category('{obj}', '{color}') and not self.holding():\n"
+    "        self.pick('{obj}')\n        self.place('table', xy=[0.5, 0.0])\n"
+    "    elif self.check_condition('anything', '{zone}'):\n        self.wave()\n"
+    "    else:\n        self.ready()\n",
+]
+
+
+def bench_scene(seed: int) -> SceneGraph:
+    """30 blocks on one table (some stacked) with three zones on it."""
+    graph = SceneGraph(random_block_scene(30, seed))
+    for name, center in ZONES.items():
+        graph.set_zone(name, center, (0.12, 0.12, 0.25), on="table")
+    return graph
+
+
+def mixed_rules(n: int, graph: SceneGraph, seed: int) -> list[Rule]:
+    """n rules cycling through every trigger class and the program templates."""
+    rng = random.Random(seed)
+    objects = graph.objects()
+    colors = sorted({graph.object(o).color for o in objects})
+    out = []
+    for i in range(n):
+        zone = rng.choice(list(ZONES))
+        obj = rng.choice(objects)
+        trig: Trigger
+        kind = i % 6
+        if kind == 0:
+            trig = ZoneTrigger(zone, what=obj)
+        elif kind == 1:
+            trig = ZoneTrigger(zone, category=rng.choice(colors))
+        elif kind == 2:
+            trig = ZoneTimeTrigger(rng.choice([zone, "table"]), seconds=rng.uniform(2, 30))
+        elif kind == 3:
+            trig = TimeTrigger(every_s=rng.uniform(5, 120))
+        elif kind == 4:
+            trig = TimeTrigger(at=f"08:{rng.randrange(60):02d}")
+        else:
+            trig = TimeTrigger(after_s=rng.uniform(1, 60))
+        src = PROGRAMS[i % len(PROGRAMS)].format(i=i, zone=zone, obj=obj,
+                                                 color=rng.choice(colors))
+        out.append(Rule(f"r{i}", trig, source=src))
+    return out
+
+
+def _move(graph: SceneGraph, name: str, xy: tuple[float, float]) -> None:
+    dets = [replace(d, position=(xy[0], xy[1], d.size_m[2] / 2)) if d.id == name else d
+            for d in graph.detections()]
+    graph.update(dets)
+
+
+def _tick_costs(n: int, ticks: int, seed: int, store: RuleStore | None) -> list[float]:
+    """Wall seconds of each monitor tick while objects move in and out of zones."""
+    graph = bench_scene(seed)
+    monitor = RuleMonitor(store)
+    for r in mixed_rules(n, graph, seed):
+        monitor.add(r)
+    rng = random.Random(seed)
+    objects = graph.objects()
+    home = {o: graph.object(o).position[:2] for o in objects}
+    costs, busy_until, running = [], -1, None
+    for k in range(ticks):
+        if k % 60 == 30:  # a person moves a block every quarter second (not timed)
+            o = rng.choice(objects)
+            target = rng.choice([*ZONES.values(), home[o]])
+            _move(graph, o, (target[0], target[1]))
+        if running is not None and k >= busy_until:
+            monitor.finished(running)
+            running = None
+        now_s = k * TICK_S
+        t0 = time.perf_counter()
+        out = monitor.tick(now_s, START + timedelta(seconds=now_s), graph,
+                           busy=running is not None)
+        costs.append(time.perf_counter() - t0)
+        if out:
+            running, busy_until = out[0].id, k + ROBOT_BUSY_TICKS
+    return costs
+
+
+def _latency_ticks(n: int, seed: int, trials: int) -> list[int]:
+    """Ticks from the first tick that sees a trigger true to the tick that dispatches it."""
+    graph = bench_scene(seed)
+    monitor = RuleMonitor()
+    for r in mixed_rules(n - 1, graph, seed):
+        monitor.add(r.with_(enabled=False))
+    target = graph.objects()[0]
+    monitor.add(Rule("probe", ZoneTrigger("zone 1", what=target),
+                     source=PROGRAMS[1].format(i="p", obj=target, zone="zone 3")), position=0)
+    home = graph.object(target).position[:2]
+    out, k = [], 0
+    for _ in range(trials):
+        for _ in range(5):
+            monitor.tick(k * TICK_S, START, graph)
+            k += 1
+        _move(graph, target, ZONES["zone 1"])
+        waited = 0
+        while not (fired := monitor.tick(k * TICK_S, START, graph)):
+            waited += 1
+            k += 1
+        k += 1
+        monitor.finished(fired[0].id)
+        out.append(waited)
+        _move(graph, target, (home[0], home[1]))
+    return out
+
+
+def _validate_ms(repeats: int) -> list[float]:
+    sources = [p.format(i=i, zone="zone 1", obj="block 1", color="red")
+               for i, p in enumerate(PROGRAMS)]
+    per: list[float] = []
+    for src in sources:
+        validate(src)
+        t0 = time.perf_counter()
+        for _ in range(repeats):
+            validate(src)
+        per.append((time.perf_counter() - t0) / repeats * 1000)
+    return per
+
+
+@suite("rules")
+def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    """tick_ms per rule count, validate_ms_median, trigger_to_dispatch_ticks."""
+    sizes = [10, 100] if opts.quick else [10, 100, 1000]
+    ticks = 240 if opts.quick else 2400
+    progress.start("rules", len(sizes) + 2)
+    metrics: list[Metric] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in sizes:
+            with RuleStore(Path(tmp) / f"bench-{n}.sqlite3") as store:
+                costs = sorted(_tick_costs(n, ticks, opts.seed, store))
+            params = {"rules": n, "objects": 30, "ticks": ticks}
+            med = statistics.median(costs) * 1000
+            metrics += [Metric("tick_ms", round(med, 4), "ms", params),
+                        Metric("tick_ms_p95", round(costs[int(0.95 * len(costs))] * 1000, 4),
+                               "ms", params),
+                        Metric("tick_us_per_rule", round(med * 1000 / n, 3), "us", params)]
+            progress.advance()
+    per = _validate_ms(20 if opts.quick else 200)
+    metrics.append(Metric("validate_ms_median", round(statistics.median(per), 4), "ms",
+                          {"programs": len(per)}))
+    metrics.append(Metric("validate_ms_max", round(max(per), 4), "ms", {"programs": len(per)}))
+    progress.advance()
+    lat = _latency_ticks(sizes[-1], opts.seed, 5 if opts.quick else 20)
+    metrics.append(Metric("trigger_to_dispatch_ticks", max(lat), "ticks",
+                          {"rules": sizes[-1], "trials": len(lat)}))
+    progress.advance()
+    return metrics

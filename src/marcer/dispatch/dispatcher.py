@@ -1,0 +1,362 @@
+"""MARCER's Action Dispatcher: action lists in, planned / executed / verified motion out.
+
+A state machine advanced once per System tick. For each action of the list in turn:
+PLANNING (a motion plan from the manipulation node, up to 2 retries) → EXECUTING →
+VERIFYING (a fresh perception must show the expected effect, the Baxter system's scene
+check) → the next action. A goal (`achieve`) is first task-planned with PDDL into
+primitive actions. On failure, RECOVERY: place again elsewhere if the object is still
+held, re-plan a goal from the perceived state (at most 3 times), or go to the ready pose
+and report. It knows nothing of the simulator: the manipulation node and perception
+are ports given by system.py.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from marcer.actions import Action
+from marcer.dispatch.feedback import Feedback, State, progress_sentence
+from marcer.errors import ErrorCode, Failure
+from marcer.planning.belief import goal_holds, planning_input
+from marcer.planning.engines import DEFAULT_ENGINE
+from marcer.planning.goals import Goal
+from marcer.planning.planner import PlanStep, plan_goal
+from marcer.scene.graph import SceneGraph
+
+CONTAINER_KINDS = frozenset({"cup", "bottle"})
+
+
+class Motion(Protocol):
+    """The manipulation node as the dispatcher uses it."""
+
+    def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
+        """A motion plan (opaque Solution) for an action over the belief, or a Failure."""
+
+    def start(self, solution: object) -> None:
+        """Begin executing a plan; progress comes from step()."""
+
+    def step(self) -> str:
+        """Advance execution one tick: "running", "succeeded", "failed" or "preempted"."""
+
+    def failure(self) -> Failure | None:
+        """Why the last execution failed."""
+
+    def preempt(self) -> None:
+        """Stop safely at once, keeping hold of what is held."""
+
+    def holding(self) -> str | None:
+        """What the hand holds, by its own sensing."""
+
+    def progress(self) -> float:
+        """0..1 through the current plan."""
+
+
+@dataclass
+class DispatchPorts:
+    """What system.py gives the dispatcher."""
+
+    motion: Motion
+    graph: SceneGraph
+    perceive: Callable[[], None]
+    """Take a fresh perception into the scene graph now."""
+    publish: Callable[[Feedback], None]
+    engine: str = DEFAULT_ENGINE
+
+
+@dataclass
+class Job:
+    """One action list being carried out."""
+
+    id: int
+    source: str
+    pending: deque[Action]
+    goal: Goal | None = None
+    replans: int = 0
+    total: int = 0
+    done_count: int = 0
+    failure: Failure | None = None
+    """Set while recovering: the failure reported once the arm is back at the ready pose."""
+    executed: list[Action] = field(default_factory=list)
+    moved: bool = False
+    """Whether any motion started: only then is there a ready pose to go back to."""
+
+
+class ActionDispatcher:
+    """Processes action lists sequentially; call step() once per tick."""
+
+    def __init__(self, ports: DispatchPorts, *, plan_retries: int = 2, max_replans: int = 3,
+                 pick_attempts: int = 2, settle_s: float = 0.4):
+        self.ports = ports
+        self.plan_retries, self.max_replans = plan_retries, max_replans
+        self.pick_attempts, self.settle_s = pick_attempts, settle_s
+        self.state = State.IDLE
+        self.jobs: deque[Job] = deque()
+        self.job: Job | None = None
+        self.action: Action | None = None
+        self._attempt = 0
+        self._exec_attempts = 0
+        self._timer = 0.0
+        self._ids = itertools.count(1)
+        self.log: list[Action] = []
+        """Every primitive action that executed to the end, in order."""
+
+    # -- inputs ---------------------------------------------------------------------------
+    def submit(self, actions: list[Action], source: str = "command") -> int:
+        """Queue an action list; returns its job id (reported back in Feedback.action)."""
+        job = Job(next(self._ids), source, deque(actions), total=len(actions))
+        self.jobs.append(job)
+        return job.id
+
+    def stop(self) -> None:
+        """Preempt: halt the arm safely now and drop everything queued."""
+        self.jobs.clear()
+        if self.state is State.EXECUTING:
+            self.ports.motion.preempt()
+        elif self.job is not None:
+            self._finish(Failure(ErrorCode.PREEMPTED, self._label()))
+
+    @property
+    def busy(self) -> bool:
+        """Whether an action list is running or queued."""
+        return self.job is not None or bool(self.jobs)
+
+    # -- the machine ----------------------------------------------------------------------
+    def step(self, dt_s: float) -> None:
+        """Advance the state machine by one tick of dt_s simulated seconds."""
+        if self.job is None:
+            if not self.jobs:
+                return
+            self.job = self.jobs.popleft()
+            self._next_action()
+        elif self.state is State.PLANNING:
+            self._plan_motion()
+        elif self.state is State.EXECUTING:
+            self._execute()
+        elif self.state is State.VERIFYING:
+            self._timer -= dt_s
+            if self._timer <= 0:
+                self._verify()
+
+    def _publish(self, state: State, **kw: object) -> None:
+        self.state = state
+        job = self.job
+        progress = job.done_count / max(job.total, 1) if job else 0.0
+        self.ports.publish(Feedback(state, self._label(), progress=progress,  # type: ignore[arg-type]
+                                    job=job.id if job else 0, **kw))
+
+    def _label(self) -> str:
+        return str(self.action) if self.action else ""
+
+    def _next_action(self) -> None:
+        job = self.job
+        assert job is not None
+        if not job.pending:
+            self._end_of_list(job)
+            return
+        self.action = job.pending.popleft()
+        self._attempt = 0
+        if self.action.op == "achieve":
+            assert self.action.goal is not None
+            job.goal = self.action.goal
+            self._plan_goal(job)
+            return
+        problem = self._constraint_violation(self.action)
+        if problem:
+            self._fail(problem)
+            return
+        self._publish(State.PLANNING, message=progress_sentence(self.action.op,
+                                                                self.action.target))
+
+    def _end_of_list(self, job: Job) -> None:
+        if job.failure is not None:
+            self._finish(job.failure)
+            return
+        if job.goal is not None:
+            self.ports.perceive()
+            unmet = goal_holds(self.ports.graph, job.goal)
+            if unmet is not None:
+                self._replan_or_fail(Failure(ErrorCode.VERIFY_FAILED, str(unmet),
+                                             f"after the plan, {unmet} does not hold"))
+                return
+        self._finish(None)
+
+    def _finish(self, failure: Failure | None) -> None:
+        job = self.job
+        self.job, self.action = None, None
+        self.state = State.IDLE
+        job_id = job.id if job else 0
+        if failure is None:
+            self.ports.publish(Feedback(State.IDLE, "", 1.0, message="Done.", done=True,
+                                        job=job_id))
+        else:
+            self.ports.publish(Feedback.failed(State.IDLE, "", failure.code, failure.what,
+                                               job_id))
+
+    # -- goals ----------------------------------------------------------------------------
+    def _plan_goal(self, job: Job) -> None:
+        assert job.goal is not None
+        self._publish(State.TASK_PLANNING, message=progress_sentence("achieve", None))
+        plan = plan_goal(planning_input(self.ports.graph), job.goal, engine=self.ports.engine)
+        if plan.failure is not None:
+            self._finish(plan.failure)
+            return
+        steps = [_primitive(s) for s in plan.steps]
+        job.pending = deque(steps) + job.pending
+        job.total = job.done_count + len(job.pending)
+        self._next_action()
+
+    def _replan_or_fail(self, failure: Failure) -> None:
+        job = self.job
+        assert job is not None
+        if job.goal is not None and job.replans < self.max_replans:
+            job.replans += 1
+            self.ports.perceive()
+            job.pending = deque()
+            self._plan_goal(job)
+            return
+        self._recover(failure)
+
+    # -- one action -----------------------------------------------------------------------
+    def _constraint_violation(self, action: Action) -> Failure | None:
+        held = self.ports.motion.holding()
+        graph = self.ports.graph
+        if action.op == "pick" and held is not None:
+            return Failure(ErrorCode.GRASP_FAILED, action.target or "",
+                           f"the hand already holds the {held}")
+        if action.op in ("place", "pour", "wipe") and held is None:
+            code = ErrorCode.PLACE_FAILED if action.op == "place" else ErrorCode.GRASP_FAILED
+            return Failure(code, action.target or "", f"{action.op} needs a held object")
+        if action.op == "pour" and held is not None and graph.object(held).kind not in \
+                CONTAINER_KINDS:
+            return Failure(ErrorCode.NOT_GRASPABLE, held, f"the {held} is not a container")
+        return None
+
+    def _plan_motion(self) -> None:
+        assert self.action is not None
+        result = self.ports.motion.plan(self.action, self.ports.graph, self._attempt)
+        if isinstance(result, Failure):
+            self._attempt += 1
+            if self._attempt > self.plan_retries:
+                self._fail(result)
+            return
+        self.ports.motion.start(result)
+        assert self.job is not None
+        self.job.moved = True
+        self._publish(State.EXECUTING, message=progress_sentence(self.action.op,
+                                                                 self.action.target))
+
+    def _execute(self) -> None:
+        status = self.ports.motion.step()
+        if status == "running":
+            return
+        if status == "preempted":
+            self.jobs.clear()
+            self._finish(Failure(ErrorCode.PREEMPTED, self._label()))
+        elif status == "succeeded":
+            self._timer = self.settle_s
+            self._publish(State.VERIFYING)
+        else:
+            failure = self.ports.motion.failure() or Failure(ErrorCode.MOTION_PLANNING_FAILED,
+                                                             self._label())
+            self._fail(failure)
+
+    def _verify(self) -> None:
+        assert self.action is not None and self.job is not None
+        self.ports.perceive()
+        problem = self._effect_missing(self.action)
+        if problem is not None:
+            self._fail(problem)
+            return
+        self.log.append(self.action)
+        self.job.executed.append(self.action)
+        self.job.done_count += 1
+        self._exec_attempts = 0
+        self._next_action()
+
+    def _effect_missing(self, action: Action) -> Failure | None:
+        graph, held = self.ports.graph, self.ports.motion.holding()
+        if action.op == "pick" and (held != action.target or graph.held() != action.target):
+            return Failure(ErrorCode.GRASP_FAILED, action.target or "",
+                           f"after the pick the hand holds {held or 'nothing'}")
+        if action.op == "place":
+            obj = self._placed_object()
+            if held is not None or obj is None:
+                return Failure(ErrorCode.PLACE_FAILED, action.target or "", "still holding")
+            target = action.target or ""
+            if target and obj in graph.objects() and not _rests_on(graph, obj, target):
+                return Failure(ErrorCode.VERIFY_FAILED, obj,
+                               f"the {obj} is not on the {target} after placing")
+        return None
+
+    def _placed_object(self) -> str | None:
+        job = self.job
+        assert job is not None
+        picks = [a.target for a in job.executed if a.op == "pick"]
+        return picks[-1] if picks else None
+
+    # -- failures -------------------------------------------------------------------------
+    def _fail(self, failure: Failure) -> None:
+        job, action = self.job, self.action
+        assert job is not None
+        held = self.ports.motion.holding()
+        if action is not None and action.op == "place" and held is not None and \
+                self._attempt < self.plan_retries and failure.code is not ErrorCode.VERIFY_FAILED:
+            # Still holding it: try to place again, at another free spot.
+            self._attempt += 1
+            self._publish(State.RECOVERY, error=failure.code, what=failure.what)
+            self.state = State.PLANNING
+            return
+        if action is not None and action.op == "pick" and failure.code is ErrorCode.GRASP_FAILED \
+                and held is None and self._exec_attempts + 1 < self.pick_attempts:
+            self._exec_attempts += 1
+            self.ports.perceive()
+            self._attempt = 0
+            self._publish(State.RECOVERY, error=failure.code, what=failure.what)
+            self.state = State.PLANNING
+            return
+        self._exec_attempts = 0
+        if job.goal is not None and job.replans < self.max_replans and \
+                failure.code is not ErrorCode.NO_PLAN and job.failure is None:
+            self._replan_or_fail(failure)
+            return
+        self._recover(failure)
+
+    def _recover(self, failure: Failure) -> None:
+        job = self.job
+        assert job is not None
+        if job.failure is not None or not job.moved or (
+                self.action is not None and self.action.op == "ready"):
+            self._finish(job.failure or failure)
+            return
+        self._publish(State.RECOVERY, error=failure.code, what=failure.what,
+                      message="Going back to the ready pose.")
+        job.failure = failure
+        job.goal = None
+        job.pending = deque([Action("ready")])
+        self._next_action()
+
+
+def _primitive(step: PlanStep) -> Action:
+    """A task-plan step as a primitive action."""
+    if step.action in ("pick-up", "unstack"):
+        return Action("pick", step.thing)
+    if step.action == "stack":
+        return Action("place", step.target)
+    slot = step.slot
+    return Action("place", slot.support if slot else step.target, xy=slot.xy if slot else None)
+
+
+def _rests_on(graph: SceneGraph, obj: str, target: str) -> bool:
+    """Whether the belief has obj on (or in) a place or object."""
+    support = graph.support_of(obj)
+    if support == target:
+        return True
+    if target in graph.layout.shelves:
+        return support in graph.layout.shelves[target].boards
+    if target in graph.zones or (target in graph.regions and graph.regions[target].kind == "area"):
+        return obj in graph.objects_in(target)
+    return False

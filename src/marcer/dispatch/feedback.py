@@ -1,0 +1,58 @@
+"""What the dispatcher tells everyone else (UI, speech, scenario runner, ROS) as it works."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+from marcer.errors import ErrorCode, sentence
+
+
+class State(StrEnum):
+    """MARCER's dispatcher states."""
+
+    IDLE = "IDLE"
+    TASK_PLANNING = "TASK_PLANNING"
+    PLANNING = "PLANNING"
+    EXECUTING = "EXECUTING"
+    VERIFYING = "VERIFYING"
+    RECOVERY = "RECOVERY"
+
+
+_VERBS = {"pick": "Picking up the {t}.", "place": "Putting it on the {t}.",
+          "pour": "Pouring into the {t}.", "wipe": "Wiping the {t}.", "wave": "Waving.",
+          "ready": "Going to the ready pose.", "open_hand": "Opening my hand.",
+          "close_hand": "Closing my hand.", "move_to": "Moving to the {t}.",
+          "achieve": "Working out how to do that."}
+
+
+def progress_sentence(op: str, target: str | None) -> str:
+    """The progress message spoken when an action starts ("Picking up the red block.")."""
+    return _VERBS.get(op, "Working.").format(t=target or "place")
+
+
+@dataclass(frozen=True)
+class Feedback:
+    """One state change or progress report of the dispatcher."""
+
+    state: State
+    action: str = ""
+    """The current action, e.g. "pick red block"."""
+    progress: float = 0.0
+    """0..1 through the current action list."""
+    error: ErrorCode | None = None
+    what: str = ""
+    """The object or place the error concerns."""
+    message: str = ""
+    """A sentence for the person: progress, or the error's sentence."""
+    done: bool = False
+    """True on the report that ends an action list (success or failure)."""
+    job: int = 0
+    """The action list (as submit() numbered it) this report is about."""
+
+    @classmethod
+    def failed(cls, state: State, action: str, code: ErrorCode, what: str,
+               job: int = 0) -> Feedback:
+        """The report of a failure, with its spoken sentence."""
+        return cls(state, action, error=code, what=what, message=sentence(code, what), done=True,
+                   job=job)

@@ -1,0 +1,177 @@
+"""Rule generation in MARCER's three stages: trigger, program, description.
+
+The grammar backend does each stage with rules over the scene's vocabulary; the LLM
+backend (`language.llm`) does them with prompts. Either way every draft is validated by
+the rules sandbox before it is shown.
+"""
+
+from __future__ import annotations
+
+import re
+
+from marcer.errors import ErrorCode
+from marcer.language.intents import RuleDraftIntent
+from marcer.language.parser import ParseError
+from marcer.language.reference import Resolver
+from marcer.language.rulegen.describe import describe
+from marcer.language.rulegen.program import (
+    LoopSource,
+    build_program,
+    loop_source,
+    parse_actions,
+)
+from marcer.language.rulegen.trigger import (
+    TriggerClassifier,
+    TriggerParse,
+    clock_time,
+    seconds_of,
+)
+from marcer.rules import Rule, UnsafeRuleError, run, validate
+from marcer.rules.model import TimeTrigger, ZoneTimeTrigger, ZoneTrigger
+from marcer.scene.graph import SceneGraph
+
+__all__ = ["draft_rule", "finish_draft", "revise_draft"]
+
+
+def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
+                 resolver: Resolver, loop: LoopSource | None = None) -> RuleDraftIntent:
+    """Stages (b) and (c) from a classified trigger; the sandbox checks the program."""
+    looped = loop_source(parse.action_text, graph, resolver)
+    words = looped[1] if looped else parse.action_text
+    loop = looped[0] if looped else loop
+    subject = None if loop else parse.subject
+    actions, stand_in = parse_actions(words, graph, resolver, subject)
+    program = build_program(parse.trigger, actions, stand_in, subject, loop)
+    try:
+        checked = validate(program.source)
+    except UnsafeRuleError as exc:
+        raise ParseError(ErrorCode.UNSAFE_RULE, exc.reason) from None
+    preview = run(checked, graph, parse.trigger)
+    if preview.failure is not None and preview.failure.code is ErrorCode.UNSAFE_RULE:
+        raise ParseError(ErrorCode.UNSAFE_RULE, preview.failure.detail)
+    where = getattr(parse.trigger, "where", "")
+    on_surface = where in graph.layout.shelves or (
+        where in graph.regions and graph.regions[where].kind != "area")
+    them = _loop_words(loop, graph) if loop and not isinstance(parse.trigger, ZoneTrigger) \
+        else None
+    text = describe(parse.trigger, program.actions, subject, on_surface=on_surface, them=them)
+    used = program.loop
+    loop_json = {"place": used.place, "category": used.category} if used else None
+    rule = Rule(program.name, parse.trigger, source=program.source, actions=program.actions,
+                utterance=utterance, description=text,
+                extra={"subject": subject, "action_text": words, "loop": loop_json})
+    return RuleDraftIntent(parse.trigger.to_json(), program.actions, program.source, text,
+                           program.name, utterance, rule)
+
+
+def _loop_words(loop: LoopSource, graph: SceneGraph) -> str:
+    prep = "in" if loop.place in graph.zones or (
+        loop.place in graph.regions and graph.regions[loop.place].kind == "area") else "on"
+    what = f"every {loop.category}" if loop.category else "everything"
+    place = loop.place if loop.place.startswith("zone") else f"the {loop.place}"
+    return f"{what} {prep} {place}"
+
+
+def draft_rule(text: str, raw: str, graph: SceneGraph,
+               resolver: Resolver) -> RuleDraftIntent | None:
+    """A rule draft for a rule utterance (normalised text), or None when it is not a rule."""
+    parse = TriggerClassifier(graph, resolver).classify(text)
+    if parse is None:
+        return None
+    return finish_draft(parse, raw, graph, resolver)
+
+
+_TIME_WORDS = re.compile(r"\b(?:every|in|after|at)\b.*\b(?:seconds?|minutes?|hours?|am|pm|"
+                         r"noon|o'clock|day)\b")
+
+
+def revise_draft(draft: RuleDraftIntent, feedback: str, graph: SceneGraph,
+                 resolver: Resolver) -> RuleDraftIntent | None:
+    """The draft changed as the feedback asks ("no, the bottom shelf", "make it every five
+    minutes", "use zone 2 instead"), or a new draft for a full new wording; None if unclear."""
+    try:
+        fresh = draft_rule(feedback, feedback, graph, resolver)
+    except ParseError:
+        fresh = None  # not a whole new rule: read it as an edit of this one
+    if fresh is not None:
+        return fresh
+    rule: Rule = draft.rule
+    extra = dict(rule.extra)
+    trigger, action_text = rule.trigger, str(extra.get("action_text", ""))
+    subject = extra.get("subject")
+    changed = False
+    new_trigger = _revised_time(trigger, feedback)
+    if new_trigger is not None:
+        trigger, changed = new_trigger, True
+    for place in _places_named(feedback, resolver):
+        if place in graph.zones and isinstance(trigger, ZoneTrigger) and place != trigger.where:
+            trigger = _with_where(trigger, place)
+            changed = True
+        elif place not in graph.zones:
+            action_text = _new_destination(action_text, place, resolver)
+            changed = True
+    if not changed:
+        return None
+    old_loop = extra.get("loop")
+    loop = LoopSource(old_loop["place"], old_loop["category"]) if old_loop else None
+    if loop is not None and isinstance(trigger, ZoneTrigger) and \
+            isinstance(rule.trigger, ZoneTrigger) and loop.place == rule.trigger.where:
+        loop = None  # the loop follows the trigger's own place
+    return finish_draft(TriggerParse(trigger, action_text, subject), draft.utterance, graph,
+                        resolver, loop)
+
+
+def _revised_time(trigger: object, feedback: str) -> TimeTrigger | ZoneTimeTrigger | None:
+    m = re.search(r"\bfor (?P<d>[a-z0-9. ]+?(?:seconds?|minutes?|hours?))\b", feedback)
+    if m and isinstance(trigger, ZoneTrigger) and (s := seconds_of(m.group("d"))) is not None:
+        return ZoneTimeTrigger(where=trigger.where, what=trigger.what,
+                               category=trigger.category, seconds=s)
+    if not _TIME_WORDS.search(feedback):
+        return None
+    m = re.search(r"\bevery (?P<n>[a-z0-9. ]+?)? ?(?P<u>seconds?|minutes?|hours?)\b", feedback)
+    if m and (s := seconds_of(f"{m.group('n') or 'one'} {m.group('u')}")):
+        return TimeTrigger(every_s=s)
+    m = re.search(r"\b(?:in|after) (?P<n>[a-z0-9. ]+?) (?P<u>seconds?|minutes?|hours?)\b",
+                  feedback)
+    if m and (s := seconds_of(f"{m.group('n')} {m.group('u')}")) is not None:
+        return TimeTrigger(after_s=s)
+    m = re.search(r"\bat (?P<t>[0-9:.]+(?: ?(?:am|pm))?|noon|midnight)\b", feedback)
+    if m and (at := clock_time(m.group("t"))) is not None:
+        return TimeTrigger(at=at)
+    return None
+
+
+def _places_named(text: str, resolver: Resolver) -> list[str]:
+    words = text.replace(",", " ").split()
+    found: list[str] = []
+    i = 0
+    while i < len(words):
+        for k in range(min(len(words) - i, 4), 0, -1):
+            place = resolver.place(" ".join(words[i:i + k]))
+            if place is not None and " ".join(words[i:i + k]) not in ("the", "a"):
+                found.append(place)
+                i += k - 1
+                break
+        i += 1
+    return found
+
+
+def _with_where(trigger: ZoneTrigger, place: str) -> ZoneTrigger:
+    if isinstance(trigger, ZoneTimeTrigger):
+        return ZoneTimeTrigger(where=place, what=trigger.what, category=trigger.category,
+                               seconds=trigger.seconds)
+    return ZoneTrigger(where=place, what=trigger.what, category=trigger.category)
+
+
+def _new_destination(action_text: str, place: str, resolver: Resolver) -> str:
+    """Replace the last place the action words name with another place."""
+    names = _places_named(action_text, resolver)
+    if not names:
+        return f"{action_text} on the {place}"
+    words = action_text.split()
+    old = names[-1]
+    for k in range(len(words), 0, -1):
+        for i in range(len(words) - k, -1, -1):
+            if resolver.place(" ".join(words[i:i + k])) == old:
+                return " ".join([*words[:i], "the", place, *words[i + k:]])
+    return action_text

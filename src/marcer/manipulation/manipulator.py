@@ -1,0 +1,108 @@
+"""The Manipulation node: one planning copy, task memory, and plan / commit / reset.
+
+The dispatcher calls `plan(request, state, q, width)` with perceived object poses and
+the robot's joint readings, runs the Solution with an Executor, and calls `commit()`
+once it succeeded (or `reset()` after a failure, or on a DONE request).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from marcer.errors import ErrorCode, Failure
+from marcer.manipulation.executor import ExecReport, ExecStatus, execute
+from marcer.manipulation.motion import Motion, seed_planner
+from marcer.manipulation.scene import PlanningScene
+from marcer.manipulation.solution import Solution
+from marcer.manipulation.tasks.base import TaskContext, TaskFactory, TaskRequest, TaskState
+from marcer.scene.layout import Layout
+from marcer.scene.spec import SceneSpec
+from marcer.scene.state import WorldState
+from marcer.sim.world import World
+
+DONE = "DONE"
+
+
+@dataclass
+class RunResult:
+    """A request planned and executed: the plan (or why not) and what execution reported."""
+
+    plan: Solution | Failure
+    report: ExecReport | None = None
+
+    @property
+    def ok(self) -> bool:
+        """Whether it was planned and executed to the end."""
+        return self.report is not None and self.report.status is ExecStatus.SUCCEEDED
+
+    @property
+    def failure(self) -> Failure | None:
+        """Why it did not succeed, if it did not."""
+        if isinstance(self.plan, Failure):
+            return self.plan
+        return self.report.failure if self.report else None
+
+
+class Manipulator:
+    """Plans manipulation tasks on a planning copy of the scene; never touches the sim."""
+
+    def __init__(self, spec: SceneSpec, layout: Layout | None = None, *, seed: int = 0,
+                 timeout_s: float = 1.0):
+        seed_planner(seed)
+        self.scene = PlanningScene(spec, layout)
+        self.layout = self.scene.layout
+        self.motion = Motion(self.scene, timeout_s=timeout_s)
+        self.memory = TaskState()
+
+    def plan(self, request: TaskRequest, state: WorldState, q: list[float],
+             width_m: float) -> Solution | Failure:
+        """Plan one request from a state snapshot; a Solution or a Failure with a reason."""
+        if request.type == DONE:
+            self.reset()
+            return Solution(task=DONE, target="", segments=[])
+        try:
+            task = TaskFactory.create(request.type)
+        except KeyError as exc:
+            return Failure(ErrorCode.NOT_UNDERSTOOD, request.type, str(exc))
+        held = self.memory.held if self.memory.held in state.objects else None
+        self.memory.held = held
+        self.scene.sync(state.objects, q, width_m, held=held)
+        ctx = TaskContext(self.scene, self.motion, self.layout, state, list(q), width_m,
+                          self.memory)
+        return task.plan(ctx, request)
+
+    def run(self, world: World, request: TaskRequest) -> RunResult:
+        """Plan from the world's true state and execute to the end (tests, benchmarks, scripts)."""
+        robot = world.robot
+        plan = self.plan(request, world.state(), robot.joint_positions(), robot.gripper_width())
+        if isinstance(plan, Failure):
+            return RunResult(plan)
+        report = execute(world, plan, held=self.memory.held)
+        if report.status is ExecStatus.SUCCEEDED:
+            self.commit(plan)
+        else:
+            self.set_held(report.holding)
+        return RunResult(plan, report)
+
+    def commit(self, solution: Solution) -> None:
+        """Record the effect of a solution that executed successfully (what the hand holds)."""
+        self.memory.held = solution.held_after(self.memory.held)
+
+    def set_held(self, name: str | None) -> None:
+        """Tell planning what the hand holds (after a failure, from the executor's report)."""
+        self.memory.held = name
+
+    def reset(self) -> None:
+        """Forget all task state (a DONE request)."""
+        self.memory = TaskState()
+
+    def set_zone(self, zone: object) -> None:
+        """Mirror a zone change into the planning copy (zones are targets for place)."""
+        from marcer.scene.layout import ZoneBox
+
+        assert isinstance(zone, ZoneBox)
+        self.scene.world.zones[zone.name] = zone
+
+    def close(self) -> None:
+        """Release the planning copy."""
+        self.scene.close()

@@ -1,0 +1,252 @@
+"""Motion generation on the planning copy: IK, straight Cartesian moves, OMPL free moves.
+
+Settings follow RECIPES.md: damped IK with 200 iterations, RRTConnect with an edge
+resolution of 0.005 and a 5 mm margin, and a dense re-check of every accepted path at
+0.01 rad (max joint step) before it is used.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from marcer.manipulation.geometry import Transform, angle_between, slerp
+from marcer.manipulation.scene import MARGIN_M, PlanningScene
+
+IK_POS_TOL_M = 0.002
+IK_ROT_TOL_RAD = 0.02
+DENSE_STEP_RAD = 0.01
+WAYPOINT_STEP_RAD = 0.03
+MAX_CARTESIAN_JUMP_RAD = 0.2
+_LIMIT_PAD_RAD = 0.01
+UPRIGHT_TOL_DEG = 30.0
+"""How far a held upright object may tilt during a free move."""
+_seeded = False
+
+
+def seed_planner(seed: int) -> None:
+    """Seed OMPL's random generator; OMPL honours this only once per process."""
+    global _seeded
+    if not _seeded:
+        ou.RNG.setSeed(seed + 1)  # OMPL refuses 0
+        ou.setLogLevel(ou.LogLevel.LOG_WARN)
+        _seeded = True
+
+
+@dataclass
+class MotionStats:
+    """What planning cost: free-move times, collision checks, how many moves."""
+
+    free_move_seconds: list[float] = field(default_factory=list)
+    collision_checks: int = 0
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Joint limits of the arm (rad)."""
+
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+
+    def inside(self, q: list[float] | tuple[float, ...]) -> bool:
+        """Whether q is within the limits."""
+        return all(lo <= v <= hi for v, lo, hi in zip(q, self.lower, self.upper, strict=True))
+
+
+class Motion:
+    """IK, Cartesian moves and OMPL connections for one planning scene."""
+
+    def __init__(self, scene: PlanningScene, timeout_s: float = 1.0):
+        self.scene = scene
+        model = scene.robot.model
+        self.limits = Limits(tuple(lo + _LIMIT_PAD_RAD for lo in model.lower_limits),
+                             tuple(hi - _LIMIT_PAD_RAD for hi in model.upper_limits))
+        self.home = list(model.home)
+        self.timeout_s = timeout_s
+        self.stats = MotionStats()
+        self._n_dof = sum(1 for j in range(p.getNumJoints(scene.body, physicsClientId=scene.client))
+                          if p.getJointInfo(scene.body, j, physicsClientId=scene.client)[2]
+                          != p.JOINT_FIXED)
+
+    # -- IK ---------------------------------------------------------------------------
+    def ik(self, pose: Transform, seeds: list[list[float]]) -> list[float] | None:
+        """A joint configuration reaching pose within tolerance and limits, near seeds[0]."""
+        s = self.scene
+        best: list[float] | None = None
+        for seed in seeds:
+            s.set_q(seed)
+            for _ in range(2):
+                sol = p.calculateInverseKinematics(
+                    s.body, s.robot.ee, pose.position, pose.orientation,
+                    jointDamping=[0.01] * self._n_dof, maxNumIterations=200,
+                    residualThreshold=1e-6, physicsClientId=s.client)
+                q = list(sol[:7])
+                s.set_q(q)
+                if self._reached(pose):
+                    break
+            if not (self.limits.inside(q) and self._reached(pose)):
+                continue
+            if best is None or _dist(q, seeds[0]) < _dist(best, seeds[0]):
+                best = q
+            if _dist(q, seeds[0]) < 1.0:
+                break
+        return best
+
+    def _reached(self, pose: Transform) -> bool:
+        ee = self.scene.ee_pose()
+        return (float(np.linalg.norm(np.subtract(ee.position, pose.position))) < IK_POS_TOL_M
+                and angle_between(ee.orientation, pose.orientation) < IK_ROT_TOL_RAD)
+
+    def seeds_for(self, pose: Transform, near: list[float]) -> list[list[float]]:
+        """Rest poses to start IK from: the given one, then home turned toward the target."""
+        toward = list(self.home)
+        toward[0] = float(np.clip(math.atan2(pose.position[1], pose.position[0]),
+                                  self.limits.lower[0], self.limits.upper[0]))
+        bent = list(toward)
+        bent[1], bent[3] = 0.3, -1.8
+        return [list(near), toward, bent]
+
+    def more_seeds(self, pose: Transform) -> list[list[float]]:
+        """Extra rest poses with the elbow swung to either side (other IK branches)."""
+        out = []
+        base = math.atan2(pose.position[1], pose.position[0])
+        for swing in (0.9, -0.9):
+            q = list(self.home)
+            q[0] = float(np.clip(base - swing * 0.6, self.limits.lower[0], self.limits.upper[0]))
+            q[2] = swing
+            out.append(q)
+        return out
+
+    def ik_valid(self, pose: Transform, near: list[float],
+                 valid: Callable[[list[float]], bool]) -> list[float] | None:
+        """A collision-free IK solution: near's branch first, then other rest poses."""
+        for seed in [*self.seeds_for(pose, near), *self.more_seeds(pose)]:
+            q = self.ik(pose, [seed])
+            if q is not None and valid(q):
+                return q
+        return None
+
+    # -- Cartesian --------------------------------------------------------------------
+    def cartesian(self, q_start: list[float], target: Transform, *, step_m: float = 0.01,
+                  margin_m: float = MARGIN_M, ignore_robot: set[int] = frozenset(),  # type: ignore[assignment]
+                  ignore_held: set[int] = frozenset()) -> list[list[float]] | str:  # type: ignore[assignment]
+        """A straight-line move of the grasp frame from q_start's pose to target, or a reason."""
+        s = self.scene
+        s.set_q(q_start)
+        start = s.ee_pose()
+        dist = float(np.linalg.norm(np.subtract(target.position, start.position)))
+        turn = angle_between(start.orientation, target.orientation)
+        n = max(1, math.ceil(max(dist / step_m, turn / 0.05)))
+        path = [list(q_start)]
+        for i in range(1, n + 1):
+            pose = slerp(start, target, i / n)
+            q = self.ik(pose, [path[-1]])
+            if q is None:
+                return f"no IK at step {i}/{n} of a straight move"
+            if max(abs(a - b) for a, b in zip(q, path[-1], strict=True)) > MAX_CARTESIAN_JUMP_RAD:
+                return f"the arm would jump at step {i}/{n} of a straight move"
+            if not s.valid(q, margin_m=margin_m, ignore_robot=ignore_robot,
+                           ignore_held=ignore_held):
+                hits = ", ".join(s.colliding(q, margin_m=margin_m, ignore_robot=ignore_robot,
+                                             ignore_held=ignore_held))
+                return f"collision with {hits} at step {i}/{n} of a straight move"
+            path.append(q)
+        return path
+
+    # -- free moves -------------------------------------------------------------------
+    def connect(self, q_start: list[float], q_goal: list[float],
+                attempts: int = 3) -> list[list[float]] | str:
+        """A collision-free joint path from q_start to q_goal (OMPL RRTConnect), or a reason."""
+        t0 = time.perf_counter()
+        checks0 = self.scene.checks
+        try:
+            self._keep_upright(q_start, q_goal)
+            margin = MARGIN_M
+            if not (self.scene.valid(q_start, margin_m=margin)
+                    and self.scene.valid(q_goal, margin_m=margin)):
+                # Start or goal sits close to something (a lifted object near its support):
+                # plan with a hair of clearance rather than not at all.
+                margin = 0.001
+                if not self.scene.valid(q_start, margin_m=margin):
+                    return "the start of the free move is in collision"
+                if not self.scene.valid(q_goal, margin_m=margin):
+                    return "the goal of the free move is in collision"
+            if self.dense_ok([q_start, q_goal], margin):
+                return densify([q_start, q_goal], WAYPOINT_STEP_RAD)
+            for _ in range(attempts):
+                path = self._rrt(q_start, q_goal, margin)
+                if path is not None and self.dense_ok(path, margin):
+                    return densify(path, WAYPOINT_STEP_RAD)
+            return "no collision-free path found"
+        finally:
+            self.scene.upright_cos = None
+            self.stats.free_move_seconds.append(time.perf_counter() - t0)
+            self.stats.collision_checks += self.scene.checks - checks0
+
+    def _keep_upright(self, q_start: list[float], q_goal: list[float]) -> None:
+        """Carry an upright held object upright (a path constraint, as MoveIt's for liquids).
+
+        Joint-space paths are free to turn the hand over; a box held by friction then
+        shifts in the fingers and stands crooked when set down.
+        """
+        s = self.scene
+        if s.attached is None:
+            return
+        limit = math.cos(math.radians(UPRIGHT_TOL_DEG))
+        s.set_q(q_start)
+        tilt_start = s.held_tilt_cos()
+        s.set_q(q_goal)
+        if tilt_start >= limit and s.held_tilt_cos() >= limit:
+            s.upright_cos = limit
+
+    def _rrt(self, q_start: list[float], q_goal: list[float],
+             margin: float) -> list[list[float]] | None:
+        space = ob.RealVectorStateSpace(7)
+        bounds = ob.RealVectorBounds(7)
+        for i in range(7):
+            bounds.setLow(i, self.limits.lower[i])
+            bounds.setHigh(i, self.limits.upper[i])
+        space.setBounds(bounds)
+        ss = og.SimpleSetup(space)
+        scene = self.scene
+        ss.setStateValidityChecker(
+            lambda st: scene.valid([st[i] for i in range(7)], margin_m=margin))
+        ss.getSpaceInformation().setStateValidityCheckingResolution(0.005)
+        start, goal = space.allocState(), space.allocState()
+        for i in range(7):
+            start[i], goal[i] = q_start[i], q_goal[i]
+        ss.setStartAndGoalStates(start, goal)
+        ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
+        if not ss.solve(self.timeout_s) or not ss.haveExactSolutionPath():
+            return None
+        ss.simplifySolution(0.2)
+        path = ss.getSolutionPath()
+        return [[path.getState(k)[i] for i in range(7)] for k in range(path.getStateCount())]
+
+    def dense_ok(self, path: list[list[float]], margin_m: float = MARGIN_M, **ignore: set[int],
+                 ) -> bool:
+        """Whether every point along the path, at most 0.01 rad apart, is collision-free."""
+        return all(self.scene.valid(q, margin_m=margin_m, **ignore)
+                   for q in densify(path, DENSE_STEP_RAD)[1:])
+
+
+def _dist(a: list[float], b: list[float]) -> float:
+    return float(np.max(np.abs(np.subtract(a, b))))
+
+
+def densify(path: list[list[float]], step_rad: float) -> list[list[float]]:
+    """The same polyline with points inserted so that no joint moves more than step_rad."""
+    out = [list(path[0])]
+    for a, b in zip(path, path[1:], strict=False):
+        n = max(1, math.ceil(_dist(a, b) / step_rad))
+        for i in range(1, n + 1):
+            out.append([x + (y - x) * i / n for x, y in zip(a, b, strict=True)])
+    return out

@@ -1,0 +1,108 @@
+"""The Manipulation node: the dispatcher's motion port over the Task Factory and the executor.
+
+Plans on the belief (the scene graph's perceived poses, the robot's own joint state) and
+executes in the simulated world. This is the edge where the core meets the simulator.
+"""
+
+from __future__ import annotations
+
+import math
+
+from marcer.actions import Action
+from marcer.errors import ErrorCode, Failure
+from marcer.manipulation.executor import ExecStatus, Executor
+from marcer.manipulation.manipulator import Manipulator
+from marcer.manipulation.solution import Solution
+from marcer.manipulation.tasks import TaskRequest
+from marcer.scene.graph import SceneGraph
+from marcer.scene.state import ObjectState, WorldState
+from marcer.sim.world import World
+
+
+def belief_state(graph: SceneGraph) -> WorldState:
+    """The scene graph's objects as a WorldState snapshot for motion planning."""
+    objects = {}
+    for name in graph.objects():
+        o = graph.object(name)
+        h = math.radians(o.yaw_deg) / 2
+        objects[name] = ObjectState(name, o.kind, o.position, (0.0, 0.0, math.sin(h), math.cos(h)),
+                                    o.size_m)
+    return WorldState(graph.time_s, objects)
+
+
+def task_request(action: Action) -> TaskRequest:
+    """The Task Factory request for a primitive action."""
+    if action.op == "pick":
+        return TaskRequest("pick", object=action.target)
+    if action.op == "pour":
+        return TaskRequest("pour", object=action.target)
+    if action.op in ("place", "wipe"):
+        return TaskRequest(action.op, target=action.target, xy=action.xy)
+    return TaskRequest(action.op, target=action.target)
+
+
+class ManipulationNode:
+    """Plans with a Manipulator, runs with an Executor, one executor step per tick."""
+
+    def __init__(self, world: World, manipulator: Manipulator):
+        self.world, self.manipulator = world, manipulator
+        self.executor: Executor | None = None
+        self.last_solution: Solution | None = None
+        """The plan being executed, for the UI's preview."""
+
+    def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
+        """Plan one action over the belief from the robot's current joint state."""
+        robot = self.world.robot
+        try:
+            request = task_request(action)
+        except ValueError as exc:
+            return Failure(ErrorCode.NOT_UNDERSTOOD, action.op, str(exc))
+        self.manipulator.set_held(self.holding())
+        return self.manipulator.plan(request, belief_state(graph), robot.joint_positions(),
+                                     robot.gripper_width())
+
+    def start(self, solution: object) -> None:
+        """Begin executing a Solution."""
+        assert isinstance(solution, Solution)
+        self.last_solution = solution
+        self.executor = Executor(self.world, solution, held=self.manipulator.memory.held)
+
+    def step(self) -> str:
+        """One executor step; commit what the hand holds when it ends."""
+        ex = self.executor
+        if ex is None:
+            return ExecStatus.FAILED.value
+        status = ex.step()
+        if status is ExecStatus.SUCCEEDED:
+            assert self.last_solution is not None
+            self.manipulator.commit(self.last_solution)
+        elif status is not ExecStatus.RUNNING:
+            self.manipulator.set_held(ex.report.holding)
+        return status.value
+
+    def failure(self) -> Failure | None:
+        """Why the last execution failed."""
+        return self.executor.report.failure if self.executor else None
+
+    def preempt(self) -> None:
+        """Stop the arm where it is, keeping the grip."""
+        if self.executor is not None:
+            self.executor.preempt()
+
+    def holding(self) -> str | None:
+        """What both fingers touch: the hand's own sense of what it holds."""
+        both = self.world.touching(self.world.robot.fingers[0]) & \
+            self.world.touching(self.world.robot.fingers[1])
+        return min(both) if both else None
+
+    def progress(self) -> float:
+        """0..1 through the current plan."""
+        return self.executor.progress if self.executor else 0.0
+
+    def set_zone(self, zone: object) -> None:
+        """Mirror a zone change into the planning copy."""
+        self.manipulator.set_zone(zone)
+
+    def close(self) -> None:
+        """Release the planning copy."""
+        self.manipulator.close()

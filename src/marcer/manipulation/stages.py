@@ -1,0 +1,248 @@
+"""MTC-style stages: a builder that chains connectors, propagators and gripper actions.
+
+A task composes stages in series (`Serial`) and tries alternatives in order
+(`Fallbacks`, one per generated grasp or place candidate). Each stage extends the
+plan under construction or returns a reason; a fallback rolls the plan back before
+trying the next alternative. Stages keep the planning copy in step with the plan.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+
+from marcer.manipulation.geometry import Transform
+from marcer.manipulation.motion import Motion
+from marcer.manipulation.scene import MARGIN_M, Attached, PlanningScene
+from marcer.manipulation.solution import (
+    Event,
+    Segment,
+    SegmentKind,
+    arm_segment,
+    gripper_segment,
+)
+
+APPROACH_SPEED = 0.15
+"""Fraction of joint speed limits used near objects (slow, as a careful robot moves)."""
+FREE_SPEED = 0.5
+
+
+@dataclass
+class Reason:
+    """Why a stage failed: which stage, and a short explanation."""
+
+    stage: str
+    text: str
+
+    def __str__(self) -> str:
+        return f"{self.stage}: {self.text}"
+
+
+@dataclass
+class PlanBuilder:
+    """The plan under construction: segments, events, and where the arm and hand end up."""
+
+    scene: PlanningScene
+    motion: Motion
+    q: list[float]
+    width_m: float
+    segments: list[Segment] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    attached: Attached | None = None
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Arm joint names of the robot model."""
+        return list(self.scene.robot.model.arm_joints)
+
+    @property
+    def velocity_limits(self) -> tuple[float, ...]:
+        """Arm joint velocity limits."""
+        return self.scene.robot.model.velocity_limits
+
+    def mark(self) -> tuple[int, int, list[float], float, Attached | None]:
+        """A snapshot to roll back to."""
+        return (len(self.segments), len(self.events), list(self.q), self.width_m, self.attached)
+
+    def restore(self, mark: tuple[int, int, list[float], float, Attached | None]) -> None:
+        """Roll the plan (and the planning copy) back to a snapshot."""
+        n_seg, n_ev, q, width, attached = mark
+        del self.segments[n_seg:]
+        del self.events[n_ev:]
+        self.q, self.width_m, self.attached = q, width, attached
+        self.scene.attached = attached
+        self.scene.set_q(q, width)
+
+    def add_arm(self, kind: SegmentKind, label: str, path: list[list[float]],
+                speed: float, allowed: Sequence[str] = ()) -> None:
+        """Append a timed arm segment and move the copy to its end."""
+        if len(path) >= 2:
+            self.segments.append(arm_segment(kind, label, self.joint_names, path,
+                                             self.velocity_limits, speed_fraction=speed,
+                                             allowed=list(allowed)))
+        self.q = list(path[-1])
+        self.scene.set_q(self.q, self.width_m)
+
+
+class Stage:
+    """One step of a task: extend the plan, or say why not."""
+
+    name = "stage"
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Extend b; return None on success or the reason it failed."""
+        raise NotImplementedError
+
+
+class Serial(Stage):
+    """Children in order; the first failure fails the whole."""
+
+    name = "serial"
+
+    def __init__(self, *children: Stage):
+        if not children:
+            raise ValueError("a Serial container needs at least one stage")
+        self.children = children
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Run each child in turn."""
+        for child in self.children:
+            reason = child.run(b)
+            if reason is not None:
+                return reason
+        return None
+
+
+class Fallbacks(Stage):
+    """Alternatives in order; the first that succeeds wins, the plan rolls back between."""
+
+    name = "fallbacks"
+
+    def __init__(self, alternatives: Iterable[Stage], *, label: str = "alternatives"):
+        self.alternatives = alternatives
+        self.label = label
+        self.reasons: list[Reason] = []
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Try each alternative until one succeeds."""
+        mark = b.mark()
+        for alt in self.alternatives:
+            reason = alt.run(b)
+            if reason is None:
+                return None
+            self.reasons.append(reason)
+            b.restore(mark)
+        if not self.reasons:
+            return Reason(self.label, "no candidates")
+        return self.reasons[-1]
+
+
+class Connect(Stage):
+    """Connector: an OMPL free move from wherever the plan is to a goal configuration."""
+
+    name = "connect"
+
+    def __init__(self, goal: list[float], label: str):
+        self.goal, self.label = goal, label
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Plan the free move."""
+        path = b.motion.connect(b.q, self.goal)
+        if isinstance(path, str):
+            return Reason(f"connect ({self.label})", path)
+        b.add_arm("free", self.label, path, FREE_SPEED)
+        return None
+
+
+class FollowPath(Stage):
+    """Propagator: a precomputed, already checked joint path (an approach found by IK)."""
+
+    name = "follow"
+
+    def __init__(self, path: list[list[float]], kind: SegmentKind, label: str,
+                 allowed: Sequence[str] = (), speed: float = APPROACH_SPEED):
+        self.path, self.kind, self.label, self.allowed, self.speed = (
+            path, kind, label, allowed, speed)
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Append the path if it starts where the plan is."""
+        if max(abs(x - y) for x, y in zip(self.path[0], b.q, strict=True)) > 1e-3:
+            return Reason(self.label, "the path does not start where the arm is")
+        b.add_arm(self.kind, self.label, self.path, self.speed, self.allowed)
+        return None
+
+
+class Cartesian(Stage):
+    """Propagator: a straight move of the grasp frame to a pose computed from the plan's end."""
+
+    name = "cartesian"
+
+    def __init__(self, target: Callable[[Transform], Transform], kind: SegmentKind, label: str,
+                 *, allowed: Sequence[str] = (), ignore_robot: Sequence[str] = (),
+                 ignore_held: Sequence[str] = (), margin_m: float = MARGIN_M,
+                 speed: float = APPROACH_SPEED):
+        self.target, self.kind, self.label = target, kind, label
+        self.allowed, self.ignore_robot, self.ignore_held = allowed, ignore_robot, ignore_held
+        self.margin_m, self.speed = margin_m, speed
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Move in a straight line, checked at every centimetre."""
+        b.scene.set_q(b.q, b.width_m)
+        goal = self.target(b.scene.ee_pose())
+        path = b.motion.cartesian(b.q, goal, margin_m=self.margin_m,
+                                  ignore_robot=b.scene.bodies_of(self.ignore_robot),
+                                  ignore_held=b.scene.bodies_of(self.ignore_held))
+        if isinstance(path, str):
+            return Reason(self.label, path)
+        b.add_arm(self.kind, self.label, path, self.speed, self.allowed)
+        return None
+
+
+class Gripper(Stage):
+    """Open or close the hand; closing on an object attaches it, opening detaches."""
+
+    name = "gripper"
+
+    def __init__(self, width_m: float, force_n: float, label: str, *, grasp: str | None = None,
+                 min_width_m: float = 0.0, release: bool = False, allowed: Sequence[str] = ()):
+        self.width_m, self.force_n, self.label = width_m, force_n, label
+        self.grasp, self.min_width_m, self.release = grasp, min_width_m, release
+        self.allowed = allowed
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Append the gripper action and the attach or detach event."""
+        b.segments.append(gripper_segment(self.label, b.joint_names, b.q, self.width_m,
+                                          self.force_n, grasp=self.grasp,
+                                          min_width_m=self.min_width_m,
+                                          allowed=list(self.allowed)))
+        index = len(b.segments) - 1
+        if self.grasp is not None:
+            b.scene.set_q(b.q, self.min_width_m)
+            b.scene.attach(self.grasp, self.min_width_m)
+            b.attached = b.scene.attached
+            b.width_m = self.min_width_m
+            b.events.append(Event("attach", self.grasp, index))
+        elif self.release and b.attached is not None:
+            b.events.append(Event("detach", b.attached.name, index))
+            b.scene.detach()
+            b.attached = None
+            b.width_m = self.width_m
+            b.scene.set_q(b.q, self.width_m)
+        else:
+            b.width_m = self.width_m
+        return None
+
+
+def up(d_m: float) -> Callable[[Transform], Transform]:
+    """A target function: the same pose raised by d_m."""
+    return lambda pose: pose.translated((0.0, 0.0, d_m))
+
+
+def along_approach(d_m: float) -> Callable[[Transform], Transform]:
+    """A target function: the same pose moved d_m along the hand's approach axis (z)."""
+    return lambda pose: pose.translated(pose.axis(2) * d_m)
+
+
+def to(pose: Transform) -> Callable[[Transform], Transform]:
+    """A target function: a fixed pose."""
+    return lambda _: pose

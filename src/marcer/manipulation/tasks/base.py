@@ -1,0 +1,155 @@
+"""TaskBase, the request and context every task receives, and the TaskFactory registry.
+
+Task types map to classes as in MARCER's Task Factory; `TaskFactory.create("pick")`
+gives a fresh task. A task reads the context (planning copy, perceived objects, what
+the hand holds) and returns a Solution, or a Failure naming the object or place.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import ClassVar, Literal, TypeVar
+
+from marcer.errors import ErrorCode, Failure
+from marcer.manipulation.motion import Motion
+from marcer.manipulation.scene import PlanningScene
+from marcer.manipulation.solution import SceneInfo, Solution
+from marcer.manipulation.stages import PlanBuilder, Reason
+from marcer.scene.layout import Layout
+from marcer.scene.state import ObjectState, WorldState
+
+GraspPreference = Literal["auto", "top", "side"]
+
+
+@dataclass(frozen=True)
+class TaskRequest:
+    """What to do: a task type and its arguments."""
+
+    type: str
+    """A registered task type: pick, place, pour, wipe, wave, open_hand, close_hand,
+    move_to, ready, or DONE (reset all task state)."""
+    object: str | None = None
+    """The object to pick, or the container to pour into."""
+    target: str | None = None
+    """Where to place or wipe: a surface, board, shelf, area, zone or object."""
+    xy: tuple[float, float] | None = None
+    """A requested spot (m, world frame) for place; the nearest free spot is used."""
+    position: tuple[float, float, float] | None = None
+    """A grasp-frame position for move_to (m, world frame)."""
+    yaw_deg: float | None = None
+    """Hand yaw for move_to (top-down), or the held object's yaw for place."""
+    grasp: GraspPreference = "auto"
+
+
+@dataclass
+class TaskState:
+    """What tasks remember between requests (reset by DONE)."""
+
+    held: str | None = None
+    """The object in the hand, as far as planning knows."""
+    held_width_m: float = 0.0
+    grasp_kind: str | None = None
+
+
+@dataclass
+class TaskContext:
+    """Everything a task plans with."""
+
+    scene: PlanningScene
+    motion: Motion
+    layout: Layout
+    state: WorldState
+    """Perceived (or true) object poses, synced into the planning copy."""
+    q: list[float]
+    width_m: float
+    memory: TaskState
+    builder: PlanBuilder = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.builder = PlanBuilder(self.scene, self.motion, list(self.q), self.width_m,
+                                   attached=self.scene.attached)
+
+    @property
+    def objects(self) -> Mapping[str, ObjectState]:
+        """Object states by name."""
+        return self.state.objects
+
+
+class TaskBase:
+    """A manipulation task: implement `build` (stages into the builder); `plan` wraps it."""
+
+    type: ClassVar[str] = ""
+    failure_code: ClassVar[ErrorCode] = ErrorCode.MOTION_PLANNING_FAILED
+    """Code reported when execution of this task's solution goes wrong."""
+
+    def plan(self, ctx: TaskContext, request: TaskRequest) -> Solution | Failure:
+        """Plan the task from the context's state; a Solution or a Failure (never raises)."""
+        t0 = time.perf_counter()
+        checks0 = ctx.scene.checks
+        moves0 = len(ctx.motion.stats.free_move_seconds)
+        result = self.build(ctx, request)
+        if isinstance(result, Failure):
+            return result
+        b = ctx.builder
+        return Solution(
+            task=self.type, target=result, segments=list(b.segments), events=list(b.events),
+            scene=scene_info(ctx), failure_code=self.failure_code,
+            planning_seconds=time.perf_counter() - t0,
+            free_move_seconds=list(ctx.motion.stats.free_move_seconds[moves0:]),
+            collision_checks=ctx.scene.checks - checks0)
+
+    def build(self, ctx: TaskContext, request: TaskRequest) -> str | Failure:
+        """Add the task's stages to ctx.builder; return what it concerns, or a Failure."""
+        raise NotImplementedError
+
+
+def scene_info(ctx: TaskContext) -> SceneInfo:
+    """Object and surface poses for drawing a plan."""
+    objects = {n: [*o.position, *o.orientation] for n, o in ctx.objects.items()}
+    surfaces = {n: [r.center[0], r.center[1], r.size[0], r.size[1], r.top]
+                for n, r in ctx.layout.regions.items()}
+    return SceneInfo(objects, surfaces)
+
+
+def motion_failure(reason: Reason | None, what: str) -> Failure:
+    """The failure for a plan that could not be completed."""
+    text = str(reason) if reason else "no plan"
+    code = (ErrorCode.MOTION_PLANNING_FAILED if reason and reason.stage.startswith("connect")
+            else ErrorCode.UNREACHABLE)
+    return Failure(code, what, text)
+
+
+T = TypeVar("T", bound=type[TaskBase])
+
+
+class TaskFactory:
+    """Registry of task types; refuses duplicates; creates fresh task objects."""
+
+    _tasks: ClassVar[dict[str, type[TaskBase]]] = {}
+
+    @classmethod
+    def register(cls, name: str) -> Callable[[T], T]:
+        """Class decorator: register a task class under a type name (once)."""
+        def deco(task_cls: T) -> T:
+            if name in cls._tasks:
+                raise ValueError(f"task type {name!r} is already registered")
+            task_cls.type = name
+            cls._tasks[name] = task_cls
+            return task_cls
+        return deco
+
+    @classmethod
+    def create(cls, name: str) -> TaskBase:
+        """A new task of a registered type, or a KeyError naming the known ones."""
+        try:
+            return cls._tasks[name]()
+        except KeyError:
+            known = ", ".join(sorted(cls._tasks))
+            raise KeyError(f"unknown task type {name!r} (known: {known})") from None
+
+    @classmethod
+    def types(cls) -> list[str]:
+        """Registered task types (for the CLI and the UI)."""
+        return sorted(cls._tasks)

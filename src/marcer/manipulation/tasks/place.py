@@ -1,0 +1,227 @@
+"""place(target): carry the held object to a free spot (or onto an object), set it down, let go."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from marcer.errors import ErrorCode, Failure
+from marcer.manipulation.geometry import Transform
+from marcer.manipulation.grasps import (
+    PLACE_GAP_M,
+    PlaceSpot,
+    hand_twist_deg,
+    region_spots,
+    yaw_options,
+)
+from marcer.manipulation.scene import Attached
+from marcer.manipulation.stages import (
+    Cartesian,
+    Connect,
+    Fallbacks,
+    FollowPath,
+    Gripper,
+    PlanBuilder,
+    Reason,
+    Serial,
+    Stage,
+    along_approach,
+    up,
+)
+from marcer.manipulation.tasks.base import (
+    TaskBase,
+    TaskContext,
+    TaskFactory,
+    TaskRequest,
+    motion_failure,
+)
+from marcer.scene.layout import Region
+from marcer.scene.relations import world_aabb
+from marcer.scene.spec import BOX_KINDS, NOT_SUPPORTING_KINDS
+
+PRE_PLACE_M = 0.06
+BACK_OFF_M = 0.10
+RETREAT_M = 0.08
+MAX_CANDIDATES = 40
+MAX_CONNECT_FAILURES = 3
+
+
+class PlaceAlternative(Stage):
+    """One place spot: IK and checks for the set-down pose and the way in, then the plan."""
+
+    name = "place"
+
+    def __init__(self, ctx: TaskContext, spot: PlaceSpot, support: list[str], up_m: float,
+                 label: str, budget: dict[str, int]):
+        self.ctx, self.spot, self.support, self.up_m = ctx, spot, support, up_m
+        self.label, self.budget = label, budget
+
+    def run(self, b: PlanBuilder) -> Reason | None:
+        """Try this spot."""
+        if self.budget["connect_failures"] >= MAX_CONNECT_FAILURES:
+            return Reason("connect (budget)", "gave up after repeated planning failures")
+        scene, motion = self.ctx.scene, self.ctx.motion
+        held = b.attached
+        assert held is not None
+        ee = self.spot.pose().compose(held.ee_T_obj.inverse())
+        ignore_held = scene.bodies_of(self.support)
+        q_place = motion.ik(ee, motion.seeds_for(ee, b.q))
+        if q_place is None:
+            return Reason("ik", f"no IK to set {held.name} down at {self._where()}")
+        q_guess = q_place
+        if not scene.valid(q_place, ignore_held=ignore_held):
+            q_place = motion.ik_valid(ee, b.q, lambda q: scene.valid(q, ignore_held=ignore_held))
+        if q_place is None:
+            hits = ", ".join(scene.colliding(q_guess, ignore_held=ignore_held))
+            return Reason("collision", f"setting {held.name} down at {self._where()} "
+                                       f"would touch {hits}")
+        pre = ee.translated((0.0, 0.0, self.up_m))
+        down = motion.cartesian(q_place, pre, ignore_held=ignore_held)
+        if isinstance(down, str):
+            return Reason("approach", f"lowering onto {self.label}: {down}")
+        path = down[::-1]
+        horizontal = ee.axis(2) * np.array([1.0, 1.0, 0.0])
+        if float(np.linalg.norm(horizontal)) > 0.5:
+            # A side grasp: come in level from the front, then lower.
+            start = pre.translated(-horizontal / np.linalg.norm(horizontal) * BACK_OFF_M)
+            back = motion.cartesian(path[0], start)
+            if isinstance(back, str):
+                return Reason("approach", f"reaching into {self.label}: {back}")
+            path = back[::-1] + path[1:]
+        allowed = [held.name, *self.support]
+        reason = Serial(
+            Connect(path[0], f"carry {held.name} to {self.label}"),
+            FollowPath(path, "approach", f"set {held.name} down", allowed=allowed),
+            Gripper(_release_width(held, scene.robot.model.gripper_opening_m),
+                    scene.robot.model.finger_force_n, f"release {held.name}", release=True,
+                    allowed=allowed),
+            Fallbacks([
+                Cartesian(along_approach(-RETREAT_M), "retreat", f"retreat from {held.name}",
+                          allowed=allowed, ignore_robot=[held.name]),
+                # Open fingers slide up and off a tall object when backing out is blocked.
+                Cartesian(up(RETREAT_M), "retreat", f"lift off {held.name}",
+                          allowed=allowed, ignore_robot=[held.name]),
+            ], label="retreat"),
+        ).run(b)
+        if reason is not None and reason.stage.startswith("connect"):
+            self.budget["connect_failures"] += 1
+        return reason
+
+    def _where(self) -> str:
+        x, y, _ = self.spot.position
+        return f"({x:.2f}, {y:.2f}) on {self.label}"
+
+
+def _release_width(held: Attached, opening_m: float) -> float:
+    return min(opening_m, held.width_m + 0.025)
+
+
+@TaskFactory.register("place")
+class Place(TaskBase):
+    """Set the held object down on a surface, board, shelf, area, zone or another object."""
+
+    failure_code = ErrorCode.PLACE_FAILED
+
+    def build(self, ctx: TaskContext, request: TaskRequest) -> str | Failure:
+        """Find free spots on the target, then plan the first reachable one."""
+        held = ctx.builder.attached
+        target = request.target or ""
+        if held is None or ctx.memory.held is None:
+            return Failure(ErrorCode.PLACE_FAILED, target, "the hand holds nothing")
+        obj = ctx.objects.get(held.name)
+        if obj is None:
+            return Failure(ErrorCode.PLACE_FAILED, target, f"{held.name} is not seen")
+        spots = self._spots(ctx, request, obj)
+        if isinstance(spots, Failure):
+            return spots
+        if not spots:
+            return Failure(ErrorCode.PLACE_FAILED, target, f"no free spot for {held.name}")
+        # Natural wrist poses first; the generator's order (requested spot, centre, ...)
+        # breaks ties, so a stable sort keeps it.
+        spots.sort(key=lambda c: _twist_deg(c[0], held) > 40.0)
+        budget = {"connect_failures": 0}
+        alts = Fallbacks((PlaceAlternative(ctx, spot, support, up_m, target, budget)
+                          for spot, support, up_m in spots[:MAX_CANDIDATES]),
+                         label=f"spots on {target}")
+        reason = alts.run(ctx.builder)
+        if reason is None:
+            return target
+        failure = motion_failure(_first(alts.reasons, "connect") or _first(alts.reasons, ""),
+                                 target)
+        return failure
+
+    def _spots(self, ctx: TaskContext, request: TaskRequest,
+               obj: object) -> list[tuple[PlaceSpot, list[str], float]] | Failure:
+        """Candidate spots with the names the held object may touch and the approach height."""
+        from marcer.scene.state import ObjectState
+
+        assert isinstance(obj, ObjectState)
+        target = request.target or ""
+        current = Transform(obj.position, obj.orientation).yaw_deg
+        square = obj.kind in BOX_KINDS
+        if target in ctx.objects:
+            return self._on_object(ctx, obj, target, current, square)
+        regions, within = self._regions(ctx, target)
+        if not regions:
+            return Failure(ErrorCode.UNKNOWN_PLACE, target, "no such surface, board or zone")
+        out = []
+        for region in regions:
+            yaws = [request.yaw_deg] if request.yaw_deg is not None else yaw_options(
+                current, square, None)
+            room = ctx.layout.clearance_above(region, region.center[0], region.center[1])
+            up_m = PRE_PLACE_M if math.isinf(room) else max(
+                0.01, min(PRE_PLACE_M, room - obj.dims[2] - 0.05))
+            support = [region.parent if region.kind in ("board", "area") and region.parent
+                       else region.name]
+            if region.kind == "area" and region.parent in ctx.layout.regions:
+                parent = ctx.layout.regions[region.parent]
+                support = [parent.parent or parent.name]
+            for spot in region_spots(region, obj, yaws, ctx.objects, request.xy, within):
+                out.append((spot, support, up_m))
+        return out
+
+    @staticmethod
+    def _on_object(ctx: TaskContext, obj: object, target: str, current: float,
+                   square: bool) -> list[tuple[PlaceSpot, list[str], float]] | Failure:
+        from marcer.scene.state import ObjectState
+
+        assert isinstance(obj, ObjectState)
+        if target == obj.name:
+            return Failure(ErrorCode.SAME_OBJECT, target, "cannot place an object on itself")
+        base = ctx.objects[target]
+        if base.kind in NOT_SUPPORTING_KINDS:
+            return Failure(ErrorCode.PLACE_FAILED, target, f"nothing stands on a {base.kind}")
+        top = float(world_aabb(base)[1][2])
+        align = Transform(base.position, base.orientation).yaw_deg
+        z = top + obj.dims[2] / 2 + PLACE_GAP_M
+        # Keep stacks centred: the held object goes straight over the base's centre.
+        return [(PlaceSpot((base.position[0], base.position[1], z), yaw), [target], PRE_PLACE_M)
+                for yaw in yaw_options(current, square, align)]
+
+    @staticmethod
+    def _regions(ctx: TaskContext, target: str,
+                 ) -> tuple[list[Region], tuple[float, float, float, float] | None]:
+        layout = ctx.layout
+        if target in layout.regions:
+            return [layout.regions[target]], None
+        if target in layout.shelves:
+            return [layout.regions[b] for b in layout.shelves[target].boards], None
+        zone = ctx.scene.world.zones.get(target) or layout.zones.get(target)
+        if zone is None:
+            return [], None
+        region = layout.regions.get(zone.on or "") or layout.region_at(*zone.center)
+        if region is None:
+            return [], None
+        cx, cy = zone.center
+        sx, sy, _ = zone.size
+        return [region], (cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2)
+
+
+def _twist_deg(spot: PlaceSpot, held: Attached) -> float:
+    """How far the hand would be turned from pointing along the arm's reach to the spot."""
+    return hand_twist_deg(spot.pose().compose(held.ee_T_obj.inverse()))
+
+
+def _first(reasons: list[Reason], prefix: str) -> Reason | None:
+    return next((r for r in reasons if r.stage.startswith(prefix)), None)

@@ -1,0 +1,24 @@
+"""Perception: modes that turn the world into detections (mocap, rgbd); a tracker names them.
+
+Wiring, once per scene and then at each tick (what `system.py` does)::
+
+    graph = SceneGraph(spec, world.layout)          # the belief, from the scene file
+    mode = create_mode("rgbd", world)               # or create_mode("mocap", world, noise_m=...)
+    tracker = Tracker()
+    tracker.seed(graph.detections())                # ids = the scene's object names
+    ...
+    if mode.due(world.time_s):                      # the mode's own rate (rate_hz)
+        tracks = tracker.update(mode.detect(), world.time_s, keep=[h for h in [graph.held()] if h])
+        graph.update(tracks, world.time_s)          # relations recomputed from perceived poses
+    graph.set_held(name_or_none)                    # from the robot's own grasp state
+"""
+
+from marcer.perception.base import MODES, PerceptionMode, create_mode, register_mode
+from marcer.perception.detection import Detection
+from marcer.perception.mocap import MocapPerception
+from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline, head_camera
+from marcer.perception.tracker import Track, Tracker
+
+__all__ = ["MODES", "Detection", "MocapPerception", "PerceptionMode", "RgbdConfig",
+           "RgbdPerception", "RgbdPipeline", "Track", "Tracker", "create_mode", "head_camera",
+           "register_mode"]

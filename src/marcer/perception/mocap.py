@@ -1,0 +1,53 @@
+"""The motion-capture stand-in (MARCER's Vicon): true poses plus Gaussian noise and dropout."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from marcer.perception.base import PerceptionMode, register_mode
+from marcer.perception.detection import Detection
+
+if TYPE_CHECKING:
+    from marcer.sim.world import World
+
+
+def _yaw_deg(q: tuple[float, float, float, float]) -> float:
+    x, y, z, w = q
+    return math.degrees(math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+
+
+@register_mode("mocap")
+class MocapPerception(PerceptionMode):
+    """Reads every object's true pose from the simulator, then corrupts it like a real tracker.
+
+    Markers identify objects, so each detection already carries the object's name as id.
+    """
+
+    def __init__(self, world: World, *, noise_m: float = 0.0, yaw_noise_deg: float = 0.0,
+                 dropout: float = 0.0, rate_hz: float = 30.0, seed: int = 0):
+        super().__init__(rate_hz)
+        if not 0.0 <= dropout < 1.0:
+            raise ValueError("dropout must be in [0, 1)")
+        self.world = world
+        self.noise_m, self.yaw_noise_deg, self.dropout = noise_m, yaw_noise_deg, dropout
+        self.rng = np.random.default_rng(seed)
+
+    def detect(self) -> list[Detection]:
+        """True poses with noise; each object is missing with probability `dropout`."""
+        state = self.world.state()
+        out = []
+        for name, obj in state.objects.items():
+            if self.dropout and self.rng.random() < self.dropout:
+                continue
+            spec = self.world.layout.objects[name]
+            noise = self.rng.normal(0.0, self.noise_m, 3) if self.noise_m else np.zeros(3)
+            yaw = _yaw_deg(obj.orientation)
+            if self.yaw_noise_deg:
+                yaw += float(self.rng.normal(0.0, self.yaw_noise_deg))
+            pos = tuple(float(v) for v in np.asarray(obj.position) + noise)
+            out.append(Detection(name, spec.kind, spec.color_name, pos,  # type: ignore[arg-type]
+                                 yaw, obj.dims, 1.0, state.time_s))
+        return out

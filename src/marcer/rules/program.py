@@ -1,0 +1,412 @@
+"""Safe rule programs, part 2: interpret a validated program against the scene graph.
+
+The interpreter walks the checked syntax tree itself (no `exec`, no `eval`, no builtins):
+values are only str, int, float, bool, None and tuples of them; every node evaluated costs
+one step of a budget; the rule API reads the scene graph and appends `Action`s while
+tracking what the hand would hold, so manipulation constraints are checked as it goes.
+"""
+
+from __future__ import annotations
+
+import ast
+import operator
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from marcer.actions import Action
+from marcer.errors import ErrorCode, Failure
+from marcer.rules.model import NoTrigger, TimeTrigger, Trigger
+from marcer.rules.sandbox import Program
+
+if TYPE_CHECKING:
+    from marcer.scene.graph import SceneGraph
+
+MAX_STEPS = 20_000
+"""Syntax nodes one run may evaluate (a nested loop over a 30-object scene takes ~5000)."""
+MAX_ACTIONS = 64
+CONTAINER_KINDS = frozenset({"cup", "bottle"})
+ANYTHING = frozenset({"anything", "something", "everything", "any object", "an object"})
+
+Value = str | int | float | bool | None | tuple[Any, ...]
+
+_COMPARE: dict[type[ast.cmpop], Callable[[Any, Any], bool]] = {
+    ast.Eq: operator.eq, ast.NotEq: operator.ne, ast.Lt: operator.lt, ast.LtE: operator.le,
+    ast.Gt: operator.gt, ast.GtE: operator.ge, ast.Is: operator.is_, ast.IsNot: operator.is_not,
+    ast.In: lambda a, b: a in b, ast.NotIn: lambda a, b: a not in b,
+}
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What running a rule program gave: the action list, or the failure that stopped it."""
+
+    actions: tuple[Action, ...]
+    failure: Failure | None = None
+    steps: int = 0
+    """Syntax nodes evaluated."""
+
+    @property
+    def ok(self) -> bool:
+        """True when the program ran to the end (or to done()) without a failure."""
+        return self.failure is None
+
+
+class _Stop(Exception):
+    """done() or return: end the program normally."""
+
+
+class _Break(Exception):
+    pass
+
+
+class _Continue(Exception):
+    pass
+
+
+class _Fail(Exception):
+    def __init__(self, code: ErrorCode, what: str, detail: str = ""):
+        super().__init__(detail or what)
+        self.failure = Failure(code, what, detail or what)
+
+
+def run(program: Program, graph: SceneGraph, trigger: Trigger | None = None, *,
+        max_steps: int = MAX_STEPS) -> RunResult:
+    """Run a validated program against the scene graph; never moves the robot itself."""
+    interp = _Interpreter(graph, trigger, max_steps)
+    failure: Failure | None = None
+    try:
+        interp.block(program.body, {})
+    except _Stop:
+        pass
+    except _Fail as exc:
+        failure = exc.failure
+    except (TypeError, ValueError, KeyError, RecursionError) as exc:
+        # Comparing a str with an int and the like: the program is wrong, not dangerous.
+        failure = Failure(ErrorCode.UNSAFE_RULE, "the program failed",
+                          f"{type(exc).__name__}: {exc}")
+    return RunResult(tuple(interp.actions), failure, interp.steps)
+
+
+def condition_holds(trigger: Trigger | None, graph: SceneGraph) -> bool:
+    """Whether a trigger's scene condition holds now (time triggers: always)."""
+    if trigger is None or isinstance(trigger, NoTrigger | TimeTrigger):
+        return True
+    return bool(matching_in(graph, trigger.where, trigger.what, trigger.category))
+
+
+def matching_in(graph: SceneGraph, where: str, what: str | None,
+                category: str | None) -> list[str]:
+    """Objects in / on `where` that are `what`, of `category`, or anything; never the held one."""
+    place = graph.resolve(where)
+    if place is None:
+        return []
+    held = graph.held()
+    found = [o for o in graph.objects_in(place) if o != held]
+    if what is not None and what not in ANYTHING:
+        name = graph.resolve(what)
+        return [o for o in found if o == name]
+    if category is not None:
+        return [o for o in found if is_category(graph, o, category)]
+    return found
+
+
+def is_category(graph: SceneGraph, name: str, category: str) -> bool:
+    """An object has the category (or the kind, or colour word) asked for."""
+    b = graph.object(name)
+    c = category.lower()
+    return c in b.categories or c == b.kind or c == b.color or c.rstrip("s") == b.kind
+
+
+def _not_word(v: Value) -> str:
+    raise _Fail(ErrorCode.NOT_UNDERSTOOD, str(v), "filters are words")
+
+
+class _Interpreter:
+    """Evaluates statements and expressions of a checked tree, one budgeted step per node."""
+
+    def __init__(self, graph: SceneGraph, trigger: Trigger | None, max_steps: int):
+        self.graph = graph
+        self.trigger = trigger
+        self.max_steps = max_steps
+        self.steps = 0
+        self.actions: list[Action] = []
+        self.hand: str | None = graph.held()
+        self.api: dict[str, Callable[..., Value]] = {
+            "pick": self.pick, "place": self.place, "pour": self.pour, "wipe": self.wipe,
+            "wave": self._simple("wave"), "open_hand": self.open_hand,
+            "close_hand": self._simple("close_hand"), "move_to": self.move_to,
+            "ready": self._simple("ready"), "stack": self.stack, "done": self.done,
+            "check_condition": self.check_condition, "objects_in": self.objects_in,
+            "objects": self.objects, "is_on": self.is_on, "holding": self.holding,
+            "is_category": self.is_category}
+
+    def step(self) -> None:
+        """Charge one step; fail when the budget is spent (huge or runaway loops)."""
+        self.steps += 1
+        if self.steps > self.max_steps:
+            raise _Fail(ErrorCode.UNSAFE_RULE, "it runs too long",
+                        f"step budget of {self.max_steps} exceeded")
+
+    # -- statements -----------------------------------------------------------------------
+    def block(self, stmts: tuple[ast.stmt, ...] | list[ast.stmt], env: dict[str, Value]) -> None:
+        """Run statements in order."""
+        for s in stmts:
+            self.stmt(s, env)
+
+    def stmt(self, s: ast.stmt, env: dict[str, Value]) -> None:
+        """Run one statement (only the kinds the sandbox accepts reach here)."""
+        self.step()
+        if isinstance(s, ast.Expr):
+            if isinstance(s.value, ast.Call):
+                self.expr(s.value, env)
+        elif isinstance(s, ast.If):
+            self.if_(s, env)
+        elif isinstance(s, ast.For):
+            self.for_(s, env)
+        elif isinstance(s, ast.Break):
+            raise _Break
+        elif isinstance(s, ast.Continue):
+            raise _Continue
+        elif isinstance(s, ast.Return):
+            raise _Stop
+        elif not isinstance(s, ast.Pass):
+            raise _Fail(ErrorCode.UNSAFE_RULE, "it is not allowed",
+                        f"unexpected {type(s).__name__}")
+
+    def if_(self, s: ast.If, env: dict[str, Value]) -> None:
+        """if / elif / else, walked as a chain."""
+        node = s
+        while True:
+            if self.expr(node.test, env):
+                self.block(node.body, env)
+                return
+            rest = node.orelse
+            if len(rest) == 1 and isinstance(rest[0], ast.If):
+                node = rest[0]
+                self.step()
+                continue
+            self.block(rest, env)
+            return
+
+    def for_(self, s: ast.For, env: dict[str, Value]) -> None:
+        """for NAME in a tuple or string of values."""
+        items = self.expr(s.iter, env)
+        if not isinstance(items, tuple | str):
+            raise _Fail(ErrorCode.UNSAFE_RULE, "it loops over something that is not a list",
+                        f"cannot loop over {type(items).__name__}")
+        assert isinstance(s.target, ast.Name)
+        inner = dict(env)
+        for item in items:
+            self.step()
+            inner[s.target.id] = item
+            try:
+                self.block(s.body, inner)
+            except _Break:
+                break
+            except _Continue:
+                continue
+
+    # -- expressions ----------------------------------------------------------------------
+    def expr(self, e: ast.expr, env: dict[str, Value]) -> Value:
+        """Evaluate an expression to a plain value."""
+        self.step()
+        if isinstance(e, ast.Constant):
+            v: Value = e.value  # type: ignore[assignment]  # the sandbox allows only plain literals
+            return v
+        if isinstance(e, ast.Name):
+            return env[e.id]
+        if isinstance(e, ast.BoolOp):
+            return self.boolop(e, env)
+        if isinstance(e, ast.UnaryOp):
+            v = self.expr(e.operand, env)
+            if isinstance(e.op, ast.Not):
+                return not v
+            if not isinstance(v, int | float):
+                raise TypeError("unary minus needs a number")
+            return -v if isinstance(e.op, ast.USub) else v
+        if isinstance(e, ast.Compare):
+            return self.compare(e, env)
+        if isinstance(e, ast.Call):
+            return self.call(e, env)
+        if isinstance(e, ast.List | ast.Tuple):
+            return tuple(self.expr(x, env) for x in e.elts)
+        if isinstance(e, ast.JoinedStr):
+            return "".join(self.fpart(p, env) for p in e.values)
+        raise _Fail(ErrorCode.UNSAFE_RULE, "it is not allowed", f"unexpected {type(e).__name__}")
+
+    def boolop(self, e: ast.BoolOp, env: dict[str, Value]) -> Value:
+        """and / or with Python's short-circuit values."""
+        is_and = isinstance(e.op, ast.And)
+        v: Value = None
+        for x in e.values:
+            v = self.expr(x, env)
+            if bool(v) != is_and:
+                return v
+        return v
+
+    def compare(self, e: ast.Compare, env: dict[str, Value]) -> bool:
+        """A comparison chain, evaluated left to right."""
+        left = self.expr(e.left, env)
+        for op, right_e in zip(e.ops, e.comparators, strict=True):
+            right = self.expr(right_e, env)
+            if not _COMPARE[type(op)](left, right):
+                return False
+            left = right
+        return True
+
+    def fpart(self, p: ast.expr, env: dict[str, Value]) -> str:
+        """One piece of an f-string: a literal or a formatted plain value."""
+        if isinstance(p, ast.Constant):
+            return str(p.value)
+        assert isinstance(p, ast.FormattedValue)
+        return str(self.expr(p.value, env))
+
+    def call(self, c: ast.Call, env: dict[str, Value]) -> Value:
+        """Call the rule API (the sandbox guarantees the name and the argument counts)."""
+        assert isinstance(c.func, ast.Attribute)
+        args = [self.expr(a, env) for a in c.args]
+        kwargs = {str(k.arg): self.expr(k.value, env) for k in c.keywords}
+        return self.api[c.func.attr](*args, **kwargs)
+
+    # -- the rule API ---------------------------------------------------------------------
+    def _name(self, v: Value, code: ErrorCode) -> str:
+        if not isinstance(v, str):
+            raise _Fail(code, str(v), f"expected a name, got {type(v).__name__}")
+        node = self.graph.resolve(v)
+        if node is None:
+            raise _Fail(code, v)
+        return node
+
+    def _object(self, v: Value) -> str:
+        name = self._name(v, ErrorCode.UNKNOWN_OBJECT)
+        try:
+            self.graph.object(name)
+        except KeyError:
+            raise _Fail(ErrorCode.NOT_GRASPABLE, name, f"{name} is not an object") from None
+        return name
+
+    def _emit(self, action: Action) -> None:
+        if len(self.actions) >= MAX_ACTIONS:
+            raise _Fail(ErrorCode.UNSAFE_RULE, "it makes too many actions",
+                        f"more than {MAX_ACTIONS} actions")
+        self.actions.append(action)
+
+    def _simple(self, op: str) -> Callable[[], None]:
+        def do() -> None:
+            self._emit(Action(op))
+        return do
+
+    def pick(self, obj: Value) -> None:
+        """Pick an object; the hand must be empty."""
+        name = self._object(obj)
+        if self.hand is not None:
+            raise _Fail(ErrorCode.UNSAFE_RULE, f"pick {name} while holding {self.hand}",
+                        "pick needs an empty hand")
+        self._emit(Action("pick", name))
+        self.hand = name
+
+    def place(self, target: Value, xy: Value = None) -> None:
+        """Place the held object on a place or object; needs a prior pick."""
+        name = self._name(target, ErrorCode.UNKNOWN_PLACE)
+        if self.hand is None:
+            raise _Fail(ErrorCode.UNSAFE_RULE, f"place on {name} with an empty hand",
+                        "place needs a prior pick")
+        if name == self.hand:
+            raise _Fail(ErrorCode.SAME_OBJECT, name)
+        spot: tuple[float, float] | None = None
+        if xy is not None:
+            if not (isinstance(xy, tuple) and len(xy) == 2
+                    and all(isinstance(v, int | float) for v in xy)):
+                raise _Fail(ErrorCode.UNKNOWN_PLACE, str(xy), "xy must be [x, y] in metres")
+            spot = (float(xy[0]), float(xy[1]))
+        self._emit(Action("place", name, xy=spot))
+        self.hand = None
+
+    def pour(self, target: Value) -> None:
+        """Pour the held container into a target."""
+        name = self._name(target, ErrorCode.UNKNOWN_OBJECT)
+        if self.hand is None or self.graph.object(self.hand).kind not in CONTAINER_KINDS:
+            raise _Fail(ErrorCode.UNSAFE_RULE, f"pour into {name} without a container",
+                        "pour needs a held container")
+        self._emit(Action("pour", name))
+
+    def wipe(self, surface: Value) -> None:
+        """Wipe a surface with the held sponge."""
+        name = self._name(surface, ErrorCode.UNKNOWN_PLACE)
+        if self.hand is None or self.graph.object(self.hand).kind != "sponge":
+            raise _Fail(ErrorCode.UNSAFE_RULE, f"wipe {name} without a sponge",
+                        "wipe needs a held sponge")
+        self._emit(Action("wipe", name))
+
+    def open_hand(self) -> None:
+        """Open the gripper (letting go of anything held)."""
+        self._emit(Action("open_hand"))
+        self.hand = None
+
+    def move_to(self, target: Value) -> None:
+        """Move the hand to a named pose or place."""
+        if not isinstance(target, str) or not target:
+            raise _Fail(ErrorCode.UNKNOWN_PLACE, str(target))
+        self._emit(Action("move_to", self.graph.resolve(target) or target))
+
+    def stack(self, a: Value, b: Value) -> None:
+        """Put a on b: pick a, then place it on b."""
+        self.pick(a)
+        self.place(b)
+
+    def done(self) -> None:
+        """End the program here."""
+        raise _Stop
+
+    def check_condition(self, what: Value = None, where: Value = None) -> bool:
+        """No arguments: the rule's trigger condition now; (what, where): what is in / on where."""
+        if what is None and where is None:
+            return condition_holds(self.trigger, self.graph)
+        if not isinstance(what, str) or not isinstance(where, str):
+            raise _Fail(ErrorCode.NOT_UNDERSTOOD, "the condition",
+                        "check_condition(what, where) takes two names")
+        place = self._name(where, ErrorCode.UNKNOWN_PLACE)
+        if what.lower() in ANYTHING:
+            return bool(matching_in(self.graph, place, None, None))
+        if self.graph.resolve(what) is not None:
+            return bool(matching_in(self.graph, place, what, None))
+        return bool(matching_in(self.graph, place, None, what))
+
+    def objects_in(self, place: Value) -> tuple[str, ...]:
+        """Objects inside a zone or area, or stacked on a surface."""
+        name = self._name(place, ErrorCode.UNKNOWN_PLACE)
+        held = self.graph.held()
+        found = tuple(o for o in self.graph.objects_in(name) if o != held)
+        self.steps += len(found)
+        return found
+
+    def objects(self, kind: Value = None, color: Value = None, category: Value = None,
+                size: Value = None) -> tuple[str, ...]:
+        """Objects matching every filter given."""
+        words = [v if isinstance(v, str) or v is None else _not_word(v)
+                 for v in (kind, color, category)]
+        if size is not None and not isinstance(size, str | int | float):
+            raise _Fail(ErrorCode.NOT_UNDERSTOOD, str(size), "size is a word or metres")
+        found = tuple(self.graph.objects(kind=words[0], color=words[1], category=words[2],
+                                         size=size))
+        self.steps += len(found)
+        return found
+
+    def is_on(self, a: Value, b: Value) -> bool:
+        """a rests on b, or is inside / stacked on it."""
+        obj = self._object(a)
+        place = self._name(b, ErrorCode.UNKNOWN_PLACE)
+        return self.graph.support_of(obj) == place or obj in self.graph.objects_in(place)
+
+    def holding(self, obj: Value = None) -> bool:
+        """The hand holds something (or the object named), as the program has left it."""
+        if obj is None:
+            return self.hand is not None
+        return self.hand is not None and self.hand == self.graph.resolve(str(obj))
+
+    def is_category(self, obj: Value, category: Value) -> bool:
+        """The object has this category, kind or colour."""
+        if not isinstance(category, str):
+            raise _Fail(ErrorCode.NOT_UNDERSTOOD, str(category), "a category is a word")
+        return is_category(self.graph, self._object(obj), category)

@@ -1,0 +1,132 @@
+"""Rule persistence: one SQLite file (WAL) with the rules, their timer / zone state and the
+event log. Every write is one transaction, so a crash loses nothing that was committed."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+from marcer.config import Settings
+from marcer.rules.model import EventKind, Rule, RuleEvent
+
+FILENAME = "rules.sqlite3"
+SCHEMA_VERSION = "1"
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS rules (
+    name TEXT PRIMARY KEY, position INTEGER NOT NULL, data TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS rule_state (name TEXT PRIMARY KEY, data TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS events (
+    id INTEGER PRIMARY KEY AUTOINCREMENT, time_s REAL NOT NULL, kind TEXT NOT NULL,
+    rule TEXT NOT NULL, firing INTEGER, error TEXT, detail TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS events_rule ON events (rule, id);
+"""
+
+
+class StoreError(RuntimeError):
+    """The rule store cannot be opened or read (not a database, a newer schema, ...)."""
+
+
+def default_path(settings: Settings | None = None) -> Path:
+    """Where the rule store lives: `rules.sqlite3` under the data directory."""
+    return (settings or Settings()).data_dir / FILENAME
+
+
+class RuleStore:
+    """Rules, their state and the event log in one SQLite file."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            # Autocommit mode: transactions are opened explicitly in `transaction()`.
+            self._db = sqlite3.connect(self.path, isolation_level=None, timeout=10.0)
+            self._db.execute("PRAGMA journal_mode=WAL")
+            # FULL: a commit reaches the disk before it returns (survives power loss too).
+            self._db.execute("PRAGMA synchronous=FULL")
+            # CREATE ... IF NOT EXISTS is idempotent; executescript commits on its own.
+            self._db.executescript(_SCHEMA)
+            with self.transaction() as db:
+                row = db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
+                if row is None:
+                    db.execute("INSERT INTO meta VALUES ('schema', ?)", (SCHEMA_VERSION,))
+                elif row[0] != SCHEMA_VERSION:
+                    raise StoreError(f"{self.path}: rule store schema {row[0]}, "
+                                     f"this version reads {SCHEMA_VERSION}")
+        except sqlite3.DatabaseError as exc:
+            raise StoreError(f"{self.path}: {exc}") from None
+
+    @classmethod
+    def open(cls, settings: Settings | None = None) -> RuleStore:
+        """The store under the configured data directory."""
+        return cls(default_path(settings))
+
+    @contextmanager
+    def transaction(self) -> Iterator[sqlite3.Connection]:
+        """One atomic write: everything inside commits together or not at all."""
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            yield self._db
+        except BaseException:
+            self._db.execute("ROLLBACK")
+            raise
+        self._db.execute("COMMIT")
+
+    def write(self, *, rules: Iterable[Rule] = (), deleted: Iterable[str] = (),
+              states: dict[str, dict[str, Any]] | None = None,
+              events: Iterable[RuleEvent] = ()) -> None:
+        """Save rules (upsert), delete rules, save states and append events, atomically."""
+        with self.transaction() as db:
+            for name in deleted:
+                db.execute("DELETE FROM rules WHERE name=?", (name,))
+                db.execute("DELETE FROM rule_state WHERE name=?", (name,))
+            db.executemany(
+                "INSERT INTO rules (name, position, data) VALUES (?, ?, ?) ON CONFLICT(name) "
+                "DO UPDATE SET position=excluded.position, data=excluded.data",
+                [(r.name, r.order, json.dumps(r.to_json())) for r in rules])
+            db.executemany(
+                "INSERT INTO rule_state (name, data) VALUES (?, ?) ON CONFLICT(name) "
+                "DO UPDATE SET data=excluded.data",
+                [(n, json.dumps(s)) for n, s in (states or {}).items()])
+            db.executemany(
+                "INSERT INTO events (time_s, kind, rule, firing, error, detail) "
+                "VALUES (?, ?, ?, ?, ?, ?)",
+                [(e.time_s, str(e.kind), e.rule, e.firing, e.error, e.detail) for e in events])
+
+    def load(self) -> tuple[list[Rule], dict[str, dict[str, Any]]]:
+        """Every rule in priority order, and each rule's saved state."""
+        try:
+            rows = self._db.execute("SELECT data FROM rules ORDER BY position, name").fetchall()
+            states = dict(self._db.execute("SELECT name, data FROM rule_state").fetchall())
+            rules = [Rule.from_json(json.loads(r[0])) for r in rows]
+        except (sqlite3.DatabaseError, ValueError, KeyError, TypeError) as exc:
+            raise StoreError(f"{self.path}: cannot read the rules: {exc}") from None
+        return rules, {n: json.loads(s) for n, s in states.items()}
+
+    def events(self, limit: int = 100, rule: str | None = None) -> list[RuleEvent]:
+        """The latest events (oldest first), optionally of one rule."""
+        where, args = ("WHERE rule=?", [rule]) if rule else ("", [])
+        rows = self._db.execute(
+            f"SELECT time_s, kind, rule, firing, error, detail FROM events {where} "
+            "ORDER BY id DESC LIMIT ?", [*args, int(limit)]).fetchall()
+        return [RuleEvent(EventKind(k), r, t, f, e, d) for t, k, r, f, e, d in reversed(rows)]
+
+    def count_events(self) -> int:
+        """How many events the log holds."""
+        return int(self._db.execute("SELECT COUNT(*) FROM events").fetchone()[0])
+
+    def close(self) -> None:
+        """Close the database file."""
+        self._db.close()
+
+    def __enter__(self) -> RuleStore:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()

@@ -1,0 +1,450 @@
+"""The scene graph: the system's shared belief about surfaces, zones, objects and the gripper.
+
+A NetworkX DiGraph, as in MARCER. Nodes are surfaces (tables, trays, shelves and their
+boards, marked areas), zones, objects and the gripper; edges carry a `relation`:
+
+| relation    | from → to                     | meaning                                  |
+|-------------|-------------------------------|------------------------------------------|
+| `supports`  | surface, board or object → object | the object rests on it               |
+| `has_inside`| zone or area → object         | the object's centre lies inside          |
+| `holds`     | gripper → object              | the robot holds it                       |
+| `has_part`  | shelf → board, surface → area | static structure                         |
+
+Built from the scene spec at start, then changed only by `update()` with perceived
+detections (never from the simulator) and by zone edits; every relation is recomputed
+geometrically from the perceived poses, in each surface's, object's or zone's own frame.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import networkx as nx
+
+from marcer.perception.detection import Detection
+from marcer.scene.layout import Layout, Region, ZoneBox
+from marcer.scene.relations import AREA_HEIGHT_M
+from marcer.scene.spec import SceneSpec, Vec2, Vec3
+
+GRIPPER = "gripper"
+ON_TOLERANCE_M = 0.015
+"""How far an object's underside may be from a top face and still rest on it (perceived poses)."""
+OVER_MARGIN_M = 0.005
+"""How far past a top face's edge an object's centre may be and still rest on it."""
+SPATIAL_MARGIN_M = 0.01
+"""How much farther left (right, ...) one object must be than another for the relation to hold."""
+BIG_WORDS = frozenset({"big", "large", "bigger", "larger", "biggest", "largest"})
+SMALL_WORDS = frozenset({"small", "little", "smaller", "smallest", "tiny"})
+
+
+@dataclass(frozen=True)
+class ObjectBelief:
+    """What the graph believes about one object: identity from the scene, pose from perception."""
+
+    name: str
+    kind: str
+    color: str
+    position: Vec3
+    """Centre of its box, world frame (m)."""
+    yaw_deg: float
+    size_m: Vec3
+    """Extents along its own x, y, z (m)."""
+    categories: tuple[str, ...] = ()
+    aliases: tuple[str, ...] = ()
+    confidence: float = 1.0
+    seen_s: float = 0.0
+    """When perception last saw it (s)."""
+
+    @property
+    def bottom_z(self) -> float:
+        """Height of its underside (m)."""
+        return self.position[2] - self.size_m[2] / 2
+
+    @property
+    def top_z(self) -> float:
+        """Height of its top face (m)."""
+        return self.position[2] + self.size_m[2] / 2
+
+    @property
+    def volume_m3(self) -> float:
+        """Volume of its box (m^3)."""
+        return self.size_m[0] * self.size_m[1] * self.size_m[2]
+
+    def over(self, x: float, y: float, margin: float = OVER_MARGIN_M) -> bool:
+        """Whether a world point lies over this object's top face (in its own frame)."""
+        c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
+        dx, dy = x - self.position[0], y - self.position[1]
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        return abs(lx) <= self.size_m[0] / 2 + margin and abs(ly) <= self.size_m[1] / 2 + margin
+
+
+def _rounded(v: Iterable[float], nd: int = 4) -> list[float]:
+    return [round(float(x), nd) for x in v]
+
+
+class SceneGraph:
+    """Surfaces, zones, objects and the gripper, with relations and queries over perceived poses."""
+
+    def __init__(self, spec: SceneSpec, layout: Layout | None = None):
+        self.spec = spec
+        self.layout = layout or Layout(spec)
+        self.g: nx.DiGraph = nx.DiGraph()
+        self.zones: dict[str, ZoneBox] = {}
+        self.regions: dict[str, Region] = dict(self.layout.regions)
+        self._objects: dict[str, ObjectBelief] = {}
+        self._held: str | None = None
+        self.time_s = 0.0
+        ux, uy = spec.user.position
+        norm = math.hypot(ux, uy)
+        # The person faces the robot (at the origin); their left is the facing turned +90 deg.
+        self._facing = (-ux / norm, -uy / norm) if norm > 1e-9 else (1.0, 0.0)
+        self._left = (-self._facing[1], self._facing[0])
+        self._build_static()
+        for zone in self.layout.zones.values():
+            self._add_zone_node(zone)
+        for obj in spec.objects:
+            pl = self.layout.placements[obj.name]
+            self._objects[obj.name] = ObjectBelief(obj.name, obj.kind, obj.color_name,
+                                                   pl.position, pl.yaw_deg, pl.dims,
+                                                   tuple(obj.categories), tuple(obj.aliases))
+            self.g.add_node(obj.name, type="object", kind=obj.kind)
+        # Who the scene's objects are, for when one is lost from view and comes back.
+        self._known: dict[str, ObjectBelief] = dict(self._objects)
+        self.g.add_node(GRIPPER, type="gripper", kind="gripper")
+        self._recompute()
+
+    def _build_static(self) -> None:
+        for shelf in self.layout.shelves.values():
+            self.g.add_node(shelf.name, type="surface", kind="shelf")
+        for r in self.regions.values():
+            self.g.add_node(r.name, type="surface", kind=r.kind)
+        for r in self.regions.values():
+            if r.parent and r.parent in self.g:
+                self.g.add_edge(r.parent, r.name, relation="has_part")
+
+    def _add_zone_node(self, zone: ZoneBox) -> None:
+        self.zones[zone.name] = zone
+        self.g.add_node(zone.name, type="zone", kind="zone")
+
+    # -- perception in ------------------------------------------------------------------
+    def update(self, detections: Iterable[Detection], time_s: float | None = None, *,
+               remove_missing: bool = True) -> None:
+        """Take perceived objects (tracked ids) as the new belief and recompute every relation.
+
+        Known objects keep their scene identity (kind, colour, categories) and take the
+        perceived pose and size; unknown ids become new objects. With remove_missing,
+        objects absent from the detections are dropped, except the one held.
+        """
+        seen: set[str] = set()
+        for d in detections:
+            seen.add(d.id)
+            old = self._objects.get(d.id) or self._known.get(d.id)
+            if d.id not in self._objects:
+                self.g.add_node(d.id, type="object", kind=(old or d).kind)
+            if old is None:
+                self._objects[d.id] = ObjectBelief(d.id, d.kind, d.color, d.position, d.yaw_deg,
+                                                   d.size_m, confidence=d.confidence,
+                                                   seen_s=d.timestamp_s)
+            else:
+                self._objects[d.id] = replace(old, position=d.position, yaw_deg=d.yaw_deg,
+                                              size_m=d.size_m, confidence=d.confidence,
+                                              seen_s=d.timestamp_s)
+        if remove_missing:
+            for name in [n for n in self._objects if n not in seen and n != self._held]:
+                del self._objects[name]
+                self.g.remove_node(name)
+        if time_s is not None:
+            self.time_s = time_s
+        self._recompute()
+
+    def set_held(self, name: str | None) -> None:
+        """Record what the gripper holds (from the robot's own grasp state), or None."""
+        if name is not None and name not in self._objects:
+            raise KeyError(f"no object named {name!r}")
+        self._held = name
+        self._recompute()
+
+    # -- zones at run time ----------------------------------------------------------------
+    def set_zone(self, name: str, center: Vec2, size: Vec3, on: str | None = None) -> ZoneBox:
+        """Create or replace a zone (the person drew or dragged it); its bottom rests on `on`."""
+        if name in self._objects or name in self.regions or name in self.layout.shelves:
+            raise ValueError(f"{name!r} already names an object or surface")
+        if on is not None and on not in self.regions:
+            raise KeyError(f"no surface named {on!r}")
+        zone = self.layout.zone_box(name, center, size, on)
+        self._add_zone_node(zone)
+        self._recompute()
+        return zone
+
+    def move_zone(self, name: str, center: Vec2) -> ZoneBox:
+        """Move a zone to a new centre, keeping its size and surface."""
+        z = self._zone(name)
+        return self.set_zone(name, center, z.size, z.on)
+
+    def resize_zone(self, name: str, size: Vec3) -> ZoneBox:
+        """Give a zone new extents, keeping its centre and surface."""
+        z = self._zone(name)
+        return self.set_zone(name, z.center, size, z.on)
+
+    def remove_zone(self, name: str) -> None:
+        """Delete a zone and its relations."""
+        self._zone(name)
+        del self.zones[name]
+        self.g.remove_node(name)
+
+    def _zone(self, name: str) -> ZoneBox:
+        try:
+            return self.zones[name]
+        except KeyError:
+            raise KeyError(f"no zone named {name!r}") from None
+
+    # -- relations ------------------------------------------------------------------------
+    def _recompute(self) -> None:
+        dynamic = [(u, v) for u, v, r in self.g.edges(data="relation") if r != "has_part"]
+        self.g.remove_edges_from(dynamic)
+        if self._held is not None:
+            self.g.add_edge(GRIPPER, self._held, relation="holds")
+        for name, obj in self._objects.items():
+            if name != self._held:
+                support = self._find_support(obj)
+                if support is not None:
+                    self.g.add_edge(support, name, relation="supports")
+            for place in self._containers_of(obj):
+                self.g.add_edge(place, name, relation="has_inside")
+
+    def _find_support(self, obj: ObjectBelief) -> str | None:
+        """What obj rests on: the object under it (in that object's frame), else a surface."""
+        x, y, _ = obj.position
+        best: tuple[float, str] | None = None
+        for other in self._objects.values():
+            if other.name in (obj.name, self._held) or other.top_z >= obj.top_z:
+                continue
+            gap = abs(obj.bottom_z - other.top_z)
+            if gap <= ON_TOLERANCE_M and other.over(x, y) and (best is None or gap < best[0]):
+                best = (gap, other.name)
+        if best is not None:
+            return best[1]
+        for r in self.regions.values():
+            if r.kind == "area":
+                continue
+            # In the surface's frame: the centre over its top, the underside at its height.
+            lx, ly, lz = x - r.center[0], y - r.center[1], obj.bottom_z - r.top
+            over = (abs(lx) <= r.size[0] / 2 + OVER_MARGIN_M
+                    and abs(ly) <= r.size[1] / 2 + OVER_MARGIN_M)
+            if over and abs(lz) <= ON_TOLERANCE_M and (best is None or abs(lz) < best[0]):
+                best = (abs(lz), r.name)
+        return best[1] if best else None
+
+    def _containers_of(self, obj: ObjectBelief) -> list[str]:
+        x, y, z = obj.position
+        out = [zone.name for zone in self.zones.values() if zone.contains(x, y, z)]
+        for r in self.regions.values():
+            if (r.kind == "area" and r.contains_xy(x, y)
+                    and r.top - ON_TOLERANCE_M <= obj.bottom_z and z <= r.top + AREA_HEIGHT_M):
+                out.append(r.name)
+        return out
+
+    def _related(self, node: str, relation: str, out: bool = True) -> list[str]:
+        edges = self.g.out_edges(node, data="relation") if out else self.g.in_edges(
+            node, data="relation")
+        return sorted((v if out else u) for u, v, r in edges if r == relation)
+
+    def _check(self, name: str) -> str:
+        if name not in self.g:
+            raise KeyError(f"nothing named {name!r} in the scene graph")
+        return name
+
+    # -- queries --------------------------------------------------------------------------
+    def supported_by(self, x: str) -> list[str]:
+        """The objects resting directly on x (a shelf: on any of its boards)."""
+        self._check(x)
+        if x in self.layout.shelves:
+            return sorted(o for b in self.layout.shelves[x].boards for o in self.supported_by(b))
+        if x in self.regions and self.regions[x].kind == "area":
+            return self.objects_in(x)
+        return self._related(x, "supports")
+
+    def support_of(self, x: str) -> str | None:
+        """What x rests on (an object, surface or board), or None (held, falling, unknown)."""
+        found = self._related(self._check(x), "supports", out=False)
+        return found[0] if found else None
+
+    def objects_in(self, place: str) -> list[str]:
+        """Objects inside a zone or area; on a surface, board or shelf: everything stacked on it."""
+        self._check(place)
+        if place in self.zones or (place in self.regions and self.regions[place].kind == "area"):
+            return self._related(place, "has_inside")
+        out: set[str] = set()
+        todo = self.supported_by(place)
+        while todo:
+            o = todo.pop()
+            if o not in out:
+                out.add(o)
+                todo.extend(self._related(o, "supports"))
+        return sorted(out)
+
+    def is_clear(self, x: str) -> bool:
+        """Nothing rests on x."""
+        return not self.supported_by(x)
+
+    def held(self) -> str | None:
+        """The object in the gripper, if any."""
+        return self._held
+
+    def object(self, name: str) -> ObjectBelief:
+        """The belief about one object."""
+        try:
+            return self._objects[name]
+        except KeyError:
+            raise KeyError(f"no object named {name!r}") from None
+
+    def detections(self) -> list[Detection]:
+        """The current beliefs as detections under their names (to seed a tracker)."""
+        return [Detection(o.name, o.kind, o.color, o.position, o.yaw_deg, o.size_m,
+                          o.confidence, o.seen_s) for o in self._objects.values()]
+
+    def surfaces(self) -> list[str]:
+        """Names of the surfaces, shelves, boards and areas."""
+        return [n for n, t in self.g.nodes(data="type") if t == "surface"]
+
+    def resolve(self, word: str) -> str | None:
+        """The node a name or alias refers to, or None."""
+        w = " ".join(word.lower().split())
+        if w in self.g:
+            return w
+        for o in self._objects.values():
+            if w in o.aliases:
+                return o.name
+        for r in self.regions.values():
+            if w in r.aliases:
+                return r.name
+        aliases = {a: z.name for z in self.spec.zones for a in z.aliases}
+        aliases |= {a: s.name for s in self.spec.surfaces for a in s.aliases}
+        return aliases.get(w) if aliases.get(w) in self.g else None
+
+    def objects(self, kind: str | None = None, color: str | None = None,
+                category: str | None = None, size: str | float | None = None) -> list[str]:
+        """Names of the objects matching every given filter (size: big/small/medium or metres)."""
+        found = [o for o in self._objects.values()
+                 if (kind is None or o.kind == kind) and (color is None or o.color == color)
+                 and (category is None or category in o.categories)]
+        if size is not None and found:
+            found = _by_size(found, size)
+        return sorted(o.name for o in found)
+
+    # -- spatial relations as the person sees them ---------------------------------------------
+    def person_frame(self, name: str) -> tuple[float, float, float]:
+        """An object's (left, far, up) coordinates from the person: metres to their left,
+        ahead of them, and above the floor of the work surface."""
+        return self.person_coords(*self.object(name).position)
+
+    def person_coords(self, x: float, y: float, z: float = 0.0) -> tuple[float, float, float]:
+        """A world point's (left, far, up) coordinates from the person."""
+        ux, uy = self.spec.user.position
+        dx, dy = x - ux, y - uy
+        return (dx * self._left[0] + dy * self._left[1],
+                dx * self._facing[0] + dy * self._facing[1], z)
+
+    def _cmp(self, a: str, b: str, axis: int, sign: float) -> bool:
+        pa, pb = self.person_frame(a), self.person_frame(b)
+        return sign * (pa[axis] - pb[axis]) > SPATIAL_MARGIN_M
+
+    def left_of(self, a: str, b: str) -> bool:
+        """a is to the person's left of b."""
+        return self._cmp(a, b, 0, 1.0)
+
+    def right_of(self, a: str, b: str) -> bool:
+        """a is to the person's right of b."""
+        return self._cmp(a, b, 0, -1.0)
+
+    def farther(self, a: str, b: str) -> bool:
+        """a is farther from the person than b."""
+        return self._cmp(a, b, 1, 1.0)
+
+    def closer(self, a: str, b: str) -> bool:
+        """a is closer to the person than b."""
+        return self._cmp(a, b, 1, -1.0)
+
+    def higher(self, a: str, b: str) -> bool:
+        """a is higher than b."""
+        return self._cmp(a, b, 2, 1.0)
+
+    def lower(self, a: str, b: str) -> bool:
+        """a is lower than b."""
+        return self._cmp(a, b, 2, -1.0)
+
+    def _extreme(self, names: Iterable[str] | None, key: Callable[[str], float]) -> str | None:
+        pool = list(self._objects) if names is None else list(names)
+        return max(pool, key=key) if pool else None
+
+    def leftmost(self, names: Iterable[str] | None = None) -> str | None:
+        """The object farthest to the person's left (among names, default all)."""
+        return self._extreme(names, lambda n: self.person_frame(n)[0])
+
+    def rightmost(self, names: Iterable[str] | None = None) -> str | None:
+        """The object farthest to the person's right."""
+        return self._extreme(names, lambda n: -self.person_frame(n)[0])
+
+    def farthest(self, names: Iterable[str] | None = None) -> str | None:
+        """The object farthest from the person."""
+        return self._extreme(names, lambda n: self.person_frame(n)[1])
+
+    def closest(self, names: Iterable[str] | None = None) -> str | None:
+        """The object closest to the person."""
+        return self._extreme(names, lambda n: -self.person_frame(n)[1])
+
+    def highest(self, names: Iterable[str] | None = None) -> str | None:
+        """The highest object."""
+        return self._extreme(names, lambda n: self.person_frame(n)[2])
+
+    def lowest(self, names: Iterable[str] | None = None) -> str | None:
+        """The lowest object."""
+        return self._extreme(names, lambda n: -self.person_frame(n)[2])
+
+    # -- out ------------------------------------------------------------------------------
+    def edges(self, relation: str | None = None) -> list[tuple[str, str, str]]:
+        """Every (from, to, relation) edge, optionally of one relation, sorted."""
+        return sorted((u, v, r) for u, v, r in self.g.edges(data="relation")
+                      if relation is None or r == relation)
+
+    def snapshot(self) -> dict[str, Any]:
+        """The whole belief as JSON-ready data."""
+        objects = []
+        for name, o in sorted(self._objects.items()):
+            objects.append({
+                "name": name, "kind": o.kind, "color": o.color, "categories": list(o.categories),
+                "position": _rounded(o.position), "yaw_deg": round(o.yaw_deg, 2),
+                "size_m": _rounded(o.size_m), "confidence": round(o.confidence, 3),
+                "seen_s": round(o.seen_s, 3), "support": self.support_of(name),
+                "inside": self._related(name, "has_inside", out=False)})
+        surfaces: list[dict[str, Any]] = [
+            {"name": r.name, "kind": r.kind, "center": _rounded(r.center),
+             "size": _rounded(r.size), "top": round(r.top, 4), "parent": r.parent}
+            for r in self.regions.values()]
+        surfaces += [{"name": s.name, "kind": "shelf", "center": _rounded(s.center),
+                      "size": _rounded(s.size), "boards": list(s.boards)}
+                     for s in self.layout.shelves.values()]
+        zones = [{"name": z.name, "center": _rounded(z.center), "size": _rounded(z.size),
+                  "bottom": round(z.bottom, 4), "on": z.on} for z in self.zones.values()]
+        return {"time_s": round(self.time_s, 3), "held": self._held, "surfaces": surfaces,
+                "zones": zones, "objects": objects,
+                "edges": [{"from": u, "to": v, "relation": r} for u, v, r in self.edges()]}
+
+
+def _by_size(found: list[ObjectBelief], size: str | float) -> list[ObjectBelief]:
+    """Filter by a size word relative to the others found, or by an edge length in metres."""
+    if isinstance(size, int | float):
+        return [o for o in found if abs(max(o.size_m) - size) <= 0.25 * size]
+    word = size.lower()
+    vols = sorted(o.volume_m3 for o in found)
+    if word in BIG_WORDS:
+        return [o for o in found if o.volume_m3 >= 0.8 * vols[-1]]
+    if word in SMALL_WORDS:
+        return [o for o in found if o.volume_m3 <= 1.25 * vols[0]]
+    if word == "medium":
+        mid = vols[len(vols) // 2]
+        return [o for o in found if 0.8 * mid <= o.volume_m3 <= 1.25 * mid]
+    raise ValueError(f"unknown size {size!r} (expected big, small, medium or metres)")

@@ -1,0 +1,60 @@
+"""The executor's watchdogs in physics: unexpected contact, a dropped object, progress."""
+
+from __future__ import annotations
+
+import pytest
+
+from marcer.errors import ErrorCode
+from marcer.manipulation import ExecStatus, Executor, Manipulator, Solution, TaskRequest
+from marcer.sim.world import World
+from tests.manipulation.conftest import block, scene
+
+
+def _plan(manip: Manipulator, world: World, request: TaskRequest) -> Solution:
+    robot = world.robot
+    plan = manip.plan(request, world.state(), robot.joint_positions(), robot.gripper_width())
+    assert isinstance(plan, Solution), plan
+    return plan
+
+
+@pytest.mark.slow
+def test_something_put_in_the_way_is_an_unexpected_contact() -> None:
+    spec = scene([block("red block", (0.5, -0.1)), block("blue block", (0.5, 0.25))])
+    with World(spec) as world:
+        manip = Manipulator(spec)
+        plan = _plan(manip, world, TaskRequest("pick", object="red block"))
+        approach = next(i for i, s in enumerate(plan.segments) if s.kind == "approach")
+        ex = Executor(world, plan)
+        progress = []
+        while ex.step() is ExecStatus.RUNNING:
+            world.step(1)
+            progress.append(ex.progress)
+            blue_y = world.object_pose("blue block").position[1]
+            if ex.report.segment == approach - 1 and blue_y > 0:
+                # Someone sets a block on top of the red one, right under the descending hand.
+                world.teleport("blue block", (0.5, -0.1, 0.076))
+        assert ex.status is ExecStatus.FAILED and ex.report.failure is not None
+        assert "unexpected contact with blue block" in ex.report.failure.detail
+        assert progress == sorted(progress) and 0.0 < progress[-1] < 1.0
+        manip.close()
+
+
+@pytest.mark.slow
+def test_an_object_that_drops_out_of_the_hand_is_detected() -> None:
+    spec = scene([block("red block", (0.45, -0.2))])
+    with World(spec) as world:
+        manip = Manipulator(spec)
+        assert manip.run(world, TaskRequest("pick", object="red block")).ok
+        plan = _plan(manip, world, TaskRequest("place", target="table", xy=(0.45, 0.25)))
+        ex = Executor(world, plan)
+        for _ in range(60):
+            ex.step()
+            world.step(1)
+        world.teleport("red block", (0.7, 0.3, 0.025))  # knocked out of the fingers
+        while ex.step() is ExecStatus.RUNNING:
+            world.step(1)
+        assert ex.report.failure is not None
+        assert ex.report.failure.code is ErrorCode.PLACE_FAILED
+        assert "slipped" in ex.report.failure.detail
+        assert ex.report.failure.what == "red block"
+        manip.close()

@@ -1,0 +1,107 @@
+"""The tracker on synthetic detections: twins keep ids, lost tracks expire, new ones appear."""
+
+from __future__ import annotations
+
+import math
+
+from marcer.perception.detection import Detection
+from marcer.perception.tracker import Tracker
+
+
+def _block(id_: str, x: float, y: float, color: str = "red", edge: float = 0.05,
+           t: float = 0.0) -> Detection:
+    return Detection(id_, "block", color, (x, y, edge / 2), 0.0, (edge, edge, edge), 1.0, t)
+
+
+def _seeded() -> Tracker:
+    tr = Tracker()
+    tr.seed([_block("red block 1", 0.5, -0.25), _block("red block 2", 0.5, 0.25),
+             _block("green block", 0.4, 0.0, "green")])
+    return tr
+
+
+def test_twins_keep_their_ids_while_they_swap_places() -> None:
+    tr = _seeded()
+    dt = 0.2
+    for k in range(1, 101):
+        t = k * dt
+        # The twins circle each other (passing 6 cm apart), the green block slides.
+        a = math.pi * k / 100
+        p1 = (0.5 - 0.03 * math.sin(a), -0.25 * math.cos(a))
+        p2 = (0.5 + 0.03 * math.sin(a), 0.25 * math.cos(a))
+        dets = [_block("", *p2, t=t), _block("", 0.4 + 0.001 * k, 0.0, "green", t=t),
+                _block("", *p1, t=t)]
+        out = {d.id: d.position for d in tr.update(dets, t)}
+        assert math.dist(out["red block 1"][:2], p1) < 1e-9
+        assert math.dist(out["red block 2"][:2], p2) < 1e-9
+    assert set(out) == {"red block 1", "red block 2", "green block"}
+
+
+def test_lost_tracks_wait_for_the_grace_period() -> None:
+    tr = _seeded()
+    tr.update([_block("", 0.5, -0.25), _block("", 0.4, 0.0, "green")], 0.5)
+    assert "red block 2" in {d.id for d in tr.current()}
+    tr.update([_block("", 0.5, -0.25), _block("", 0.4, 0.0, "green")], 1.9)  # last seen at 0
+    assert "red block 2" in {d.id for d in tr.current()}
+    tr.update([_block("", 0.5, -0.25), _block("", 0.4, 0.0, "green")], 2.1)
+    assert {d.id for d in tr.current()} == {"red block 1", "green block"}
+
+
+def test_an_object_carried_far_keeps_its_id() -> None:
+    tr = _seeded()
+    # In one frame the green block jumps 40 cm: beyond the gate, caught by appearance.
+    out = tr.update([_block("", 0.5, -0.25), _block("", 0.5, 0.25),
+                     _block("", 0.7, 0.35, "green")], 0.2)
+    assert {d.id: d.position[:2] for d in out}["green block"] == (0.7, 0.35)
+
+
+def test_new_objects_are_confirmed_then_named() -> None:
+    tr = _seeded()
+    base = [_block("", 0.5, -0.25), _block("", 0.5, 0.25), _block("", 0.4, 0.0, "green")]
+    first = tr.update([*base, _block("", 0.7, 0.0, "blue")], 0.2)
+    assert "blue block" not in {d.id for d in first}  # seen once: not yet believed
+    second = tr.update([*base, _block("", 0.7, 0.0, "blue")], 0.4)
+    assert "blue block" in {d.id for d in second}
+    third = tr.update([*base, _block("", 0.7, 0.0, "blue"), _block("", 0.3, 0.3, "red")], 0.6)
+    third = tr.update([*base, _block("", 0.7, 0.0, "blue"), _block("", 0.3, 0.3, "red")], 0.8)
+    assert "red block" in {d.id for d in third}
+
+
+def test_known_ids_are_trusted() -> None:
+    tr = _seeded()
+    out = tr.update([_block("red block 2", 0.5, -0.25), _block("red block 1", 0.5, 0.25)], 0.2)
+    pos = {d.id: d.position[:2] for d in out}
+    assert pos["red block 2"] == (0.5, -0.25) and pos["red block 1"] == (0.5, 0.25)
+
+
+def test_colour_never_matches_across() -> None:
+    tr = _seeded()
+    out = tr.update([_block("", 0.5, -0.25), _block("", 0.5, 0.25),
+                     _block("", 0.4, 0.0, "blue")], 0.2)
+    pos = {d.id: d.position[:2] for d in out}
+    assert pos["green block"] == (0.4, 0.0)  # unseen this frame, kept where it was
+    assert "blue block" not in pos
+
+
+def test_an_object_back_after_the_grace_period_gets_its_id_again() -> None:
+    tr = _seeded()
+    reds = [_block("", 0.5, -0.25), _block("", 0.5, 0.25)]
+    tr.update(reds, 3.0)
+    assert "green block" not in {d.id for d in tr.current()}
+    out = tr.update([*reds, _block("", 0.3, 0.2, "green")], 3.2)
+    assert "green block" in {d.id for d in out}
+
+
+def test_kept_tracks_do_not_expire() -> None:
+    tr = _seeded()
+    out = tr.update([_block("", 0.5, -0.25)], 5.0, keep=["red block 2"])
+    assert {d.id for d in out} == {"red block 1", "red block 2"}
+
+
+def test_size_is_averaged_over_frames() -> None:
+    tr = _seeded()
+    for k in range(1, 21):
+        edge = 0.05 + (0.004 if k % 2 else -0.004)
+        out = tr.update([_block("", 0.5, -0.25, edge=edge), _block("", 0.5, 0.25)], 0.2 * k)
+    size = {d.id: d.size_m for d in out}["red block 1"]
+    assert all(abs(v - 0.05) < 0.0015 for v in size)
