@@ -45,12 +45,13 @@ def test_scene_show_writes_a_picture_of_the_world(tmp_path: Path) -> None:
     assert red.sum() > 50
 
 
-def test_run_reports_missing_language_instead_of_passing() -> None:
-    out = _marcer("run", "--scene", str(SCENES / "blocks.yaml"), "stack the red block on the "
-                  "blue block", "--json")
-    assert out.returncode == 1
-    step = json.loads(out.stdout)["steps"][0]
-    assert step["passed"] is False and "not implemented yet" in step["detail"]
+def test_run_says_commands_headless() -> None:
+    out = _marcer("run", "--scene", str(SCENES / "blocks.yaml"), "stack the yellow block on the "
+                  "blue block", "what are you holding", "--json")
+    assert out.returncode == 0, out.stderr
+    steps = json.loads(out.stdout)["steps"]
+    assert steps[0]["intent"]["literals"] == [["on", "yellow block", "blue block"]]
+    assert steps[1]["reply"] == "I am not holding anything."
 
 
 def test_bench_sim_json_shape() -> None:

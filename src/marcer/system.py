@@ -20,6 +20,7 @@ from marcer.errors import ErrorCode
 from marcer.events import Approve, Audio, Event, MoveObject, Say
 from marcer.language.answers import answer
 from marcer.language.approval import ApprovalSession
+from marcer.language.backends import rule_parser_for
 from marcer.language.intents import (
     ActionsIntent,
     ApprovalIntent,
@@ -32,15 +33,14 @@ from marcer.language.intents import (
 )
 from marcer.language.interpreter import Interpreter
 from marcer.language.reference import Resolver
-from marcer.language.rulegen import draft_rule
-from marcer.rules import RuleMonitor, RuleStore
-from marcer.rules_admin import administer, list_rules
 from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.node import ManipulationNode
 from marcer.perception import Tracker, create_mode
 from marcer.planning.goals import Goal
+from marcer.rules import RuleMonitor, RuleStore
+from marcer.rules_admin import administer, list_rules
 from marcer.scene.graph import SceneGraph
-from marcer.scene.layout import Layout, Region
+from marcer.scene.layout import Layout, Region, ZoneBox
 from marcer.scene.placement import Footprint, free_spot
 from marcer.scene.relations import Relations, world_aabb
 from marcer.scene.spec import SceneSpec
@@ -95,7 +95,7 @@ class System:
         self.dispatcher = ActionDispatcher(DispatchPorts(
             self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback))
         self.interpreter = Interpreter(self.graph, wake_word=self.settings.wake_word,
-                                       rule_parser=draft_rule)
+                                       rule_parser=rule_parser_for(self.settings))
         self.rules = RuleMonitor(rule_store)
         """The Rule Monitor; with a store, rules and timers survive restarts."""
         self.approval = ApprovalSession(self.rules, self.graph)
@@ -187,7 +187,7 @@ class System:
 
     def is_idle(self) -> bool:
         """Nothing queued, no action running, and the objects at rest."""
-        return (self.events.empty() and not self.dispatcher.busy
+        return (self.events.empty() and not self.dispatcher.busy and self.rules.idle()
                 and self.world.max_object_speed() < IDLE_SPEED_M_S)
 
     def run_until_idle(self, timeout_s: float) -> bool:
@@ -260,6 +260,20 @@ class System:
         return Relations(self.layout, self.world.state(), zones=self.world.zones)
 
     # -- the person acting on the world --------------------------------------------------
+    def set_zone(self, name: str, center: tuple[float, float],
+                 size: tuple[float, float, float], on: str | None = None) -> ZoneBox:
+        """Create, move or resize a zone in the scene graph, the world and the planning copy."""
+        zone = self.graph.set_zone(name, center, size, on)
+        self.world.set_zone(zone)
+        self.motion.set_zone(zone)
+        return zone
+
+    def remove_zone(self, name: str) -> None:
+        """Delete a zone from the scene graph, the world and the planning copy."""
+        self.graph.remove_zone(name)
+        self.world.remove_zone(name)
+        self.motion.manipulator.scene.world.zones.pop(name, None)
+
     def move_object(self, name: str, to: str | tuple[float, float]) -> None:
         """Move an object as a person would: onto a place at a free spot, or onto an object."""
         if name not in self.world.objects:

@@ -9,7 +9,7 @@ from marcer.bench.perception import random_scene
 
 NAMES = {"recall", "precision", "color_accuracy", "position_error_mm_mean",
          "position_error_mm_max", "yaw_error_deg_mean", "size_error_mm_mean",
-         "pipeline_ms_median", "render_ms_median"}
+         "pipeline_ms_median", "render_ms_median", "pipeline_cpu_ms_median"}
 
 
 def test_random_scenes_have_twins_and_stacks() -> None:

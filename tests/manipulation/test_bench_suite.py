@@ -41,4 +41,8 @@ def test_quick_suite_reports_every_metric() -> None:
     assert 0.0 < by_name["motion_plan_seconds_median"].value < 0.5
     assert by_name["max_penetration_mm"].value <= 2.0
     assert by_name["robot_seconds_per_pick_place_median"].value > 1.0
-    assert all(m.to_json()["params"]["scenes"] == 3 for m in rows)
+    blocks = [m for m in rows if m.params.get("scene") != "clutter"]
+    assert all(m.to_json()["params"]["scenes"] == 3 for m in blocks)
+    clutter = [m for m in rows if m.params.get("scene") == "clutter"]
+    assert [m.name for m in clutter] == ["motion_plan_seconds_median", "motion_plan_seconds_p95"]
+    assert clutter[0].params["solved"] >= 4

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 import pytest
 
@@ -14,9 +16,9 @@ from tests.conftest import SCENES
 
 
 @pytest.fixture(scope="module")
-def worlds() -> dict[str, World]:
+def worlds() -> Iterator[dict[str, World]]:
     out = {n: World(load_scene(SCENES / f"{n}.yaml")) for n in ("blocks", "twins", "kitchen")}
-    yield out  # type: ignore[misc]
+    yield out
     for w in out.values():
         w.close()
 

@@ -105,3 +105,10 @@ def test_size_is_averaged_over_frames() -> None:
         out = tr.update([_block("", 0.5, -0.25, edge=edge), _block("", 0.5, 0.25)], 0.2 * k)
     size = {d.id: d.size_m for d in out}["red block 1"]
     assert all(abs(v - 0.05) < 0.0015 for v in size)
+
+
+def test_a_held_object_keeps_its_size() -> None:
+    tr = _seeded()
+    lifted = Detection("", "block", "red", (0.5, -0.25, 0.3), 0.0, (0.05, 0.05, 0.32), 1.0, 0.2)
+    out = tr.update([lifted, _block("", 0.5, 0.25)], 0.2, keep=["red block 1"])
+    assert {d.id: d.size_m for d in out}["red block 1"] == (0.05, 0.05, 0.05)

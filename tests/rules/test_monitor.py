@@ -7,6 +7,7 @@ from datetime import datetime
 
 import pytest
 
+from marcer.actions import Action
 from marcer.errors import ErrorCode
 from marcer.rules import (
     EventKind,
@@ -260,6 +261,5 @@ def test_manage_rules(kitchen: SceneGraph) -> None:
         m.get("b")
 
 
-def _acts(*ops: str) -> tuple:  # type: ignore[type-arg]
-    from marcer.actions import Action
+def _acts(*ops: str) -> tuple[Action, ...]:
     return tuple(Action(op) for op in ops)

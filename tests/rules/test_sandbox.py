@@ -298,3 +298,23 @@ def test_validation_is_fast() -> None:
     for _ in range(200):
         validate(src)
     assert (time.perf_counter() - start) / 200 < 0.005
+
+
+def test_every_api_name_is_implemented(kitchen: SceneGraph) -> None:
+    from marcer.rules.program import _Interpreter
+    from marcer.rules.sandbox import API
+
+    assert set(_Interpreter(kitchen, None, 10).api) == set(API)
+
+
+def test_running_accepted_programs_touches_nothing_outside(kitchen: SceneGraph) -> None:
+    from marcer.bench.rules import EXTRA_PROGRAMS, PROGRAMS
+
+    sources = [p.format(i=i, zone="zone 1", obj="cheezit", color="red")
+               for i, p in enumerate(PROGRAMS)] + EXTRA_PROGRAMS
+    programs = [validate(src) for src in sources]
+    put(kitchen, "cheezit", "zone 2")
+    with audited() as events:
+        results = [run(p, kitchen) for p in programs]
+    assert events == []  # no file, import, compile, exec, subprocess or socket event at all
+    assert any(r.actions for r in results)

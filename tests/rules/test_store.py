@@ -93,7 +93,7 @@ def test_wal_mode(tmp_path: Path) -> None:
 
 
 CHILD = textwrap.dedent('''
-    import json, sys
+    import json, os, sys
     from datetime import datetime
     from marcer.rules import RuleMonitor, RuleStore, Rule, TimeTrigger, ZoneTrigger
     from marcer.scene.graph import SceneGraph
@@ -111,8 +111,10 @@ CHILD = textwrap.dedent('''
         m.tick(k * 0.5, datetime(2026, 12, 14, 8, 0), g, busy=True)
     snap = [[r.to_json(), m.state(r.name).to_json()] for r in m.rules()]
     print("READY " + json.dumps(snap), flush=True)
-    i = 0
-    while True:  # keep writing until killed: rules, states and events, one transaction each
+    i, parent = 0, os.getppid()
+    # Keep writing until killed (rules, states, events: one transaction each); stop by
+    # ourselves if orphaned or after a while, so a crashed test run leaves nothing behind.
+    while i < 20000 and os.getppid() == parent:
         m.add(Rule(f"extra_{i}", TimeTrigger(every_s=5), actions=m.get("rule_1").actions or (),
                    source="def extra(self):\\n    self.ready()\\n"))
         print(f"ADDED extra_{i}", flush=True)
@@ -149,3 +151,37 @@ def test_sigkill_mid_use_then_restart_restores_everything(tmp_path: Path) -> Non
         assert extras[:len(added)] == added
         assert len(extras) <= len(added) + 1
         assert store.count_events() >= 40 + len(added)
+
+
+def test_prune_events(tmp_path: Path) -> None:
+    with RuleStore(tmp_path / "r.sqlite3") as store:
+        m = RuleMonitor(store)
+        for i in range(10):
+            m.add(Rule(f"r{i}", TimeTrigger(every_s=1),
+                       source=f"def r{i}(self):\n    self.wave()\n"))
+        assert store.count_events() == 10
+        assert store.prune_events(keep=3) == 7
+        assert [e.rule for e in store.events()] == ["r7", "r8", "r9"]
+
+
+def test_a_tampered_store_cannot_smuggle_a_program_in(tmp_path: Path,
+                                                      kitchen: SceneGraph) -> None:
+    path = tmp_path / "r.sqlite3"
+    with RuleStore(path) as store:
+        RuleMonitor(store).add(Rule("nice", TimeTrigger(every_s=1),
+                                    source="def nice(self):\n    self.wave()\n"))
+    canary = tmp_path / "canary"
+    con = sqlite3.connect(path)
+    data = json.loads(con.execute("SELECT data FROM rules").fetchone()[0])
+    data["source"] = f"def nice(self):\n    open({str(canary)!r}, 'w')\n"
+    con.execute("UPDATE rules SET data=?", (json.dumps(data),))
+    con.commit()
+    con.close()
+    with RuleStore(path) as store:
+        m = RuleMonitor(store)
+        assert not m.get("nice").enabled
+        assert m.events[-1].error == "UNSAFE_RULE"
+        m.enable("nice")
+        Driver(m, kitchen, step_s=0.5).run(3.0)
+        assert any(e.kind == "failed" and e.error == "UNSAFE_RULE" for e in m.events)
+    assert not canary.exists()

@@ -62,12 +62,21 @@ def test_wait_advances_exactly(write_yaml: Any) -> None:
     assert result.sim_seconds == pytest.approx(12.5, abs=0.1)
 
 
-def test_language_steps_fail_clearly_until_language_exists() -> None:
-    result = run_scenario(load_scenario(SCENARIOS / "stack_two.yaml"))
-    assert not result.passed
-    say = result.steps[0]
-    assert say.kind == "say" and not say.passed and "not implemented yet" in say.detail
-    assert "not implemented yet" in result.steps[1].detail
+def test_say_steps_report_the_intent_and_the_physical_result(write_yaml: Any) -> None:
+    path = write_yaml("s.yaml", {"scene": str(SCENES / "blocks.yaml"), "steps": [
+        {"say": "put the green block on the red block"},
+        {"expect": {"on": [["green block", "blue block"]]}},
+        {"expect": {"error": "none", "holding": "nothing"}},
+    ]})
+    result = run_scenario(load_scenario(path))
+    say, wrong, right = result.steps
+    assert say.passed and say.intent == {"type": "goal", "literals": [
+        ["on", "green block", "red block"]]}
+    # Blue was on red: the robot set it aside, so the green block rests on red, not blue.
+    assert not wrong.passed and "green block is not on blue block (it rests on red block)" \
+        in wrong.detail
+    assert [a[0] for a in wrong.actions] == ["pick", "place", "pick", "place"]
+    assert right.passed and right.actions == []  # already reported by the previous expect
 
 
 @pytest.mark.parametrize(("steps", "words"), [

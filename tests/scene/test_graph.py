@@ -83,7 +83,7 @@ def test_shelves_and_areas() -> None:
     assert ("shelf", "top shelf", "has_part") in g.edges()
     assert g.support_of("box") == "table"
     assert g.objects_in("mat") == ["box", "lid"]
-    assert g.supported_by("mat") == ["box", "lid"]
+    assert g.supported_by("mat") == ["box"]
     assert g.support_of("lid") == "box"
     assert ("mat", "box", "has_inside") in g.edges()
     g.update(_moved(g, "box", (0.42, -0.1, 0.02)))
@@ -210,3 +210,13 @@ def test_a_scene_object_that_returns_keeps_its_identity() -> None:
     back = Detection("cheezit", "box", "red", (0.6, -0.3, 0.075), 0.0, (0.05, 0.11, 0.15))
     g.update([*g.detections(), back])
     assert g.objects(category="snacks") == ["cheezit", "pringles"]
+
+
+def test_the_held_object_keeps_its_size() -> None:
+    g = _graph("twins")
+    g.set_held("red block 1")
+    lifted = [replace(d, position=(0.5, -0.25, 0.3), size_m=(0.05, 0.05, 0.32))
+              if d.id == "red block 1" else d for d in g.detections()]
+    g.update(lifted)
+    assert g.object("red block 1").size_m == (0.05, 0.05, 0.05)
+    assert g.object("red block 1").position[2] == 0.3

@@ -15,6 +15,7 @@ from typing import Any
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.manipulation import Manipulator, RunResult, Solution, TaskRequest
+from marcer.manipulation.verify import planned_penetration_mm
 from marcer.scene.relations import Relations
 from marcer.scene.spec import NAMED_COLORS, SceneSpec, parse_scene
 from marcer.sim.world import World
@@ -72,15 +73,19 @@ class _Tally:
         self.pick_place: list[bool] = []
         self.stack: list[bool] = []
         self.free_moves: list[float] = []
+        self.rrt_moves: list[float] = []
         self.task_plans: list[float] = []
         self.checks: list[int] = []
         self.robot_s: list[float] = []
         self.penetration_mm = 0.0
+        self.planned_penetration_mm = 0.0
         self.failures: list[str] = []
 
     def add(self, r: RunResult) -> None:
         if isinstance(r.plan, Solution):
             self.free_moves.extend(r.plan.free_move_seconds)
+            self.rrt_moves.extend(t for t, rrt in zip(r.plan.free_move_seconds,
+                                                      r.plan.free_move_rrt, strict=True) if rrt)
             self.task_plans.append(r.plan.planning_seconds)
             self.checks.append(r.plan.collision_checks)
         if r.report is not None:
@@ -89,11 +94,22 @@ class _Tally:
             self.failures.append(f"{r.failure.code.value}: {r.failure.detail}")
 
 
+def _run_checked(m: Manipulator, world: World, request: TaskRequest,
+                 tally: _Tally) -> RunResult:
+    """Run a request, and re-check the executed plan densely in the planning copy."""
+    state, width, held = world.state(), world.robot.gripper_width(), m.memory.held
+    result = m.run(world, request)
+    if isinstance(result.plan, Solution) and result.ok:
+        depth = planned_penetration_mm(m.scene, result.plan, dict(state.objects), width, held)
+        tally.planned_penetration_mm = max(tally.planned_penetration_mm, depth)
+    return result
+
+
 def _move(m: Manipulator, world: World, obj: str, target: str, tally: _Tally) -> bool:
     """Pick obj and place it on target; True if physics then shows obj on target."""
-    results = [m.run(world, TaskRequest("pick", object=obj))]
+    results = [_run_checked(m, world, TaskRequest("pick", object=obj), tally)]
     if results[0].ok:
-        results.append(m.run(world, TaskRequest("place", target=target)))
+        results.append(_run_checked(m, world, TaskRequest("place", target=target), tally))
     for r in results:
         tally.add(r)
     m.reset()
@@ -131,6 +147,54 @@ def med(xs: list[float]) -> float:
     return float(statistics.median(xs)) if xs else 0.0
 
 
+CLUTTER = {
+    "name": "clutter",
+    "surfaces": [
+        {"name": "left table", "kind": "table", "center": [0.5, -0.3], "size": [0.4, 0.36]},
+        {"name": "right table", "kind": "table", "center": [0.5, 0.3], "size": [0.4, 0.36]},
+        {"name": "shelf", "kind": "shelf", "center": [0.1, 0.6], "size": [0.36, 0.36],
+         "levels": [{"name": "bottom shelf", "top": 0.02},
+                    {"name": "top shelf", "top": 0.3, "depth": 0.14}]}],
+    "objects": [
+        {"name": f"box {i}", "kind": "box", "color": "gray", "size": [0.06, 0.06, 0.25],
+         "on": table, "at": at}
+        for i, (table, at) in enumerate([("left table", [0.45, -0.3]),
+                                         ("right table", [0.45, 0.3]),
+                                         ("right table", [0.6, 0.2])])],
+}
+
+
+def clutter_free_moves(seed: int, n: int) -> tuple[list[float], list[bool]]:
+    """Plan free moves between random collision-free arm poses among tall boxes and a shelf.
+
+    Block scenes are open enough that most free moves are a checked straight joint
+    line; these problems make RRTConnect do the work. Returns the planning times of the
+    moves that needed it, and whether each such move found a path.
+    """
+    spec = parse_scene(CLUTTER, file="<clutter>")
+    m = Manipulator(spec, seed=seed)
+    rng = random.Random(seed)
+    scene, motion = m.scene, m.motion
+    lo, hi = motion.limits.lower, motion.limits.upper
+    times: list[float] = []
+    solved: list[bool] = []
+    try:
+        scene.set_q(list(scene.robot.model.home), scene.robot.model.gripper_opening_m)
+        while len(times) < n:
+            qs: list[list[float]] = []
+            while len(qs) < 2:
+                q = [rng.uniform(a, b) for a, b in zip(lo, hi, strict=True)]
+                if scene.valid(q) and scene.ee_pose().position[2] > 0.05:
+                    qs.append(q)
+            result = motion.connect(qs[0], qs[1])
+            if motion.stats.free_move_rrt[-1]:
+                times.append(motion.stats.free_move_seconds[-1])
+                solved.append(not isinstance(result, str))
+    finally:
+        m.close()
+    return times, solved
+
+
 def _p95(values: list[float]) -> float:
     if not values:
         return 0.0
@@ -148,19 +212,28 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
         rng = random.Random(opts.seed * 1000 + i)
         run_scene(random_block_scene(rng, i), rng, tally, opts.seed)
         progress.advance()
+    n_moves = 5 if opts.quick else int(opts.extra.get("clutter_moves", 40))
+    clutter_s, clutter_ok = clutter_free_moves(opts.seed, n_moves)
     params = {"scenes": n, "blocks": "3-8", "seed": opts.seed}
+    moves = {**params, "per": "free move", "moves": len(tally.free_moves),
+             "needing_rrt": len(tally.rrt_moves)}
+    hard = {"scene": "clutter", "per": "free move needing RRTConnect", "moves": n_moves,
+            "solved": sum(clutter_ok), "seed": opts.seed}
     return [
         Metric("pick_place_success_rate", rate(tally.pick_place), "ratio", params),
         Metric("stack_success_rate", rate(tally.stack), "ratio", params),
-        Metric("motion_plan_seconds_median", med(tally.free_moves), "s",
-               {**params, "per": "free move"}),
-        Metric("motion_plan_seconds_p95", _p95(tally.free_moves), "s",
-               {**params, "per": "free move"}),
+        Metric("motion_plan_seconds_median", med(tally.free_moves), "s", moves),
+        Metric("motion_plan_seconds_p95", _p95(tally.free_moves), "s", moves),
+        Metric("motion_plan_seconds_median", med(clutter_s), "s", hard),
+        Metric("motion_plan_seconds_p95", _p95(clutter_s), "s", hard),
         Metric("motion_plan_seconds_median", med(tally.task_plans), "s",
                {**params, "per": "task"}),
         Metric("motion_plan_seconds_p95", _p95(tally.task_plans), "s", {**params, "per": "task"}),
         Metric("robot_seconds_per_pick_place_median", med(tally.robot_s), "s", params),
-        Metric("max_penetration_mm", tally.penetration_mm, "mm", params),
+        Metric("max_penetration_mm", tally.penetration_mm, "mm",
+               {**params, "checked": "in physics, every 1/240 s tick"}),
+        Metric("max_penetration_mm", tally.planned_penetration_mm, "mm",
+               {**params, "checked": "planned trajectories replayed at 0.01 rad"}),
         Metric("collision_checks_per_plan_median", med([float(c) for c in tally.checks]),
                "checks", params),
     ]

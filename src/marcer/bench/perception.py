@@ -133,9 +133,11 @@ class _Scores:
     yaw_deg: list[float] = field(default_factory=list)
     size_mm: list[float] = field(default_factory=list)
     pipeline_ms: list[float] = field(default_factory=list)
+    pipeline_cpu_ms: list[float] = field(default_factory=list)
     render_ms: list[float] = field(default_factory=list)
 
     def add(self, world: World, truth: dict[str, ObjectState], dets: list[Detection]) -> None:
+        """Score one frame's detections against the true objects."""
         self.truth += len(truth)
         self.detected += len(dets)
         for name, j in match(truth, dets):
@@ -149,9 +151,11 @@ class _Scores:
             self.size_mm.append(1000 * float(np.mean(np.abs(np.subtract(key_d, key_o)))))
 
     def metrics(self, noise_mm: float) -> list[Metric]:
+        """The suite's rows for one noise level."""
         p = {"noise_mm": noise_mm}
 
         def mean(v: list[float]) -> float:
+            """Mean rounded to 3 places (NaN when empty)."""
             return round(statistics.fmean(v), 3) if v else float("nan")
 
         return [
@@ -164,6 +168,9 @@ class _Scores:
             Metric("size_error_mm_mean", mean(self.size_mm), "mm", p),
             Metric("pipeline_ms_median", round(statistics.median(self.pipeline_ms), 2), "ms", p),
             Metric("render_ms_median", round(statistics.median(self.render_ms), 2), "ms", p),
+            # CPU time as well: on a shared machine, wall time also counts the others' work.
+            Metric("pipeline_cpu_ms_median", round(statistics.median(self.pipeline_cpu_ms), 2),
+                   "ms", p),
         ]
 
 
@@ -177,9 +184,10 @@ def _scene_scores(seeds: list[int], noises_mm: list[float], progress: Progress) 
             for noise in noises_mm:
                 pipe = RgbdPipeline(world.layout, RgbdConfig(depth_noise_m=noise / 1000, seed=seed))
                 image = image or world.render(pipe.camera, hide_zones=True)
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 dets = pipe.run(image)
                 scores[noise].pipeline_ms.append((time.perf_counter() - t0) * 1000)
+                scores[noise].pipeline_cpu_ms.append((time.process_time() - c0) * 1000)
                 scores[noise].render_ms.append(image.render_ms)
                 scores[noise].add(world, truth, dets)
         progress.advance()

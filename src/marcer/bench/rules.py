@@ -91,8 +91,9 @@ def _move(graph: SceneGraph, name: str, xy: tuple[float, float]) -> None:
     graph.update(dets)
 
 
-def _tick_costs(n: int, ticks: int, seed: int, store: RuleStore | None) -> list[float]:
-    """Wall seconds of each monitor tick while objects move in and out of zones."""
+def _tick_costs(n: int, ticks: int, seed: int,
+                store: RuleStore | None) -> tuple[list[float], list[float]]:
+    """Wall and CPU seconds of each monitor tick while objects move in and out of zones."""
     graph = bench_scene(seed)
     monitor = RuleMonitor(store)
     for r in mixed_rules(n, graph, seed):
@@ -100,7 +101,9 @@ def _tick_costs(n: int, ticks: int, seed: int, store: RuleStore | None) -> list[
     rng = random.Random(seed)
     objects = graph.objects()
     home = {o: graph.object(o).position[:2] for o in objects}
-    costs, busy_until, running = [], -1, None
+    costs: list[float] = []
+    cpu: list[float] = []
+    busy_until, running = -1, None
     for k in range(ticks):
         if k % 60 == 30:  # a person moves a block every quarter second (not timed)
             o = rng.choice(objects)
@@ -110,13 +113,14 @@ def _tick_costs(n: int, ticks: int, seed: int, store: RuleStore | None) -> list[
             monitor.finished(running)
             running = None
         now_s = k * TICK_S
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = monitor.tick(now_s, START + timedelta(seconds=now_s), graph,
                            busy=running is not None)
         costs.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
         if out:
             running, busy_until = out[0].id, k + ROBOT_BUSY_TICKS
-    return costs
+    return costs, cpu
 
 
 def _latency_ticks(n: int, seed: int, trials: int) -> list[int]:
@@ -146,9 +150,23 @@ def _latency_ticks(n: int, seed: int, trials: int) -> list[int]:
     return out
 
 
+EXTRA_PROGRAMS = [
+    "def cheezit_to_top_shelf(self):\n    if self.check_condition('cheezit', 'zone 2'):\n"
+    "        self.pick('cheezit')\n        self.place('top shelf')\n        self.done()\n",
+    "def water_plants(self):\n    if not self.holding('bottle'):\n        self.pick('bottle')\n"
+    "    self.pour('glass')\n    self.place('left table')\n",
+    "def clean(self):\n    self.pick('sponge')\n    self.wipe('right table')\n"
+    "    self.place('right table')\n    self.ready()\n",
+    "def greet(self):\n    for name in ['cheezit', 'pringles']:\n"
+    "        if self.is_on(name, 'left table') and name != 'glass':\n            self.wave()\n"
+    "            break\n",
+]
+"""MARCER-style programs as the grammar or an LLM writes them (validated, never run here)."""
+
+
 def _validate_ms(repeats: int) -> list[float]:
     sources = [p.format(i=i, zone="zone 1", obj="block 1", color="red")
-               for i, p in enumerate(PROGRAMS)]
+               for i, p in enumerate(PROGRAMS)] + EXTRA_PROGRAMS
     per: list[float] = []
     for src in sources:
         validate(src)
@@ -157,6 +175,10 @@ def _validate_ms(repeats: int) -> list[float]:
             validate(src)
         per.append((time.perf_counter() - t0) / repeats * 1000)
     return per
+
+
+def _p95(sorted_values: list[float]) -> float:
+    return sorted_values[min(len(sorted_values) - 1, int(0.95 * len(sorted_values)))]
 
 
 @suite("rules")
@@ -169,12 +191,15 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             with RuleStore(Path(tmp) / f"bench-{n}.sqlite3") as store:
-                costs = sorted(_tick_costs(n, ticks, opts.seed, store))
-            params = {"rules": n, "objects": 30, "ticks": ticks}
-            med = statistics.median(costs) * 1000
+                wall, cpu = (sorted(x) for x in _tick_costs(n, ticks, opts.seed, store))
+            params = {"rules": n, "objects": 30, "ticks": ticks, "store": "sqlite"}
+            med = statistics.median(wall) * 1000
+            # CPU time too: on a shared machine the wall-clock tail is mostly other processes.
             metrics += [Metric("tick_ms", round(med, 4), "ms", params),
-                        Metric("tick_ms_p95", round(costs[int(0.95 * len(costs))] * 1000, 4),
-                               "ms", params),
+                        Metric("tick_ms_p95", round(_p95(wall) * 1000, 4), "ms", params),
+                        Metric("tick_cpu_ms", round(statistics.median(cpu) * 1000, 4), "ms",
+                               params),
+                        Metric("tick_cpu_ms_p95", round(_p95(cpu) * 1000, 4), "ms", params),
                         Metric("tick_us_per_rule", round(med * 1000 / n, 3), "us", params)]
             progress.advance()
     per = _validate_ms(20 if opts.quick else 200)

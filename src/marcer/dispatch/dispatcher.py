@@ -141,12 +141,13 @@ class ActionDispatcher:
             if self._timer <= 0:
                 self._verify()
 
-    def _publish(self, state: State, **kw: object) -> None:
+    def _publish(self, state: State, *, error: ErrorCode | None = None, what: str = "",
+                 message: str = "") -> None:
         self.state = state
         job = self.job
         progress = job.done_count / max(job.total, 1) if job else 0.0
-        self.ports.publish(Feedback(state, self._label(), progress=progress,  # type: ignore[arg-type]
-                                    job=job.id if job else 0, **kw))
+        self.ports.publish(Feedback(state, self._label(), progress=progress, error=error,
+                                    what=what, message=message, job=job.id if job else 0))
 
     def _label(self) -> str:
         return str(self.action) if self.action else ""

@@ -35,4 +35,6 @@ def answer(query: QueryIntent, graph: SceneGraph) -> str:
         things = graph.objects_in(subject)
         return f"In the {subject}: {_list(things)}." if things else f"The {subject} is empty."
     things = graph.supported_by(subject)
-    return f"On the {subject}: {_list(things)}." if things else f"There is nothing on the {subject}."
+    if not things:
+        return f"There is nothing on the {subject}."
+    return f"On the {subject}: {_list(things)}."

@@ -34,7 +34,8 @@ class ApprovalSession:
     def propose(self, draft: RuleDraftIntent) -> str:
         """Show a draft; returns the question to ask."""
         self.pending = draft
-        return f"{draft.description} Shall I add this rule?"
+        note = f"{draft.note} " if draft.note else ""
+        return f"{note}{draft.description} Shall I add this rule?"
 
     def answer(self, approval: ApprovalIntent, resolver: Resolver,
                now_s: float | None = None) -> ApprovalResult:

@@ -111,6 +111,8 @@ class RuleDraftIntent:
     utterance: str = ""
     rule: Any = None
     """The rules package's Rule, ready for the monitor once approved."""
+    note: str = ""
+    """Something the person must be told first (e.g. the LLM was unavailable)."""
 
     def to_json(self) -> dict[str, Any]:
         """{"type": "rule_draft", "trigger": {...}, "actions": [...], "source", "description"}"""

@@ -24,6 +24,7 @@ from marcer.language.intents import (
 from marcer.language.lexicon import normalize, strip_wake_word
 from marcer.language.parser import CommandParser, ParseError
 from marcer.language.reference import Context, Resolver, parse_phrase
+from marcer.language.rulegen import draft_rule
 from marcer.scene.graph import SceneGraph
 
 _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|approved|do it|"
@@ -64,11 +65,12 @@ class Interpreter:
     """Interprets utterances one after another, remembering the conversation."""
 
     def __init__(self, graph: SceneGraph, *, wake_word: str = "hey fetch",
-                 rule_parser: RuleParser | None = None):
+                 rule_parser: RuleParser | None = draft_rule):
         self.graph = graph
         self.wake_word = wake_word
         self.context = Context()
         self.rule_parser = rule_parser
+        """Stage (a)-(c) rule generation; the grammar's by default, an LLM's when configured."""
         self.pending: _Pending | None = None
         self.draft_pending = False
         """Set by the approval session while a draft waits for yes / no / feedback."""

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from marcer.actions import Action
 from marcer.errors import ErrorCode
 from marcer.language.intents import ActionsIntent, GoalIntent, Intent, QueryIntent, StopIntent
+from marcer.language.lexicon import COLORS
 from marcer.language.reference import Phrase, ReferenceError_, Resolver, parse_phrase
 from marcer.planning.goals import Goal, Literal
 
@@ -28,7 +29,8 @@ _POUR = re.compile(r"^pour (?:out )?(?:some |the |a little )?(?:(?:water|liquid|
 _WIPE = re.compile(r"^(?:wipe|clean|scrub)(?: down)? (?P<surface>.+?)(?: with (?P<tool>.+))?$")
 _PICK = re.compile(r"^(?:pick up|get|hold|fetch) (?P<a>.+)$")
 _PUT_DOWN = re.compile(r"^put down(?: (?P<a>.+))?$|^put (?P<b>.+) down$")
-_UNSTACK = re.compile(r"^(?:unstack|take off|remove) (?P<a>.+?)(?: (?:from|off)(?: of)? .+)?$")
+_UNSTACK = re.compile(r"^(?:unstack|take off|remove|take|get|lift) (?P<a>.+?)(?: (?:from|off)"
+                      r"(?: of)? (?P<b>(?:(?!\bto\b).)+))?$")
 _CLEAR = re.compile(r"^(?:clear(?: off)?|free up|uncover) (?P<a>.+)$")
 _TOWER = re.compile(r"^(?:build|make|stack) (?:a |me a )?(?:tower|stack|pile)(?: of| with| from)? "
                     r"(?P<list>.+)$")
@@ -84,8 +86,8 @@ class CommandParser:
         raise ParseError(ErrorCode.NOT_UNDERSTOOD, t)
 
     def _handlers(self) -> list[Callable[[str], Intent | None]]:
-        return [self._query, self._simple_actions, self._pour, self._wipe, self._put_down, self._pick, self._unstack, self._clear, self._declarative,
-                self._move]
+        return [self._query, self._simple_actions, self._pour, self._wipe, self._put_down,
+                self._pick, self._unstack, self._clear, self._declarative, self._move]
 
     # -- queries --------------------------------------------------------------------------
     def _query(self, t: str) -> Intent | None:
@@ -129,7 +131,8 @@ class CommandParser:
         if source == target:
             raise ParseError(ErrorCode.SAME_OBJECT, source)
         home = self.g.support_of(source) or self._main_table()
-        return ActionsIntent((Action("pick", source), Action("pour", target), Action("place", home)))
+        return ActionsIntent((Action("pick", source), Action("pour", target),
+                              Action("place", home)))
 
     def _liquid(self) -> str:
         full = [o.name for o in self.g.spec.objects if o.contains and o.name in self.g.objects()]
@@ -167,7 +170,7 @@ class CommandParser:
 
     def _unstack(self, t: str) -> Intent | None:
         m = _UNSTACK.match(t)
-        if not m:
+        if not m or (not m.group("b") and t.split()[0] in ("take", "get", "lift")):
             return None
         obj = self._one(m.group("a"))
         support = self.g.support_of(obj)
@@ -295,6 +298,8 @@ class CommandParser:
         place = self.r.place(text)
         if place is not None:
             return Target(place, True)
+        if text in ("itself", "it self", "the same one", "the same block"):
+            raise ParseError(ErrorCode.SAME_OBJECT, self.r.context.last or "it")
         phrase = self._phrase(text)
         if not (phrase.name or phrase.colors or phrase.kind or phrase.generic or phrase.pronoun
                 or phrase.category or phrase.extremes):
@@ -302,7 +307,8 @@ class CommandParser:
         try:
             return Target(self.r.one(phrase, inherit_kind=inherit), False)
         except ReferenceError_ as exc:
-            if exc.code is ErrorCode.UNKNOWN_OBJECT and not (phrase.colors or phrase.generic):
+            known = phrase.name or phrase.kind or any(c in COLORS for c in phrase.colors)
+            if exc.code is ErrorCode.UNKNOWN_OBJECT and not known:
                 raise ParseError(ErrorCode.UNKNOWN_PLACE, text) from None
             raise ParseError(exc.code, exc.what, exc.candidates, words=text) from None
 

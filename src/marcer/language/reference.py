@@ -111,20 +111,33 @@ def _read_words(phrase: Phrase, words: list[str], graph: SceneGraph) -> None:
     if words and words[0] in ALL_WORDS or (len(words) > 1 and " ".join(words[:2]) == "all of"):
         phrase.quantifier = "all"
         words = [w for w in words if w not in ALL_WORDS and w != "of"]
-    joined = " ".join(words)
-    if phrase.relation is None and joined in ANYTHING or (
-            words and words[0] in ("anything", "something", "everything")):
-        phrase.quantifier = "any" if words[0] != "everything" else "all"
-        return
-    if joined in names:
-        phrase.name = names[joined]
-        return
-    if joined in ("it", "that", "this", "that one", "this one", "them"):
-        phrase.pronoun = "it"
+    if _whole(phrase, words, names):
         return
     if words and words[0] == "other":
         phrase.pronoun = "other"
         words = words[1:]
+    _features(phrase, words, names, categories)
+
+
+def _whole(phrase: Phrase, words: list[str], names: dict[str, str]) -> bool:
+    """The words as a whole: anything, a name or alias, or a pronoun."""
+    joined = " ".join(words)
+    if phrase.relation is None and joined in ANYTHING or (
+            words and words[0] in ("anything", "something", "everything")):
+        phrase.quantifier = "any" if words[0] != "everything" else "all"
+        return True
+    if joined in names:
+        phrase.name = names[joined]
+        return True
+    if joined in ("it", "that", "this", "that one", "this one", "them"):
+        phrase.pronoun = "it"
+        return True
+    return False
+
+
+def _features(phrase: Phrase, words: list[str], names: dict[str, str],
+              categories: set[str]) -> None:
+    """Colour, size, extremes, kind, category and names, word by word."""
     for w in words:
         sw = _singular(w)
         if w in COLORS:
@@ -172,9 +185,9 @@ class Resolver:
                 pool = [n for n in g.objects(kind=kind or lo.kind) if n != self.context.last]
             return pool
         if phrase.quantifier == "any" and not (phrase.colors or kind or phrase.category):
-            found = g.objects()
-            return self._related(found, *phrase.relation) if phrase.relation else found
-        colors = phrase.colors or [None]  # type: ignore[list-item]
+            every = g.objects()
+            return self._related(every, *phrase.relation) if phrase.relation else every
+        colors: list[str | None] = list(phrase.colors) or [None]
         found: list[str] = []
         for c in colors:
             if c is not None and c not in COLORS:
@@ -226,7 +239,10 @@ class Resolver:
 
     def place(self, text: str) -> str | None:
         """The surface, board, shelf, area or zone a phrase names, or None."""
-        t = " ".join(w for w in text.lower().split() if w not in DETERMINERS)
+        words = text.lower().split()
+        while words and words[0] in DETERMINERS:
+            words = words[1:]
+        t = " ".join(words)
         g = self.graph
         hit = g.resolve(t)
         if hit is not None and hit not in g.objects() and hit != "gripper":
@@ -245,7 +261,12 @@ class Resolver:
             raise ReferenceError_(ErrorCode.UNKNOWN_OBJECT, f"the {_plain(phrase)}")
         if len(found) > 1:
             raise ReferenceError_(ErrorCode.AMBIGUOUS_REFERENCE, _plain(phrase), sorted(found))
-        self.remember(found[0], found)
+        # "The other one" next means the rest of what the words alone could have meant.
+        bare = Phrase(phrase.text, colors=phrase.colors, kind=phrase.kind, size=phrase.size,
+                      category=phrase.category)
+        among = self.candidates(bare, inherit_kind) if not (phrase.name or phrase.pronoun) \
+            else found
+        self.remember(found[0], among)
         return found[0]
 
     def remember(self, name: str, among: list[str] | None = None) -> None:

@@ -192,7 +192,9 @@ class Executor:
     def _check_contacts(self, seg: Segment) -> None:
         labels, cid = self.world.labels, self.world.client
         held = self.report.holding
-        allowed_robot = {*seg.allowed_contacts, *([held] if held else [])}
+        # The hand may touch the objects it handles, never a table, board or tray.
+        allowed_robot = {n for n in seg.allowed_contacts if n in self.world.objects}
+        allowed_robot |= {held} if held else set()
         worst, worst_name = 0.0, ""
         for c in p.getContactPoints(bodyA=self.robot.body, physicsClientId=cid):
             name = labels.get(c[2], "?")

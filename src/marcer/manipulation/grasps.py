@@ -140,6 +140,17 @@ def support_name(layout: Layout, state: WorldState, name: str) -> str | None:
     return Relations(layout, state).support_of(name)
 
 
+def body_label(layout: Layout, name: str) -> str:
+    """The name the world gives the bodies of a support: a board's shelf, an area's surface."""
+    region = layout.regions.get(name)
+    while region is not None and region.kind in ("board", "area") and region.parent:
+        if region.kind == "board":
+            return region.parent
+        name = region.parent
+        region = layout.regions.get(name)
+    return name
+
+
 def support_top(layout: Layout, objects: Mapping[str, ObjectState], support: str | None) -> float:
     """The height of a support's top face."""
     if support is None:

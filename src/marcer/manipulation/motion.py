@@ -46,6 +46,8 @@ class MotionStats:
     """What planning cost: free-move times, collision checks, how many moves."""
 
     free_move_seconds: list[float] = field(default_factory=list)
+    free_move_rrt: list[bool] = field(default_factory=list)
+    """Per free move: whether it needed RRTConnect (else the straight joint line was free)."""
     collision_checks: int = 0
 
 
@@ -167,6 +169,7 @@ class Motion:
         """A collision-free joint path from q_start to q_goal (OMPL RRTConnect), or a reason."""
         t0 = time.perf_counter()
         checks0 = self.scene.checks
+        used_rrt = False
         try:
             self._keep_upright(q_start, q_goal)
             margin = MARGIN_M
@@ -179,8 +182,11 @@ class Motion:
                     return "the start of the free move is in collision"
                 if not self.scene.valid(q_goal, margin_m=margin):
                     return "the goal of the free move is in collision"
+            # The straight joint line, checked as densely as any RRT path, is the best
+            # answer when it is free: RRTConnect would find it too, only slower and bent.
             if self.dense_ok([q_start, q_goal], margin):
                 return densify([q_start, q_goal], WAYPOINT_STEP_RAD)
+            used_rrt = True
             for _ in range(attempts):
                 path = self._rrt(q_start, q_goal, margin)
                 if path is not None and self.dense_ok(path, margin):
@@ -189,6 +195,7 @@ class Motion:
         finally:
             self.scene.upright_cos = None
             self.stats.free_move_seconds.append(time.perf_counter() - t0)
+            self.stats.free_move_rrt.append(used_rrt)
             self.stats.collision_checks += self.scene.checks - checks0
 
     def _keep_upright(self, q_start: list[float], q_goal: list[float]) -> None:
@@ -227,8 +234,13 @@ class Motion:
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
         if not ss.solve(self.timeout_s) or not ss.haveExactSolutionPath():
             return None
-        ss.simplifySolution(0.2)
         path = ss.getSolutionPath()
+        # A bounded simplification: SimpleSetup.simplifySolution runs its whole pipeline
+        # (often 0.1-0.3 s, far more than the search); shortcutting does most of the good.
+        simplifier = ss.getPathSimplifier()
+        simplifier.reduceVertices(path)
+        simplifier.partialShortcutPath(path)
+        simplifier.reduceVertices(path)
         return [[path.getState(k)[i] for i in range(7)] for k in range(path.getStateCount())]
 
     def dense_ok(self, path: list[list[float]], margin_m: float = MARGIN_M, **ignore: set[int],

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
+import numpy as np
 import pybullet as p
 
 from marcer.manipulation.geometry import Transform
@@ -28,6 +29,10 @@ AWAY_Z_M = -10.0
 _SELF_PAIRS: tuple[tuple[int, int], ...] = tuple(
     (a, b) for a in (5, 6, 8, 9, 10) for b in (-1, 0, 1, 2) if a - b > 2)
 _ARM_LINKS_FOR_HELD: tuple[int, ...] = (-1, 0, 1, 2, 3, 4, 5)
+# Rows of the link-box arrays (base at row 0) for the pairs above, for vectorised culling.
+_SELF_A = np.array([a + 1 for a, _ in _SELF_PAIRS])
+_SELF_B = np.array([b + 1 for _, b in _SELF_PAIRS])
+_HELD_ROWS = np.array([link + 1 for link in _ARM_LINKS_FOR_HELD])
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,12 @@ class PlanningScene:
         self.floor = next(b for b, n in self.world.labels.items() if n == "floor")
         # Objects never simulated here: gravity off so nothing could drift even if stepped.
         p.setGravity(0, 0, 0, physicsClientId=self.client)
+        # Links with geometry, base (-1) first, so that link l sits at row l + 1.
+        self._links = list(range(-1, self.robot.fingers[-1] + 1))
+        self._box_cache: dict[int, np.ndarray] = {}
+        self._obstacle_cache: dict[tuple[int | None, frozenset[int]],
+                                   tuple[list[int], np.ndarray, np.ndarray]] = {}
+        self._refresh_boxes()
 
     # -- state ------------------------------------------------------------------------
     def sync(self, objects: Mapping[str, ObjectState], q: list[float], width_m: float,
@@ -71,6 +82,7 @@ class PlanningScene:
             else:
                 pose = (obj.position, obj.orientation)
             p.resetBasePositionAndOrientation(body, *pose, physicsClientId=self.client)
+        self._refresh_boxes()
         self.attached = None
         self.set_q(q, width_m)
         if held is not None and held in objects:
@@ -80,8 +92,8 @@ class PlanningScene:
 
     def set_q(self, q: list[float] | tuple[float, ...], width_m: float | None = None) -> None:
         """Put the copy's arm at q (and the fingers at width); carry the held object along."""
-        for j, v in zip(self.robot.arm, q, strict=True):
-            p.resetJointState(self.body, j, v, physicsClientId=self.client)
+        p.resetJointStatesMultiDof(self.body, self.robot.arm, targetValues=[[v] for v in q],
+                                   physicsClientId=self.client)
         if width_m is not None:
             for f in self.robot.fingers:
                 p.resetJointState(self.body, f, width_m / 2, physicsClientId=self.client)
@@ -108,7 +120,23 @@ class PlanningScene:
 
     def detach(self) -> None:
         """Let go of the held object; it stays where it is in the copy."""
+        if self.attached is not None:
+            body = self.object_body(self.attached.name)
+            self._box_cache[body] = np.asarray(p.getAABB(body, physicsClientId=self.client))
+            self._obstacle_cache.clear()
         self.attached = None
+
+    def object_poses(self) -> dict[int, tuple[tuple[float, ...], tuple[float, ...]]]:
+        """Every object's pose in the copy, by body (to roll planning back to)."""
+        return {b: p.getBasePositionAndOrientation(b, physicsClientId=self.client)
+                for b in self.world.objects.values()}
+
+    def restore_poses(self, poses: dict[int, tuple[tuple[float, ...], tuple[float, ...]]],
+                      ) -> None:
+        """Put objects back where object_poses() found them."""
+        for body, (pos, orn) in poses.items():
+            p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=self.client)
+        self._refresh_boxes()
 
     def q(self) -> list[float]:
         """The copy's arm configuration."""
@@ -159,7 +187,68 @@ class PlanningScene:
 
     def clearance_ok(self, margin_m: float, ignore_robot: set[int],
                      ignore_held: set[int]) -> bool:
-        """Whether the copy's current configuration keeps margin_m from every obstacle."""
+        """Whether the copy's current configuration keeps margin_m from every obstacle.
+
+        Bounding boxes cull first; the exact distance query runs only for link /
+        obstacle pairs whose boxes, grown by the margin, overlap.
+        """
+        cid = self.client
+        lo, hi = self._link_boxes()
+        bodies, olo, ohi = self._obstacle_boxes(ignore_robot)
+        near = np.all((lo[:, None, :] - margin_m <= ohi[None]) &
+                      (olo[None] - margin_m <= hi[:, None, :]), axis=2)
+        for li, oi in zip(*np.nonzero(near), strict=True):
+            if p.getClosestPoints(self.body, bodies[oi], margin_m,
+                                  linkIndexA=self._links[li], physicsClientId=cid):
+                return False
+        meet = np.all((lo[_SELF_A] <= hi[_SELF_B]) & (lo[_SELF_B] <= hi[_SELF_A]), axis=1)
+        for k in np.nonzero(meet)[0]:
+            a, b = _SELF_PAIRS[k]
+            if p.getClosestPoints(self.body, self.body, 0.0, linkIndexA=a, linkIndexB=b,
+                                  physicsClientId=cid):
+                return False
+        if self.attached is None:
+            return True
+        held = self.object_body(self.attached.name)
+        hlo, hhi = (np.asarray(v) for v in p.getAABB(held, physicsClientId=cid))
+        bodies, olo, ohi = self._obstacle_boxes(ignore_held)
+        near_held = np.all((hlo - margin_m <= ohi) & (olo - margin_m <= hhi), axis=1)
+        for oi in np.nonzero(near_held)[0]:
+            if p.getClosestPoints(held, bodies[oi], margin_m, physicsClientId=cid):
+                return False
+        rows = _HELD_ROWS
+        meet = np.all((hlo <= hi[rows]) & (lo[rows] <= hhi), axis=1)
+        return not any(p.getClosestPoints(held, self.body, 0.0,
+                                          linkIndexB=_ARM_LINKS_FOR_HELD[k], physicsClientId=cid)
+                       for k in np.nonzero(meet)[0])
+
+    def _link_boxes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lows and highs of the robot links' boxes (base first), each (links, 3)."""
+        boxes = np.array([p.getAABB(self.body, link, physicsClientId=self.client)
+                          for link in self._links])
+        return boxes[:, 0, :], boxes[:, 1, :]
+
+    def _obstacle_boxes(self, ignore: set[int]) -> tuple[list[int], np.ndarray, np.ndarray]:
+        """Obstacle bodies and their boxes' lows and highs (cached between syncs)."""
+        held = self.object_body(self.attached.name) if self.attached else None
+        key = (held, frozenset(ignore))
+        cached = self._obstacle_cache.get(key)
+        if cached is None:
+            bodies = self.obstacles(ignore)
+            boxes = np.array([self._box_cache[b] for b in bodies]).reshape(len(bodies), 2, 3)
+            cached = (bodies, boxes[:, 0, :].copy(), boxes[:, 1, :].copy())
+            self._obstacle_cache[key] = cached
+        return cached
+
+    def _refresh_boxes(self) -> None:
+        cid = self.client
+        self._box_cache = {b: np.asarray(p.getAABB(b, physicsClientId=cid))
+                           for b in (*self.static_bodies, *self.world.objects.values(),
+                                     self.floor)}
+
+    def clearance_ok_exact(self, margin_m: float, ignore_robot: set[int],
+                           ignore_held: set[int]) -> bool:
+        """The same test without culling (slow; the reference the culled test must match)."""
         cid = self.client
         for body in self.obstacles(ignore_robot):
             if p.getClosestPoints(self.body, body, margin_m, physicsClientId=cid):
@@ -211,3 +300,4 @@ class PlanningScene:
     def close(self) -> None:
         """Disconnect the copy."""
         self.world.close()
+

@@ -82,6 +82,9 @@ class Solution:
     """The code reported if execution goes wrong (GRASP_FAILED for a pick, ...)."""
     planning_seconds: float = 0.0
     free_move_seconds: list[float] = field(default_factory=list)
+    """Planning time of each free move (connector)."""
+    free_move_rrt: list[bool] = field(default_factory=list)
+    """Per free move: whether RRTConnect was needed."""
     collision_checks: int = 0
 
     @property

@@ -38,6 +38,18 @@ class Reason:
         return f"{self.stage}: {self.text}"
 
 
+@dataclass(frozen=True)
+class Mark:
+    """Where a plan under construction stood: to roll back to after a failed alternative."""
+
+    segments: int
+    events: int
+    q: list[float]
+    width_m: float
+    attached: Attached | None
+    poses: dict[int, tuple[tuple[float, ...], tuple[float, ...]]]
+
+
 @dataclass
 class PlanBuilder:
     """The plan under construction: segments, events, and where the arm and hand end up."""
@@ -60,18 +72,19 @@ class PlanBuilder:
         """Arm joint velocity limits."""
         return self.scene.robot.model.velocity_limits
 
-    def mark(self) -> tuple[int, int, list[float], float, Attached | None]:
+    def mark(self) -> Mark:
         """A snapshot to roll back to."""
-        return (len(self.segments), len(self.events), list(self.q), self.width_m, self.attached)
+        return Mark(len(self.segments), len(self.events), list(self.q), self.width_m,
+                    self.attached, self.scene.object_poses())
 
-    def restore(self, mark: tuple[int, int, list[float], float, Attached | None]) -> None:
-        """Roll the plan (and the planning copy) back to a snapshot."""
-        n_seg, n_ev, q, width, attached = mark
-        del self.segments[n_seg:]
-        del self.events[n_ev:]
-        self.q, self.width_m, self.attached = q, width, attached
-        self.scene.attached = attached
-        self.scene.set_q(q, width)
+    def restore(self, mark: Mark) -> None:
+        """Roll the plan (and the planning copy, objects included) back to a snapshot."""
+        del self.segments[mark.segments:]
+        del self.events[mark.events:]
+        self.q, self.width_m, self.attached = list(mark.q), mark.width_m, mark.attached
+        self.scene.restore_poses(mark.poses)
+        self.scene.attached = mark.attached
+        self.scene.set_q(self.q, self.width_m)
 
     def add_arm(self, kind: SegmentKind, label: str, path: list[list[float]],
                 speed: float, allowed: Sequence[str] = ()) -> None:

@@ -63,6 +63,7 @@ class Tracker:
         self.reid_size_ratio = reid_size_ratio
         self.confirm_hits = confirm_hits
         self.tracks: dict[str, Track] = {}
+        self._frozen: set[str] = set()
         self.lost: dict[str, Track] = {}
         """Tracks past their grace period, kept to give an object its old id when it returns."""
 
@@ -104,8 +105,9 @@ class Tracker:
             v = (np.asarray(d.position) - np.asarray(t.last.position)) / dt
             t.velocity = 0.5 * t.velocity + 0.5 * v
         t.hits += 1
-        w = max(0.1, 1.0 / t.hits)  # a running mean that settles: sizes do not change
-        t.size_m = (1 - w) * t.size_m + w * _footprint_key(d.size_m)
+        if t.id not in self._frozen:
+            w = max(0.1, 1.0 / t.hits)  # a running mean that settles: sizes do not change
+            t.size_m = (1 - w) * t.size_m + w * _footprint_key(d.size_m)
         # Report the steadier mean size, its x/y in the order this frame measured them.
         lo, hi, h = (float(v) for v in t.size_m)
         size = (hi, lo, h) if d.size_m[0] >= d.size_m[1] else (lo, hi, h)
@@ -126,10 +128,12 @@ class Tracker:
                keep: Iterable[str] = ()) -> list[Detection]:
         """Fold in one frame's detections; return every live track as a detection with its id.
 
-        Tracks named in keep never expire (the object in the gripper, hidden by the hand).
+        Tracks named in keep (the object in the gripper) never expire and keep their size:
+        hidden by the hand and lifted off its support, it cannot be measured.
         """
         dets = list(detections)
         free = list(range(len(dets)))
+        self._frozen = set(keep)
         # Ids a sensor already knows (motion capture markers) are trusted as they are.
         for j, d in enumerate(dets):
             if d.id and d.id in self.tracks:
@@ -149,9 +153,8 @@ class Tracker:
             tid = d.id or self._new_id(d)
             self.tracks[tid] = Track(tid, d.with_id(tid), size_m=_footprint_key(d.size_m),
                                      last_seen_s=time_s, confirmed=self.confirm_hits <= 1)
-        kept = set(keep)
         for t in [t for t in self.tracks.values()
-                  if time_s - t.last_seen_s > self.grace_s and t.id not in kept]:
+                  if time_s - t.last_seen_s > self.grace_s and t.id not in self._frozen]:
             del self.tracks[t.id]
             if t.confirmed:
                 self.lost[t.id] = t

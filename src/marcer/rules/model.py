@@ -16,6 +16,7 @@ from enum import StrEnum
 from typing import Any, ClassVar
 
 from marcer.actions import Action
+from marcer.planning.goals import parse_goal
 
 WEEKDAYS = ("mon", "tue", "wed", "thu", "fri", "sat", "sun")
 _HHMM = re.compile(r"^([01]?\d|2[0-3]):([0-5]\d)(?::([0-5]\d))?$")
@@ -250,7 +251,7 @@ class Rule:
         return {"name": self.name, "trigger": self.trigger.to_json(),
                 "repeat": str(self.repeat), "enabled": self.enabled, "order": self.order,
                 "utterance": self.utterance, "description": self.describe(),
-                "actions": [a.to_json() for a in self.actions], "source": self.source,
+                "actions": [action_to_json(a) for a in self.actions], "source": self.source,
                 "created_s": self.created_s, "fired_s": self.fired_s,
                 "fire_count": self.fire_count, "extra": self.extra}
 
@@ -271,10 +272,23 @@ class Rule:
                    extra=dict(data.get("extra") or {}))
 
 
+def action_to_json(a: Action) -> list[Any]:
+    """["pick", "cheezit"], ["place", "top shelf", [x, y]], ["achieve", "on(a, b)"]."""
+    out: list[Any] = a.to_json()
+    if a.xy is not None:
+        out.append([a.xy[0], a.xy[1]])
+    return out
+
+
 def _action(a: Any) -> Action:
     if not isinstance(a, list | tuple) or not a:
         raise ValueError(f"an action is [op, target], not {a!r}")
-    return Action(str(a[0]), str(a[1]) if len(a) > 1 and a[1] is not None else None)
+    op = str(a[0])
+    target = str(a[1]) if len(a) > 1 and a[1] is not None else None
+    if op == "achieve":
+        return Action(op, goal=parse_goal(target or ""))
+    xy = (float(a[2][0]), float(a[2][1])) if len(a) > 2 and a[2] is not None else None
+    return Action(op, target, xy=xy)
 
 
 def _num(v: Any) -> float | None:

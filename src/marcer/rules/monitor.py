@@ -10,11 +10,10 @@ the rule cannot fire again. Every change, firing, result and error is an event.
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass, field, replace
-from datetime import datetime, timedelta
-from typing import TYPE_CHECKING, Any
+from datetime import datetime
+from typing import TYPE_CHECKING
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode, Failure
@@ -25,27 +24,17 @@ from marcer.rules.model import (
     Rule,
     RuleEvent,
     TimeTrigger,
-    ZoneTimeTrigger,
-    ZoneTrigger,
 )
-from marcer.rules.program import ANYTHING, is_category, run
-from marcer.rules.sandbox import Program, validate
+from marcer.rules.program import run
+from marcer.rules.sandbox import Program, UnsafeRuleError, validate
 from marcer.rules.store import RuleStore
+from marcer.rules.timers import RuleState, SceneView, day_seconds, due, resume
 
 if TYPE_CHECKING:
     from marcer.scene.graph import SceneGraph
 
-EPOCH = datetime(2000, 1, 1)
-"""Timers are kept as seconds since this (naive) time of day, so they survive restarts."""
 MAX_RUNS_PER_TICK = 8
 """Rule programs run per tick at most while looking for one with actions (bounds a tick)."""
-EPS_S = 1e-6
-"""Slack for float time comparisons (sim time is a sum of 1/240 s steps)."""
-
-
-def day_seconds(time_of_day: datetime) -> float:
-    """A time of day as seconds since EPOCH (the monitor's timer scale)."""
-    return (time_of_day - EPOCH).total_seconds()
 
 
 @dataclass(frozen=True)
@@ -63,39 +52,6 @@ class Firing:
 
 
 @dataclass
-class RuleState:
-    """A rule's timer and zone phase; saved by the store so a restart resumes it."""
-
-    next_due_t: float | None = None
-    """Time triggers: when they fire next (seconds since EPOCH); None until first seen."""
-    spent: bool = False
-    """A one-shot trigger (none, a delay) has fired."""
-    present: frozenset[str] | None = None
-    """Zone triggers: matching objects at the last tick; None until the first look."""
-    dwell: dict[str, float] = field(default_factory=dict)
-    """Zone-time triggers: since when (seconds since EPOCH) each object has stayed."""
-    dwelled: frozenset[str] = frozenset()
-    """Zone-time triggers: objects whose stay has already fired."""
-    wake_t: float | None = field(default=None, compare=False, repr=False)
-    """Zone-time triggers: the earliest moment a stay can fire (derived, not saved)."""
-
-    def to_json(self) -> dict[str, Any]:
-        """JSON for the store."""
-        return {"next_due_t": self.next_due_t, "spent": self.spent,
-                "present": None if self.present is None else sorted(self.present),
-                "dwell": self.dwell, "dwelled": sorted(self.dwelled)}
-
-    @classmethod
-    def from_json(cls, d: dict[str, Any]) -> RuleState:
-        """Read what `to_json` wrote."""
-        present = d.get("present")
-        return cls(d.get("next_due_t"), bool(d.get("spent")),
-                   None if present is None else frozenset(present),
-                   {str(k): float(v) for k, v in (d.get("dwell") or {}).items()},
-                   frozenset(d.get("dwelled") or ()))
-
-
-@dataclass
 class _Entry:
     rule: Rule
     program: Program | None
@@ -108,57 +64,6 @@ class _Entry:
         self.timer = isinstance(self.rule.trigger, NoTrigger | TimeTrigger)
 
 
-class _SceneView:
-    """One tick's cached answers to "which matching objects are in this place"."""
-
-    def __init__(self, graph: SceneGraph):
-        self.graph = graph
-        self.held = graph.held()
-        self._places: dict[str, tuple[str, ...]] = {}
-        self._cache: dict[tuple[str, str | None, str | None], frozenset[str]] = {}
-
-    def inside(self, where: str) -> tuple[str, ...]:
-        """Objects in / on a place (not the held one); empty if the place is unknown."""
-        got = self._places.get(where)
-        if got is None:
-            place = self.graph.resolve(where)
-            try:
-                found = self.graph.objects_in(place) if place is not None else []
-            except KeyError:  # the place left the scene graph
-                found = []
-            got = tuple(o for o in found if o != self.held)
-            self._places[where] = got
-        return got
-
-    def matching(self, t: ZoneTrigger) -> frozenset[str]:
-        """Matching objects in the trigger's place right now."""
-        key = (t.where, t.what, t.category)
-        got = self._cache.get(key)
-        if got is None:
-            inside = self.inside(t.where)
-            if t.what is not None and t.what not in ANYTHING:
-                name = self.graph.resolve(t.what)
-                got = frozenset(o for o in inside if o == name)
-            elif t.category is not None:
-                got = frozenset(o for o in inside if is_category(self.graph, o, t.category))
-            else:
-                got = frozenset(inside)
-            self._cache[key] = got
-        return got
-
-
-def next_time_of_day(trigger: TimeTrigger, t: float) -> float:
-    """The first moment at or after t when a time-of-day trigger is due."""
-    when = EPOCH + timedelta(seconds=t)
-    midnight = when.replace(hour=0, minute=0, second=0, microsecond=0)
-    for day in range(8):
-        candidate = midnight + timedelta(days=day, seconds=trigger.time_of_day_s())
-        if candidate >= when and (not trigger.weekdays
-                                  or candidate.weekday() in trigger.weekdays):
-            return day_seconds(candidate)
-    raise ValueError("no matching weekday")  # unreachable: weekdays is non-empty 0..6
-
-
 class RuleMonitor:
     """Rules in priority order, their timers, the firing queue and the event log."""
 
@@ -167,6 +72,7 @@ class RuleMonitor:
         self._rules: dict[str, _Entry] = {}
         self._order: list[str] = []
         self._ordered_cache: list[_Entry] | None = None
+        self._resumed = False
         self._queue: list[Firing] = []
         self._running: Firing | None = None
         self._active: set[str] = set()
@@ -174,7 +80,7 @@ class RuleMonitor:
         self._now_s = 0.0
         self.events: deque[RuleEvent] = deque(maxlen=keep_events)
         """The latest events (the store keeps them all)."""
-        self._unread: list[RuleEvent] = []
+        self._unread: deque[RuleEvent] = deque(maxlen=keep_events)
         self._dirty_rules: set[str] = set()
         self._dirty_states: set[str] = set()
         self._deleted: set[str] = set()
@@ -186,7 +92,15 @@ class RuleMonitor:
         rules, states = store.load()
         for rule in rules:
             # Stored programs were validated when added; validate again (never trust a file).
-            program = validate(rule.source) if rule.source else None
+            # One that no longer passes is kept, disabled, so it can be seen and fixed.
+            program = None
+            try:
+                program = validate(rule.source) if rule.source else None
+            except UnsafeRuleError as exc:
+                rule = rule.with_(enabled=False)
+                self._dirty_rules.add(rule.name)
+                self._event(EventKind.DISABLED, rule.name, error=ErrorCode.UNSAFE_RULE.value,
+                            detail=str(exc))
             state = RuleState.from_json(states[rule.name]) if rule.name in states else RuleState()
             self._rules[rule.name] = _Entry(rule, program, state)
             self._order.append(rule.name)
@@ -307,78 +221,27 @@ class RuleMonitor:
         """Evaluate enabled rules in order; return the firing to dispatch now (at most one)."""
         self._now_s = now_s
         t = day_seconds(time_of_day)
-        view = _SceneView(graph)
+        if not self._resumed:
+            self._resumed = True
+            self._dirty_states.update(n for n, e in self._rules.items()
+                                      if resume(e.rule.trigger, e.state, t))
+        view = SceneView(graph)
         for entry in self._ordered():
             if not entry.rule.enabled:
                 continue
-            st = entry.state
             # Fast path for timers not yet due: most rules on most ticks.
-            if entry.timer and (st.spent or (st.next_due_t is not None
-                                             and t + EPS_S < st.next_due_t)):
+            if entry.timer and entry.state.waiting(t):
                 continue
-            subjects = self._due(entry, t, view)
+            subjects, changed = due(entry.rule.trigger, entry.state, t, view)
+            if changed:
+                self._dirty_states.add(entry.rule.name)
             if subjects is not None:
                 self._fire(entry, subjects)
         out: list[Firing] = []
         if not busy and self._running is None and self._queue:
             out = self._dispatch(graph)
-        self._flush()
+        self._flush(durable=False)
         return out
-
-    def _due(self, entry: _Entry, t: float, view: _SceneView) -> tuple[str, ...] | None:
-        """The trigger fired on its edge this tick: the subjects (maybe empty), else None."""
-        trig = entry.rule.trigger
-        st = entry.state
-        if isinstance(trig, ZoneTimeTrigger):
-            return self._due_dwell(entry.rule.name, trig, st, t, view.matching(trig))
-        if isinstance(trig, ZoneTrigger):
-            now_in = view.matching(trig)
-            if now_in == st.present:
-                return None
-            entered = now_in - st.present if st.present is not None else frozenset()
-            st.present = now_in
-            self._dirty_states.add(entry.rule.name)
-            return tuple(sorted(entered)) if entered else None
-        if st.spent:
-            return None
-        if st.next_due_t is None:
-            st.next_due_t = _first_due(trig, t)
-            self._dirty_states.add(entry.rule.name)
-        if t + EPS_S < st.next_due_t:
-            return None
-        self._advance_timer(trig, st, t)
-        self._dirty_states.add(entry.rule.name)
-        return ()
-
-    def _due_dwell(self, name: str, trig: ZoneTimeTrigger, st: RuleState, t: float,
-                   now_in: frozenset[str]) -> tuple[str, ...] | None:
-        if now_in != st.dwell.keys():
-            st.dwell = {o: st.dwell.get(o, t) for o in now_in}
-            st.dwelled &= now_in
-            st.wake_t = None
-            self._dirty_states.add(name)
-        if st.wake_t is None:
-            waiting = [since for o, since in st.dwell.items() if o not in st.dwelled]
-            st.wake_t = min(waiting) + trig.seconds if waiting else math.inf
-        if t + EPS_S < st.wake_t:
-            return None
-        due = [o for o, since in st.dwell.items()
-               if o not in st.dwelled and t - since + EPS_S >= trig.seconds]
-        st.dwelled |= set(due)
-        st.wake_t = None
-        self._dirty_states.add(name)
-        return tuple(sorted(due)) if due else None
-
-    @staticmethod
-    def _advance_timer(trig: NoTrigger | TimeTrigger, st: RuleState, t: float) -> None:
-        if isinstance(trig, NoTrigger) or trig.after_s is not None:
-            st.spent = True
-        elif trig.every_s is not None:
-            # Keep the phase; skip whole periods that passed (a restart, a long stall).
-            due = st.next_due_t or t
-            st.next_due_t = due + trig.every_s * max(1, math.floor((t - due) / trig.every_s) + 1)
-        else:
-            st.next_due_t = next_time_of_day(trig, t + 1.0)
 
     def _fire(self, entry: _Entry, subjects: tuple[str, ...]) -> None:
         name = entry.rule.name
@@ -428,6 +291,8 @@ class RuleMonitor:
     @staticmethod
     def _actions(entry: _Entry, graph: SceneGraph) -> tuple[tuple[Action, ...], Failure | None]:
         if entry.program is None:
+            if entry.rule.source:  # stored but refused by the sandbox when loaded
+                return (), Failure(ErrorCode.UNSAFE_RULE, entry.rule.name, "program refused")
             return entry.rule.actions, None
         result = run(entry.program, graph, entry.rule.trigger)
         return result.actions, result.failure
@@ -445,7 +310,7 @@ class RuleMonitor:
             code = error.code if isinstance(error, Failure) else error
             what = error.detail or error.what if isinstance(error, Failure) else ""
             self._event(EventKind.FAILED, f.rule, f.id, code.value, what)
-        self._flush()
+        self._flush(durable=False)
         return True
 
     def cancel(self, reason: str = "stopped") -> list[Firing]:
@@ -454,13 +319,17 @@ class RuleMonitor:
         for f in dropped:
             self._active.discard(f.rule)
             self._event(EventKind.DROPPED, f.rule, f.id, ErrorCode.PREEMPTED.value, reason)
-        self._flush()
+        self._flush(durable=False)
         return dropped
 
     @property
     def running(self) -> Firing | None:
         """The firing whose actions the dispatcher is carrying out, if any."""
         return self._running
+
+    def idle(self) -> bool:
+        """No firing queued or running (the System is idle only when this holds too)."""
+        return not self._queue and self._running is None
 
     def pending(self) -> list[Firing]:
         """Queued firings in the order they would be dispatched."""
@@ -473,7 +342,8 @@ class RuleMonitor:
 
     def drain_events(self) -> list[RuleEvent]:
         """Events since the last drain (for feedback: speech, the UI, scenario results)."""
-        out, self._unread = self._unread, []
+        out = list(self._unread)
+        self._unread.clear()
         return out
 
     # -- bookkeeping ----------------------------------------------------------------------
@@ -515,7 +385,7 @@ class RuleMonitor:
         self._unread.append(ev)
         self._new_events.append(ev)
 
-    def _flush(self) -> None:
+    def _flush(self, durable: bool = True) -> None:
         """Write what changed since the last flush in one transaction."""
         if self.store is None:
             self._dirty_rules.clear()
@@ -531,18 +401,8 @@ class RuleMonitor:
         states.update({n: self._rules[n].state.to_json() for n in self._dirty_rules
                        if n in self._rules and n not in states})
         self.store.write(rules=rules, deleted=self._deleted - self._rules.keys(),
-                         states=states, events=self._new_events)
+                         states=states, events=self._new_events, durable=durable)
         self._dirty_rules.clear()
         self._dirty_states.clear()
         self._deleted.clear()
         self._new_events = []
-
-
-def _first_due(trig: NoTrigger | TimeTrigger, t: float) -> float:
-    if isinstance(trig, NoTrigger):
-        return t
-    if trig.after_s is not None:
-        return t + trig.after_s
-    if trig.every_s is not None:
-        return t + trig.every_s
-    return next_time_of_day(trig, t)

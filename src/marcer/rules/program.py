@@ -24,6 +24,8 @@ if TYPE_CHECKING:
 
 MAX_STEPS = 20_000
 """Syntax nodes one run may evaluate (a nested loop over a 30-object scene takes ~5000)."""
+QUERY_STEPS = 20
+"""Extra steps charged per rule API call."""
 MAX_ACTIONS = 64
 CONTAINER_KINDS = frozenset({"cup", "bottle"})
 ANYTHING = frozenset({"anything", "something", "everything", "any object", "an object"})
@@ -265,6 +267,9 @@ class _Interpreter:
     def call(self, c: ast.Call, env: dict[str, Value]) -> Value:
         """Call the rule API (the sandbox guarantees the name and the argument counts)."""
         assert isinstance(c.func, ast.Attribute)
+        # A scene query costs far more than a node: charge it, so a budget-sized program
+        # cannot stall the tick with thousands of graph searches.
+        self.steps += QUERY_STEPS
         args = [self.expr(a, env) for a in c.args]
         kwargs = {str(k.arg): self.expr(k.value, env) for k in c.keywords}
         return self.api[c.func.attr](*args, **kwargs)

@@ -47,8 +47,8 @@ class RuleStore:
             # Autocommit mode: transactions are opened explicitly in `transaction()`.
             self._db = sqlite3.connect(self.path, isolation_level=None, timeout=10.0)
             self._db.execute("PRAGMA journal_mode=WAL")
-            # FULL: a commit reaches the disk before it returns (survives power loss too).
-            self._db.execute("PRAGMA synchronous=FULL")
+            self._sync = ""
+            self._set_sync(durable=True)
             # CREATE ... IF NOT EXISTS is idempotent; executescript commits on its own.
             self._db.executescript(_SCHEMA)
             with self.transaction() as db:
@@ -77,10 +77,21 @@ class RuleStore:
             raise
         self._db.execute("COMMIT")
 
+    def _set_sync(self, durable: bool) -> None:
+        # FULL: the commit is on disk before it returns (survives power loss). NORMAL (in WAL
+        # mode): survives any crash of the process; a power cut may roll back the last few
+        # commits, never corrupt. Per-tick timer / zone state uses NORMAL so that no tick
+        # waits for an fsync; changes the person asked for use FULL.
+        mode = "FULL" if durable else "NORMAL"
+        if mode != self._sync:
+            self._db.execute(f"PRAGMA synchronous={mode}")
+            self._sync = mode
+
     def write(self, *, rules: Iterable[Rule] = (), deleted: Iterable[str] = (),
               states: dict[str, dict[str, Any]] | None = None,
-              events: Iterable[RuleEvent] = ()) -> None:
+              events: Iterable[RuleEvent] = (), durable: bool = True) -> None:
         """Save rules (upsert), delete rules, save states and append events, atomically."""
+        self._set_sync(durable)
         with self.transaction() as db:
             for name in deleted:
                 db.execute("DELETE FROM rules WHERE name=?", (name,))
@@ -115,6 +126,13 @@ class RuleStore:
             f"SELECT time_s, kind, rule, firing, error, detail FROM events {where} "
             "ORDER BY id DESC LIMIT ?", [*args, int(limit)]).fetchall()
         return [RuleEvent(EventKind(k), r, t, f, e, d) for t, k, r, f, e, d in reversed(rows)]
+
+    def prune_events(self, keep: int = 100_000) -> int:
+        """Delete all but the latest `keep` events; return how many were deleted."""
+        with self.transaction() as db:
+            cur = db.execute("DELETE FROM events WHERE id <= (SELECT MAX(id) FROM events) - ?",
+                             (int(keep),))
+            return int(cur.rowcount)
 
     def count_events(self) -> int:
         """How many events the log holds."""

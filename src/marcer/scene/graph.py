@@ -135,8 +135,9 @@ class SceneGraph:
         """Take perceived objects (tracked ids) as the new belief and recompute every relation.
 
         Known objects keep their scene identity (kind, colour, categories) and take the
-        perceived pose and size; unknown ids become new objects. With remove_missing,
-        objects absent from the detections are dropped, except the one held.
+        perceived pose and size (the held one keeps its size); unknown ids become new
+        objects. With remove_missing, objects absent from the detections are dropped,
+        except the one held.
         """
         seen: set[str] = set()
         for d in detections:
@@ -149,8 +150,10 @@ class SceneGraph:
                                                    d.size_m, confidence=d.confidence,
                                                    seen_s=d.timestamp_s)
             else:
+                # The held object is off its support: its perceived height is not its size.
+                size = old.size_m if d.id == self._held else d.size_m
                 self._objects[d.id] = replace(old, position=d.position, yaw_deg=d.yaw_deg,
-                                              size_m=d.size_m, confidence=d.confidence,
+                                              size_m=size, confidence=d.confidence,
                                               seen_s=d.timestamp_s)
         if remove_missing:
             for name in [n for n in self._objects if n not in seen and n != self._held]:
@@ -264,7 +267,9 @@ class SceneGraph:
         if x in self.layout.shelves:
             return sorted(o for b in self.layout.shelves[x].boards for o in self.supported_by(b))
         if x in self.regions and self.regions[x].kind == "area":
-            return self.objects_in(x)
+            # An area has no geometry: what rests in it rests on the surface under it.
+            parent = self.regions[x].parent
+            return [o for o in self.objects_in(x) if self.support_of(o) == parent]
         return self._related(x, "supports")
 
     def support_of(self, x: str) -> str | None:
@@ -416,6 +421,7 @@ class SceneGraph:
         for name, o in sorted(self._objects.items()):
             objects.append({
                 "name": name, "kind": o.kind, "color": o.color, "categories": list(o.categories),
+                "aliases": list(o.aliases),
                 "position": _rounded(o.position), "yaw_deg": round(o.yaw_deg, 2),
                 "size_m": _rounded(o.size_m), "confidence": round(o.confidence, 3),
                 "seen_s": round(o.seen_s, 3), "support": self.support_of(name),

@@ -15,10 +15,10 @@ def duration(seconds: float) -> str:
     """ "15 seconds", "5 minutes", "1 hour", "90 seconds"."""
     for unit, size in (("hour", 3600), ("minute", 60)):
         if seconds >= size and seconds % size == 0:
-            n = int(seconds // size)
-            return f"{n} {unit}" + ("s" if n != 1 else "")
-    n = round(seconds, 1)
-    return f"{n:g} second" + ("s" if n != 1 else "")
+            count = int(seconds // size)
+            return f"{count} {unit}" + ("s" if count != 1 else "")
+    secs = round(seconds, 1)
+    return f"{secs:g} second" + ("s" if secs != 1 else "")
 
 
 def _clock(at: str) -> str:

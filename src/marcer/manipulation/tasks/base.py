@@ -49,8 +49,6 @@ class TaskState:
 
     held: str | None = None
     """The object in the hand, as far as planning knows."""
-    held_width_m: float = 0.0
-    grasp_kind: str | None = None
 
 
 @dataclass
@@ -98,6 +96,7 @@ class TaskBase:
             scene=scene_info(ctx), failure_code=self.failure_code,
             planning_seconds=time.perf_counter() - t0,
             free_move_seconds=list(ctx.motion.stats.free_move_seconds[moves0:]),
+            free_move_rrt=list(ctx.motion.stats.free_move_rrt[moves0:]),
             collision_checks=ctx.scene.checks - checks0)
 
     def build(self, ctx: TaskContext, request: TaskRequest) -> str | Failure:

@@ -7,7 +7,13 @@ import math
 import numpy as np
 
 from marcer.errors import ErrorCode, Failure
-from marcer.manipulation.grasps import Grasp, grasp_candidates, support_name, support_top
+from marcer.manipulation.grasps import (
+    Grasp,
+    body_label,
+    grasp_candidates,
+    support_name,
+    support_top,
+)
 from marcer.manipulation.scene import MARGIN_M
 from marcer.manipulation.stages import (
     Cartesian,
@@ -76,7 +82,7 @@ class GraspAlternative(Stage):
         if isinstance(back, str):
             return Reason("approach", f"grasp {g.label}: {back}")
         approach = back[::-1]
-        below = [self.support] if self.support else []
+        below = [body_label(ctx.layout, self.support)] if self.support else []
         steps: list[Stage] = [
             Gripper(width, scene.robot.model.finger_force_n, "open hand"),
             Connect(approach[0], f"move to {self.obj}"),

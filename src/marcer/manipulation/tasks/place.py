@@ -11,6 +11,7 @@ from marcer.manipulation.geometry import Transform
 from marcer.manipulation.grasps import (
     PLACE_GAP_M,
     PlaceSpot,
+    body_label,
     hand_twist_deg,
     region_spots,
     yaw_options,
@@ -39,6 +40,7 @@ from marcer.manipulation.tasks.base import (
 from marcer.scene.layout import Region
 from marcer.scene.relations import world_aabb
 from marcer.scene.spec import BOX_KINDS, NOT_SUPPORTING_KINDS
+from marcer.scene.state import ObjectState
 
 PRE_PLACE_M = 0.06
 BACK_OFF_M = 0.10
@@ -147,16 +149,12 @@ class Place(TaskBase):
         reason = alts.run(ctx.builder)
         if reason is None:
             return target
-        failure = motion_failure(_first(alts.reasons, "connect") or _first(alts.reasons, ""),
-                                 target)
-        return failure
+        return motion_failure(_first(alts.reasons, "connect") or _first(alts.reasons, ""),
+                              target)
 
     def _spots(self, ctx: TaskContext, request: TaskRequest,
-               obj: object) -> list[tuple[PlaceSpot, list[str], float]] | Failure:
+               obj: ObjectState) -> list[tuple[PlaceSpot, list[str], float]] | Failure:
         """Candidate spots with the names the held object may touch and the approach height."""
-        from marcer.scene.state import ObjectState
-
-        assert isinstance(obj, ObjectState)
         target = request.target or ""
         current = Transform(obj.position, obj.orientation).yaw_deg
         square = obj.kind in BOX_KINDS
@@ -169,24 +167,19 @@ class Place(TaskBase):
         for region in regions:
             yaws = [request.yaw_deg] if request.yaw_deg is not None else yaw_options(
                 current, square, None)
-            room = ctx.layout.clearance_above(region, region.center[0], region.center[1])
-            up_m = PRE_PLACE_M if math.isinf(room) else max(
-                0.01, min(PRE_PLACE_M, room - obj.dims[2] - 0.05))
-            support = [region.parent if region.kind in ("board", "area") and region.parent
-                       else region.name]
-            if region.kind == "area" and region.parent in ctx.layout.regions:
-                parent = ctx.layout.regions[region.parent]
-                support = [parent.parent or parent.name]
+            support = [body_label(ctx.layout, region.name)]
             for spot in region_spots(region, obj, yaws, ctx.objects, request.xy, within):
+                # Lower in from as high as the board above (if any) leaves room for.
+                room = ctx.layout.clearance_above(region, spot.position[0], spot.position[1])
+                up_m = PRE_PLACE_M if math.isinf(room) else max(
+                    0.01, min(PRE_PLACE_M, room - obj.dims[2] - 0.05))
                 out.append((spot, support, up_m))
         return out
 
     @staticmethod
-    def _on_object(ctx: TaskContext, obj: object, target: str, current: float,
+    def _on_object(ctx: TaskContext, obj: ObjectState, target: str, current: float,
                    square: bool) -> list[tuple[PlaceSpot, list[str], float]] | Failure:
-        from marcer.scene.state import ObjectState
-
-        assert isinstance(obj, ObjectState)
+        """Spots on top of another object: centred on it, turned square with it."""
         if target == obj.name:
             return Failure(ErrorCode.SAME_OBJECT, target, "cannot place an object on itself")
         base = ctx.objects[target]

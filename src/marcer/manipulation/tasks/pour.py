@@ -124,4 +124,4 @@ class Pour(TaskBase):
         reason = alts.run(ctx.builder)
         if reason is None:
             return container
-        return motion_failure(reason, f"pour into {container}")
+        return motion_failure(reason, container)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import Transform, yaw_quat
-from marcer.manipulation.grasps import occupied
+from marcer.manipulation.grasps import body_label, occupied
 from marcer.manipulation.stages import (
     Cartesian,
     Connect,
@@ -90,11 +90,9 @@ class Wipe(TaskBase):
         yaw = ctx.scene.object_pose(held.name).yaw_deg
         spots = [free_spot(region, dims, 0.0, others, near=near, clearance_m=0.01)
                  for near in (None, (region.bounds[0], region.center[1]))]
-        support = region.parent if region.kind in ("board", "area") and region.parent else target
-        if region.kind == "area" and region.parent in ctx.layout.regions:
-            support = ctx.layout.regions[region.parent].parent or region.parent
-        alts = Fallbacks((WipeAt(ctx, xy, region.top, y, support or target, target)
+        support = body_label(ctx.layout, target)
+        alts = Fallbacks((WipeAt(ctx, xy, region.top, y, support, target)
                           for xy in spots if xy is not None for y in (yaw, yaw + 90.0)),
                          label=f"patches of {target}")
         reason = alts.run(ctx.builder)
-        return target if reason is None else motion_failure(reason, f"wipe {target}")
+        return target if reason is None else motion_failure(reason, target)

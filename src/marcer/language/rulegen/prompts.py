@@ -1,0 +1,113 @@
+"""What the LLM is told: the scene as text (ContextBuilder) and each stage's prompt
+(PromptBuilder), with examples chosen for the trigger class found in stage (a)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from marcer.rules.sandbox import API
+from marcer.scene.graph import SceneGraph
+
+TRIGGER_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "properties": {
+        "class": {"type": "string", "enum": ["none", "time", "zone", "zone_time"]},
+        "where": {"type": ["string", "null"]},
+        "what": {"type": ["string", "null"]},
+        "category": {"type": ["string", "null"]},
+        "seconds": {"type": ["number", "null"]},
+        "after_s": {"type": ["number", "null"]},
+        "every_s": {"type": ["number", "null"]},
+        "at": {"type": ["string", "null"]},
+        "actions_text": {"type": "string"},
+    },
+    "required": ["class", "actions_text"],
+}
+PROGRAM_SCHEMA: dict[str, Any] = {"type": "object", "properties": {"source": {"type": "string"}},
+                                  "required": ["source"]}
+DESCRIPTION_SCHEMA: dict[str, Any] = {"type": "object",
+                                      "properties": {"description": {"type": "string"}},
+                                      "required": ["description"]}
+
+_TRIGGER_EXAMPLES = [
+    ("when the cheezit is in zone 1, move it to the top shelf",
+     {"class": "zone", "where": "zone 1", "what": "cheezit", "category": None, "seconds": None,
+      "actions_text": "move it to the top shelf"}),
+    ("in 2 minutes put the glass on the top shelf",
+     {"class": "time", "after_s": 120, "seconds": 120, "where": None,
+      "actions_text": "put the glass on the top shelf"}),
+    ("every day at 9 am put the glass on the top shelf",
+     {"class": "time", "at": "09:00", "seconds": None, "where": None,
+      "actions_text": "put the glass on the top shelf"}),
+    ("when the pringles has been on the left table for 5 minutes, put it in zone 2",
+     {"class": "zone_time", "where": "left table", "what": "pringles", "seconds": 300,
+      "actions_text": "put it in zone 2"}),
+]
+_PROGRAMS = {
+    "zone": "def cheezit_to_top_shelf(self):\n    if self.check_condition('cheezit', 'zone 1'):\n"
+            "        self.pick('cheezit')\n        self.place('top shelf')\n    self.done()\n",
+    "zone_time": "def dish_area_to_top_shelf(self):\n    for obj in self.objects_in('dish area'):\n"
+                 "        self.pick(obj)\n        self.place('top shelf')\n    self.done()\n",
+    "time": "def glass_to_top_shelf(self):\n    self.pick('glass')\n    self.place('top shelf')\n"
+            "    self.done()\n",
+    "none": "def wave_now(self):\n    self.wave()\n    self.done()\n",
+}
+
+
+class ContextBuilder:
+    """The scene graph as short text: objects, surfaces, boards, zones, relations, the hand."""
+
+    def __init__(self, graph: SceneGraph):
+        self.graph = graph
+
+    def build(self) -> str:
+        """One paragraph per kind of thing, in the words people use."""
+        g = self.graph
+        lines = ["Objects:"]
+        for name in g.objects():
+            o = g.object(name)
+            cats = f", categories: {', '.join(o.categories)}" if o.categories else ""
+            lines.append(f"- {name} ({o.color} {o.kind}{cats}) on {g.support_of(name)}")
+        lines.append("Surfaces and shelf boards: " + ", ".join(
+            s for s in g.surfaces() if s not in g.layout.shelves))
+        lines.append("Zones: " + (", ".join(g.zones) or "none"))
+        lines.append(f"The robot holds: {g.held() or 'nothing'}")
+        return "\n".join(lines)
+
+
+class PromptBuilder:
+    """Chat messages for each stage."""
+
+    def __init__(self, context: str):
+        self.context = context
+
+    def trigger(self, utterance: str) -> list[dict[str, str]]:
+        """Stage (a): classify the trigger and split off the action words."""
+        shots = "\n".join(f"Command: {u}\nJSON: {json.dumps(j)}" for u, j in _TRIGGER_EXAMPLES)
+        return [{"role": "system", "content":
+                 "You turn a person's request to a robot into a trigger-action rule. Trigger "
+                 "classes: none (now), time (after_s delay, every_s period or at HH:MM), zone "
+                 "(an object enters a zone, area or surface), zone_time (it stays there for "
+                 "seconds). Answer with JSON only.\n" + self.context},
+                {"role": "user", "content": f"{shots}\nCommand: {utterance}\nJSON:"}]
+
+    def program(self, utterance: str, trigger: dict[str, Any]) -> list[dict[str, str]]:
+        """Stage (b): the rule program, with an example of the same trigger class."""
+        example = _PROGRAMS.get(str(trigger.get("class")), _PROGRAMS["time"])
+        return [{"role": "system", "content":
+                 "Write the rule as one Python function taking self. Use only if, for, and, "
+                 "or, not, comparisons, string literals and these calls on self: "
+                 f"{', '.join(sorted(API))}. Pick before place; after pour, place the container "
+                 "back. End with self.done(). Answer with JSON {\"source\": ...} only.\n"
+                 + self.context + "\nExample:\n" + example},
+                {"role": "user", "content":
+                 f"Rule: {utterance}\nTrigger: {json.dumps(trigger)}\nJSON:"}]
+
+    def description(self, utterance: str, source: str) -> list[dict[str, str]]:
+        """Stage (c): one sentence for the person to approve."""
+        return [{"role": "system", "content":
+                 "Describe the rule in one short sentence that starts with the trigger and "
+                 "says what the robot will do, e.g. \"When the cheezit is in zone 1, I will "
+                 "move it to the top shelf.\" Answer with JSON {\"description\": ...} only."},
+                {"role": "user", "content": f"Rule: {utterance}\nProgram:\n{source}\nJSON:"}]

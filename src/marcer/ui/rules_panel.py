@@ -1,0 +1,117 @@
+"""The rules panel: every rule with its description and trigger, its Python source on demand,
+and enable / disable, move up and delete.
+
+Each button says the matching sentence ("disable rule 2") through System.say on the loop's
+thread, so the browser and the voice share one validated path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import viser
+
+from marcer.rules.model import Rule
+from marcer.system import System
+from marcer.ui.panels import Call
+
+Signature = tuple[tuple[str, bool], ...]
+
+
+class RulesPanel:
+    """Lists the Rule Monitor's rules, rebuilt when rules are added, removed, moved or toggled."""
+
+    def __init__(self, server: viser.ViserServer, system: System, call: Call,
+                 log: list[str]):
+        self.server, self.system, self.call, self.log = server, system, call, log
+        self.folder = server.gui.add_folder("Rules", order=20)
+        with self.folder:
+            self.summary = server.gui.add_markdown("*No rules yet.*")
+        self._handles: list[Any] = []
+        self._details: dict[str, viser.GuiMarkdownHandle] = {}
+        self._shown: dict[str, str] = {}
+        self._signature: Signature | None = None
+
+    def admin(self, verb: str, name: str, suffix: str = "") -> None:
+        """Say "<verb> rule <its number><suffix>" for a rule, on the loop's thread."""
+        def run() -> None:
+            names = [r.name for r in self.system.rules.rules()]
+            if name in names:
+                text = f"{verb} rule {names.index(name) + 1}{suffix}"
+                self.log.append(f"**You:** {text}")
+                self.system.say(text)
+
+        self.call(run)
+
+    def sync(self) -> None:
+        """Rebuild the list if its structure changed; refresh fire counts."""
+        rules = self.system.rules.rules()
+        signature = tuple((r.name, r.enabled) for r in rules)
+        if signature != self._signature:
+            self._signature = signature
+            self._rebuild(rules)
+        for rule in rules:
+            handle = self._details.get(rule.name)
+            text = _details(rule)
+            if handle is not None and self._shown.get(rule.name) != text:
+                handle.content = text
+                self._shown[rule.name] = text
+
+    def _rebuild(self, rules: list[Rule]) -> None:
+        for handle in self._handles:
+            handle.remove()
+        self._handles, self._details, self._shown = [], {}, {}
+        on = sum(r.enabled for r in rules)
+        self.summary.content = (f"{len(rules)} rule(s), {on} on." if rules
+                                else "*No rules yet.*")
+        gui = self.server.gui
+        with self.folder:
+            for i, rule in enumerate(rules):
+                folder = gui.add_folder(f"{i + 1}. {rule.name}", order=100 + i)
+                self._handles.append(folder)
+                with folder:
+                    self._details[rule.name] = gui.add_markdown(_details(rule))
+                    source = gui.add_markdown(f"```python\n{rule.source or '(actions only)'}\n```",
+                                              visible=False)
+                    toggle = gui.add_button("Disable" if rule.enabled else "Enable")
+                    show = gui.add_button("Show source")
+                    up = gui.add_button("Move up", disabled=i == 0)
+                    delete = gui.add_button("Delete", color="red")
+                self._wire(rule, toggle, show, up, delete, source)
+
+    def _wire(self, rule: Rule, toggle: viser.GuiButtonHandle, show: viser.GuiButtonHandle,
+              up: viser.GuiButtonHandle, delete: viser.GuiButtonHandle,
+              source: viser.GuiMarkdownHandle) -> None:
+        name, enabled = rule.name, rule.enabled
+
+        def on(handler: Callable[[], None]) -> Callable[[viser.GuiEvent], None]:
+            return lambda _event: handler()
+
+        toggle.on_click(on(lambda: self.admin("disable" if enabled else "enable", name)))
+        up.on_click(on(lambda: self._move_up(name)))
+        delete.on_click(on(lambda: self.admin("delete", name)))
+
+        def flip() -> None:
+            source.visible = not source.visible
+            show.label = "Hide source" if source.visible else "Show source"
+
+        show.on_click(on(flip))
+
+    def _move_up(self, name: str) -> None:
+        def run() -> None:
+            names = [r.name for r in self.system.rules.rules()]
+            if name in names and names.index(name) > 0:
+                i = names.index(name) + 1
+                text = f"move rule {i} to {i - 1}"
+                self.log.append(f"**You:** {text}")
+                self.system.say(text)
+
+        self.call(run)
+
+
+def _details(rule: Rule) -> str:
+    state = "on" if rule.enabled else "**off**"
+    fired = f", fired {rule.fire_count} time(s)" if rule.fire_count else ""
+    return (f"{rule.description or rule.utterance}\n\n*Trigger:* {rule.trigger.describe()} "
+            f"({state}{fired})")

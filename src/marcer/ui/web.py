@@ -1,0 +1,122 @@
+"""The browser interface (viser): live 3D view, zones, plan preview, commands and
+conversation, rules with approval, the scene graph picture.
+
+    loop = DemoLoop(system)
+    ui = WebUI(system, loop, port=8080)   # build on the loop's thread
+    loop.run()                            # ticks, and syncs the UI at 20 Hz
+
+Safety: binds 127.0.0.1 unless told otherwise, and every browser action goes through the
+System's own inputs (Say / Approve events, System.say, System.set_zone on the loop's thread).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import viser
+
+from marcer.config import Settings
+from marcer.rules.store import RuleStore
+from marcer.scene.spec import SceneSpec
+from marcer.system import System
+from marcer.ui.loop import DemoLoop
+from marcer.ui.panels import (
+    ApprovalPanel,
+    ConversationPanel,
+    GraphPanel,
+    add_camera_buttons,
+    set_camera,
+)
+from marcer.ui.preview import PlanPreview
+from marcer.ui.rules_panel import RulesPanel
+from marcer.ui.scene_view import SceneView, camera_presets
+from marcer.ui.zone_store import FILENAME as ZONES_FILENAME
+from marcer.ui.zone_store import ZoneStore
+from marcer.ui.zones_panel import ZoneEditor, ZonesPanel
+
+LOCAL_HOST = "127.0.0.1"
+
+
+class WebUI:
+    """Every part of the page, built on and synced from the loop's thread."""
+
+    def __init__(self, system: System, loop: DemoLoop, host: str = LOCAL_HOST,
+                 port: int = 8080, zone_store: ZoneStore | None = None):
+        self.system, self.loop = system, loop
+        self.server = viser.ViserServer(host=host, port=port, label="MARCER", verbose=False)
+        self.server.gui.configure_theme(control_width="large", show_logo=False)
+        self.editor = ZoneEditor(system, zone_store)
+        self.editor.restore()
+        self.conversation = ConversationPanel(self.server, system)
+        self.approval = ApprovalPanel(self.server, system, self.conversation.log)
+        self.rules = RulesPanel(self.server, system, loop.call, self.conversation.log)
+        self.zones = ZonesPanel(self.server, system, self.editor, loop.call)
+        self.graph = GraphPanel(self.server, system)
+        with self.server.gui.add_folder("Settings", order=50, expand_by_default=False):
+            self.show_preview = self.server.gui.add_checkbox("Show plan preview", True)
+        add_camera_buttons(self.server, system)
+        self.scene = SceneView(self.server, system, on_zone_drag=self.zones.dragged)
+        self.preview = PlanPreview(self.server, system)
+        person = camera_presets(system)["person view"]
+
+        @self.server.on_client_connect
+        def _(client: viser.ClientHandle) -> None:
+            set_camera(client, *person)
+
+        @self.show_preview.on_update
+        def _(_: viser.GuiEvent) -> None:
+            self.preview.enabled = bool(self.show_preview.value)
+
+        loop.views.append(self)
+
+    @property
+    def port(self) -> int:
+        """The port the server listens on."""
+        return int(self.server.get_port())
+
+    def sync(self) -> None:
+        """Refresh the 3D view and the panels from the simulation (loop's thread)."""
+        self.scene.sync()
+        self.preview.sync()
+        self.conversation.sync()
+        self.approval.sync()
+        self.rules.sync()
+        self.zones.sync()
+        self.graph.sync()
+
+    def clients(self) -> int:
+        """How many browsers are connected."""
+        return len(self.server.get_clients())
+
+    def close(self) -> None:
+        """Stop the server."""
+        self.server.stop()
+
+
+def zone_store_for(settings: Settings) -> ZoneStore:
+    """The zone file next to the rule store."""
+    return ZoneStore(Path(settings.data_dir) / ZONES_FILENAME)
+
+
+def serve(spec: SceneSpec, settings: Settings, host: str = LOCAL_HOST, port: int = 8080,
+          speed: float = 1.0) -> int:
+    """Run the whole system with the browser interface until Ctrl-C (the demo)."""
+    if host != LOCAL_HOST:
+        print(f"warning: the interface listens on {host}:{port}; anyone who can reach it "
+              "can command the robot", file=sys.stderr)
+    store = RuleStore.open(settings)
+    system = System(spec, settings, rule_store=store)
+    loop = DemoLoop(system, speed=speed)
+    ui = WebUI(system, loop, host=host, port=port, zone_store=zone_store_for(settings))
+    print(f"MARCER is running: open http://{'localhost' if host == LOCAL_HOST else host}:"
+          f"{ui.port} (Ctrl-C stops)", file=sys.stderr)
+    try:
+        loop.run()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        ui.close()
+        system.close()
+        store.close()
+    return 0
