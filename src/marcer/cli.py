@@ -72,9 +72,14 @@ def cmd_scene_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _scenario_settings(args: argparse.Namespace) -> Settings:
+def _overrides(args: argparse.Namespace) -> dict[str, object]:
+    """Command-line options that override a scenario file's own."""
+    return {"perception": args.perception, "language": args.language}
 
-    return load_settings().merged(perception=args.perception, language=args.language)
+
+def _scenario_settings(args: argparse.Namespace) -> Settings:
+    """Settings from the config file and environment, with the command line's overrides."""
+    return load_settings().merged(**_overrides(args))
 
 
 def cmd_scenario_run(args: argparse.Namespace) -> int:
@@ -93,7 +98,8 @@ def cmd_scenario_run(args: argparse.Namespace) -> int:
                 _print_json({"scenario": path, "passed": False, "error": str(exc)})
             worst = EXIT_UNUSABLE
             continue
-        result = Runner(scenario, _scenario_settings(args), realtime=args.realtime).run()
+        result = Runner(scenario, _scenario_settings(args), realtime=args.realtime,
+                        overrides=_overrides(args)).run()
         if args.json:
             _print_json(result.to_json())
         else:
@@ -114,7 +120,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     except ScenarioError as exc:
         err.print(f"[red]cannot run[/red] {exc}", highlight=False)
         return EXIT_UNUSABLE
-    result = Runner(scenario, _scenario_settings(args)).run()
+    result = Runner(scenario, _scenario_settings(args), overrides=_overrides(args)).run()
     if args.json:
         _print_json(result.to_json())
     else:
@@ -123,11 +129,17 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    """Run the demo scenario paced to wall time."""
-    args.files, args.realtime, args.json = [args.scenario], True, False
-    err.print("demo: the browser interface is not implemented yet; running headless in real "
-              "time", highlight=False)
-    return cmd_scenario_run(args)
+    """Run the whole system with the browser interface, paced to wall time."""
+    from marcer.scene.spec import SceneError, load_scene
+    from marcer.ui.web import serve
+
+    try:
+        spec = load_scene(args.scene)
+    except SceneError as exc:
+        err.print(f"marcer demo: {exc}", highlight=False)
+        return EXIT_UNUSABLE
+    return serve(spec, _scenario_settings(args), host=args.host, port=args.port,
+                 speed=args.speed)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -222,8 +234,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
     """Run benchmark suites and print their metrics."""
     from marcer.bench.runner import run_bench
 
+    extra = dict(kv.split("=", 1) for kv in args.set or [])
+    if args.base_url:
+        extra["base_url"] = args.base_url
+    if args.model:
+        extra["model"] = args.model
     return run_bench(args.suites, as_json=args.json, quick=args.quick, seed=args.seed,
-                     extra=dict(kv.split("=", 1) for kv in args.set or []))
+                     extra=extra)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -267,7 +284,12 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=cmd_run)
 
     demo = sub.add_parser("demo", help="the whole system, paced to wall time")
-    demo.add_argument("--scenario", default="examples/scenarios/00_move_and_settle.yaml")
+    demo.add_argument("--scene", default="examples/scenes/blocks.yaml")
+    demo.add_argument("--host", default="127.0.0.1",
+                      help="address to listen on (anything but 127.0.0.1 is reachable by others)")
+    demo.add_argument("--port", type=int, default=8080)
+    demo.add_argument("--speed", type=float, default=1.0,
+                      help="simulated seconds per wall second")
     add_run_options(demo)
     demo.set_defaults(func=cmd_demo)
 
@@ -296,6 +318,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--json", action="store_true")
     bench.add_argument("--quick", action="store_true", help="small sizes, to check the harness")
     bench.add_argument("--seed", type=int, default=0)
+    bench.add_argument("--base-url", help="an OpenAI-compatible server for the llm backend")
+    bench.add_argument("--model", help="the model name on that server")
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
     bench.set_defaults(func=cmd_bench)

@@ -135,7 +135,11 @@ class System:
         """Take a perception frame into the scene graph (now, or as the mode's rate allows)."""
         if not paced:
             self.perception.due(self.clock.sim_s)  # restarts the mode's rate from now
-        detections = self.tracker.update(self.perception.detect(), self.clock.sim_s)
+        held_now = self.graph.held()
+        if held_now:
+            self.tracker.carry(held_now, self.world.robot.ee_pose().position, self.clock.sim_s)
+        detections = self.tracker.update(self.perception.detect(), self.clock.sim_s,
+                                         keep=[held_now] if held_now else [])
         self.graph.update(detections, self.clock.sim_s)
         held = self.motion.holding()
         if held != self.graph.held() and (held is None or held in self.graph.objects()):

@@ -47,21 +47,24 @@ def _free_port() -> int:
 
 
 @pytest.fixture(scope="module")
-def server() -> Iterator[str]:
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     port = _free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "llama_cpp.server", "--model", str(_model()),
-                             "--host", "127.0.0.1", "--port", str(port), "--logits_all", "True",
-                             "--n_ctx", "2048", "--n_threads", "2"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    # The server logs a lot (model metadata, every request): to a file, never a full pipe.
+    log = tmp_path_factory.mktemp("llm") / "server.log"
+    with log.open("wb") as sink:
+        proc = subprocess.Popen([sys.executable, "-m", "llama_cpp.server", "--model",
+                                 str(_model()), "--host", "127.0.0.1", "--port", str(port),
+                                 "--logits_all", "True", "--n_ctx", "2048", "--n_threads", "2"],
+                                stdout=sink, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}/v1"
-    deadline = time.monotonic() + 90
+    deadline = time.monotonic() + 180
     try:
         while True:
             try:
                 urllib.request.urlopen(f"{url}/models", timeout=2).read()
                 break
             except OSError:
-                assert proc.poll() is None, proc.stderr.read().decode()[-2000:]  # type: ignore[union-attr]
+                assert proc.poll() is None, log.read_text()[-2000:]
                 assert time.monotonic() < deadline, "llama.cpp server did not start"
                 time.sleep(0.5)
         yield url
@@ -82,17 +85,18 @@ def test_parse_json_is_tolerant() -> None:
 
 
 def test_n_samples_and_the_most_confident_is_kept(server: str, graph: SceneGraph) -> None:
-    client = LlmClient(LlmConfig(server, samples=3, max_tokens=96))
+    client = LlmClient(LlmConfig(server, samples=3, max_tokens=64, timeout_s=60.0, retries=3))
     messages = PromptBuilder(ContextBuilder(graph).build()).trigger(RULE)
     value, samples = client.best(messages, TRIGGER_SCHEMA, lambda d: dict(d))
-    assert client.calls == 3 and len(samples) == 3
+    # One call per sample (servers may ignore n), plus any that failed and were retried.
+    assert len(samples) == 3 and client.calls == 3 + client.failed_calls
     assert all(s.mean_logprob <= 0 and math.isfinite(s.mean_logprob) for s in samples)
     valid = [s for s in samples if isinstance(s.data, dict)]
     assert value == max(valid, key=lambda s: s.mean_logprob).data
 
 
 def test_answers_that_never_validate_end_unavailable(server: str, graph: SceneGraph) -> None:
-    client = LlmClient(LlmConfig(server, samples=2, max_tokens=48))
+    client = LlmClient(LlmConfig(server, samples=2, max_tokens=48, timeout_s=60.0))
     messages = PromptBuilder(ContextBuilder(graph).build()).trigger(RULE)
 
     def reject(d: object) -> object:
@@ -103,7 +107,7 @@ def test_answers_that_never_validate_end_unavailable(server: str, graph: SceneGr
 
 
 def test_every_draft_is_sandbox_valid(server: str, graph: SceneGraph) -> None:
-    gen = LlmRuleGenerator(LlmConfig(server, samples=2, max_tokens=160))
+    gen = LlmRuleGenerator(LlmConfig(server, samples=2, max_tokens=160, timeout_s=60.0))
     draft = gen(normalize(RULE), RULE, graph, Resolver(graph))
     assert isinstance(draft, RuleDraftIntent)
     validate(draft.source)

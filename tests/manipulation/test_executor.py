@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pybullet as p
 import pytest
 
 from marcer.errors import ErrorCode
@@ -57,4 +58,23 @@ def test_an_object_that_drops_out_of_the_hand_is_detected() -> None:
         assert ex.report.failure.code is ErrorCode.PLACE_FAILED
         assert "slipped" in ex.report.failure.detail
         assert ex.report.failure.what == "red block"
+        manip.close()
+
+
+@pytest.mark.slow
+def test_an_arm_that_cannot_follow_is_a_tracking_error() -> None:
+    spec = scene([block("red block", (0.5, -0.1))])
+    with World(spec) as world:
+        manip = Manipulator(spec)
+        plan = _plan(manip, world, TaskRequest("move_to", position=(0.45, 0.25, 0.25)))
+        robot = world.robot
+        # The wrist is caught on something the robot cannot see: pin it where it is.
+        pos, orn = p.getLinkState(robot.body, 6, physicsClientId=world.client)[4:6]
+        p.createConstraint(robot.body, 6, -1, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0], pos,
+                           childFrameOrientation=orn, physicsClientId=world.client)
+        ex = Executor(world, plan)
+        while ex.step() is ExecStatus.RUNNING:
+            world.step(1)
+        assert ex.status is ExecStatus.FAILED and ex.report.failure is not None
+        assert "tracking error" in ex.report.failure.detail
         manip.close()

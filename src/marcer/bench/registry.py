@@ -6,6 +6,8 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from marcer.registry import Registry
+
 
 @dataclass(frozen=True)
 class Metric:
@@ -57,14 +59,11 @@ class BenchOptions:
 
 
 SuiteFn = Callable[[BenchOptions, Progress], list[Metric]]
-SUITES: dict[str, SuiteFn] = {}
+SUITES: Registry[SuiteFn] = Registry("benchmark suite")
 
 
 def suite(name: str) -> Callable[[SuiteFn], SuiteFn]:
     """Register a benchmark suite under a name (once)."""
     def deco(fn: SuiteFn) -> SuiteFn:
-        if name in SUITES:
-            raise ValueError(f"benchmark suite {name!r} is already registered")
-        SUITES[name] = fn
-        return fn
+        return SUITES.add(name, fn)
     return deco

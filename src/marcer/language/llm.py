@@ -96,6 +96,8 @@ class LlmClient:
         self.client = OpenAI(base_url=config.base_url, api_key=config.api_key,
                              timeout=config.timeout_s, max_retries=0)
         self.calls = 0
+        self.failed_calls = 0
+        """Calls that raised (timeouts, HTTP errors); each is retried."""
         self._schema_ok = True
 
     def _call(self, messages: list[dict[str, str]], schema: dict[str, Any]) -> Sample:
@@ -130,6 +132,7 @@ class LlmClient:
                 samples.append(self._call(messages, schema))
             except LlmUnavailable:
                 errors += 1
+                self.failed_calls += 1
                 if errors > self.config.retries:
                     raise
         valid = []

@@ -124,6 +124,15 @@ class Tracker:
             n += 1
         return f"{base} {n}"
 
+    def carry(self, track_id: str, position: tuple[float, float, float], time_s: float) -> None:
+        """The object is in the hand: expect it where the hand is (the robot's own joints
+        say so), so that what the camera sees there keeps this track's id."""
+        t = self.tracks.get(track_id)
+        if t is not None:
+            t.last = replace(t.last, position=position, timestamp_s=time_s)
+            t.velocity = np.zeros(3)
+            t.last_seen_s = time_s
+
     def update(self, detections: Iterable[Detection], time_s: float, *,
                keep: Iterable[str] = ()) -> list[Detection]:
         """Fold in one frame's detections; return every live track as a detection with its id.

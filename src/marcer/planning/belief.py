@@ -20,7 +20,12 @@ def planning_input(graph: SceneGraph) -> PlanningInput:
 
 
 def literal_holds(graph: SceneGraph, lit: Literal) -> bool:
-    """Whether a goal literal holds in the belief."""
+    """Whether a goal literal holds in the belief (an object not seen now makes it false)."""
+    places = set(graph.regions) | set(graph.zones) | set(graph.layout.shelves)
+    needed = [a for a in lit.args if a not in places]
+    seen = set(graph.objects())
+    if any(a not in seen for a in needed):
+        return lit.negated
     value = _positive_holds(graph, lit)
     return not value if lit.negated else value
 

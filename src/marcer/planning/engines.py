@@ -15,6 +15,8 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from pathlib import Path
 
+from marcer.registry import Registry
+
 PlanActions = list[tuple[str, ...]]
 
 
@@ -43,24 +45,18 @@ class Engine(ABC):
         """Plan, or report unsolvable; raise EngineError when the engine itself fails."""
 
 
-ENGINES: dict[str, Engine] = {}
+ENGINES: Registry[Engine] = Registry("planner engine")
 DEFAULT_ENGINE = "fd-auto"
 
 
 def register(engine: Engine) -> Engine:
     """Add an engine under its name (once)."""
-    if engine.name in ENGINES:
-        raise ValueError(f"planner engine {engine.name!r} is already registered")
-    ENGINES[engine.name] = engine
-    return engine
+    return ENGINES.add(engine.name, engine)
 
 
 def get_engine(name: str) -> Engine:
     """The engine registered under a name, or a KeyError naming the known ones."""
-    try:
-        return ENGINES[name]
-    except KeyError:
-        raise KeyError(f"unknown planner engine {name!r} (known: {', '.join(ENGINES)})") from None
+    return ENGINES.get(name)
 
 
 def read_plan(text: str) -> PlanActions:

@@ -47,13 +47,14 @@ class Runner:
     """Drives one System through a scenario's steps."""
 
     def __init__(self, scenario: Scenario, settings: Settings | None = None,
-                 realtime: bool = False):
+                 realtime: bool = False, overrides: dict[str, Any] | None = None):
         self.scenario = scenario
         opts = scenario.options
         base = settings or Settings()
+        # The file's options, then what the command line insists on (--perception rgbd).
         self.settings = base.merged(perception=opts.perception, language=opts.language,
                                     start_time=opts.start_time, seed=opts.seed,
-                                    step_timeout_s=opts.timeout)
+                                    step_timeout_s=opts.timeout).merged(**(overrides or {}))
         self.system = System(scenario.scene, self.settings, realtime=realtime)
         self._actions_mark = 0
 

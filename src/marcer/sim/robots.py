@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from marcer.registry import Registry
+
 
 @dataclass(frozen=True)
 class RobotModel:
@@ -30,28 +32,22 @@ class RobotModel:
     """Horizontal distance from the base within which objects may be placed in a scene."""
 
 
-_ROBOTS: dict[str, RobotModel] = {}
+_ROBOTS: Registry[RobotModel] = Registry("robot")
 
 
 def register(model: RobotModel) -> RobotModel:
     """Add a robot model; a key is registered once."""
-    if model.key in _ROBOTS:
-        raise ValueError(f"robot {model.key!r} is already registered")
-    _ROBOTS[model.key] = model
-    return model
+    return _ROBOTS.add(model.key, model)
 
 
 def get(key: str) -> RobotModel:
     """The robot model for a key, or a KeyError naming the known ones."""
-    try:
-        return _ROBOTS[key]
-    except KeyError:
-        raise KeyError(f"unknown robot {key!r} (known: {', '.join(sorted(_ROBOTS))})") from None
+    return _ROBOTS.get(key)
 
 
 def keys() -> list[str]:
     """The registered robot keys."""
-    return sorted(_ROBOTS)
+    return _ROBOTS.names()
 
 
 PANDA = register(RobotModel(

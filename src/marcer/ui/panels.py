@@ -69,8 +69,9 @@ class ConversationPanel:
         """Show new replies, the dispatcher's state and progress, and the last error."""
         replies = self.system.replies
         for reply in replies[self._seen_replies:]:
-            if reply:
-                self.log.append(f"**Robot:** {reply}")
+            line = f"**Robot:** {reply}"
+            if reply and (not self.log or self.log[-1] != line):
+                self.log.append(line)
         self._seen_replies = len(replies)
         self._set(self.conversation, "\n\n".join(self.log[-LOG_LINES:]) or "*No conversation.*")
         fb = self.system.feedback[-1] if self.system.feedback else None

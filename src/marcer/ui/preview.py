@@ -104,7 +104,8 @@ class PlanPreview:
         if self._path is not None:
             self._path.remove()
         self._path = self.server.scene.add_line_segments(
-            "/preview/path", points=segs, colors=PATH_RGB, line_width=3.0)
+            "/preview/path", points=segs, colors=PATH_RGB, thickness=3.0,
+            thickness_units="screen")
         self._shown_at = time.monotonic()
         self.ghost.show_visual = True
 

@@ -67,6 +67,8 @@ class SceneView:
         for name, bodies in world.static.items():
             for i, body in enumerate(bodies):
                 self._add_static(f"/surfaces/{_node(name)}_{i}", body)
+        server.scene.add_cylinder("/robot_stand", radius=0.09, height=0.72,
+                                  color=(90, 90, 100), position=(0.0, 0.0, -0.36))
         self.robot_urdf = load_urdf(world.robot.model)
         self.robot = ViserUrdf(server, self.robot_urdf, root_node_name="/robot")
         by_name = {p.getJointInfo(world.robot.body, j, physicsClientId=world.client)[1].decode(): j
