@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install the Debian packages MARCER needs, only those that are missing (Debian 12, as root).
 set -euo pipefail
-need=(python3-venv espeak-ng libportaudio2)
+# chromium: the browser tests' headless browser (Playwright drives it; no browser download).
+need=(python3-venv espeak-ng libportaudio2 chromium)
 missing=()
 for pkg in "${need[@]}"; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")

@@ -243,6 +243,20 @@ def cmd_bench(args: argparse.Namespace) -> int:
                      extra=extra)
 
 
+def cmd_listen(args: argparse.Namespace) -> int:
+    """Hear a WAV file (or the microphone): wake word, speech to text, interpretation."""
+    from marcer.speech.commands import listen
+
+    return listen(args)
+
+
+def cmd_say_test(args: argparse.Namespace) -> int:
+    """Speak every error sentence, to the speaker or to WAV files."""
+    from marcer.speech.commands import say_test
+
+    return say_test(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     from marcer.bench import SUITES
@@ -311,6 +325,18 @@ def build_parser() -> argparse.ArgumentParser:
     interp.add_argument("utterances", nargs="+")
     interp.add_argument("--json", action="store_true")
     interp.set_defaults(func=cmd_interpret)
+
+    listen = sub.add_parser("listen", help="hear a command: wake word, speech to text, meaning")
+    listen.add_argument("--wav", help="a recording (default: the microphone)")
+    listen.add_argument("--backend", choices=["pocketsphinx", "whisper"])
+    listen.add_argument("--scene", help="the scene whose vocabulary to expect")
+    listen.add_argument("--seconds", type=float, default=6.0, help="microphone recording time")
+    listen.add_argument("--json", action="store_true")
+    listen.set_defaults(func=cmd_listen)
+    say_test = sub.add_parser("say-test", help="speak every error sentence")
+    say_test.add_argument("--wav-dir", help="write WAV files here instead of playing them")
+    say_test.add_argument("--json", action="store_true")
+    say_test.set_defaults(func=cmd_say_test)
 
     bench = sub.add_parser("bench", help="run benchmark suites")
     bench.add_argument("suites", nargs="*", metavar="SUITE",

@@ -50,9 +50,7 @@ IDLE_SPEED_M_S = 0.01
 """Objects slower than this count as at rest when deciding the system is idle."""
 
 # Parts that later issues add; until then the runner reports them as not implemented yet.
-PARTS = {
-    "speech": "speech to text (the speech issue)",
-}
+PARTS: dict[str, str] = {}
 
 
 class MoveError(ValueError):
@@ -102,6 +100,10 @@ class System:
         self._firings: dict[int, int] = {}
         """Dispatcher job id → the rule firing it carries out."""
         self.parts.update(language=self.interpreter, rules=self.rules)
+        from marcer.speech.pipeline import SpeechPart  # the edge: audio in, voice out
+
+        self.speech = SpeechPart(self)
+        self.parts["speech"] = self.speech
         self.realtime = realtime
         """Pace ticks to wall time (demo) instead of running as fast as possible."""
         self._wall_start: float | None = None
@@ -219,7 +221,7 @@ class System:
         elif isinstance(event, Approve):
             self.say(event.text, approval=True)
         elif isinstance(event, Audio):
-            self.outcome = Outcome(reply=self.missing("speech") or "")
+            self.speech.on_audio(event.path)  # wake word → ASR → best interpretable → say()
 
     # -- language -------------------------------------------------------------------------
     def say(self, text: str, approval: bool = False) -> Interpretation:

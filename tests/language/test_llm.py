@@ -22,8 +22,8 @@ import pytest
 from marcer.errors import ErrorCode, sentence
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.interpreter import Interpreter
-from marcer.language.llm import LlmClient, LlmConfig, LlmRuleGenerator, LlmUnavailable, parse_json
 from marcer.language.lexicon import normalize
+from marcer.language.llm import LlmClient, LlmConfig, LlmRuleGenerator, LlmUnavailable, parse_json
 from marcer.language.reference import Resolver
 from marcer.language.rulegen.prompts import TRIGGER_SCHEMA, ContextBuilder, PromptBuilder
 from marcer.rules import validate

@@ -27,14 +27,21 @@ pytestmark = [pytest.mark.slow,
                                  reason="Debian chromium is not installed")]
 
 from marcer.ui.harness import BackgroundDemo, launch_chromium  # noqa: E402
+from marcer.ui.panels import set_camera  # noqa: E402
+from marcer.ui.scene_view import GIZMO_SCALE_M  # noqa: E402
 
-SPEED = 3.0
+SCREENSHOT = os.environ.get("MARCER_UI_SCREENSHOT")
+SPEED = 1.0 if SCREENSHOT else 3.0
 """Simulated seconds per wall second: fast, and still leaves the browser a core."""
 LOAD_S = 90.0
 RULE = "when the yellow block is in zone 1, wave"
 YELLOW_XY = (0.45, -0.20)
 EMPTY_XY = (0.60, -0.05)
 """Over the table, clear of every block (the zone is 12 cm square)."""
+VIEWPORT = (1280, 800)
+DRAG_CAMERA = ((0.45, -0.7, 1.3), (0.5, -0.1, 0.0))
+"""Eye and target of the camera the gizmo is dragged under (m, world frame)."""
+Vec3 = tuple[float, float, float]
 
 
 @pytest.fixture(scope="module")
@@ -48,10 +55,10 @@ def demo(tmp_path_factory: pytest.TempPathFactory) -> Iterator[BackgroundDemo]:
 def page(demo: BackgroundDemo) -> Iterator[Any]:
     with playwright_api.sync_playwright() as pw:
         browser = launch_chromium(pw)
-        pg = browser.new_page(viewport={"width": 1280, "height": 800})
+        pg = browser.new_page(viewport={"width": VIEWPORT[0], "height": VIEWPORT[1]})
         pg.set_default_timeout(LOAD_S * 1000)
         pg.goto(demo.url)
-        pg.get_by_role("button", name="Send").wait_for()
+        pg.get_by_role("button", name="Send", exact=True).wait_for()
         yield pg
         browser.close()
 
@@ -105,6 +112,47 @@ def move_zone(demo: BackgroundDemo, page: Any, xy: tuple[float, float]) -> None:
     wait_for(demo, lambda s: s.graph.zones["zone 1"].center == xy, 30, "the zone to move")
 
 
+def project(eye: Vec3, target: Vec3, fov_rad: float, size: tuple[int, int],
+            point: np.ndarray) -> tuple[float, float]:
+    """Pixel of a world point for a z-up camera at eye looking at target."""
+    e, t = np.asarray(eye), np.asarray(target)
+    f = (t - e) / np.linalg.norm(t - e)
+    r = np.cross(f, [0.0, 0.0, 1.0])
+    r /= np.linalg.norm(r)
+    u = np.cross(r, f)
+    d = point - e
+    w, h = size
+    tan = np.tan(fov_rad / 2)
+    x, y = (d @ r) / ((d @ f) * tan * w / h), (d @ u) / ((d @ f) * tan)
+    return (float((x + 1) / 2 * w), float((1 - y) / 2 * h))
+
+
+def drag_zone(demo: BackgroundDemo, page: Any, xy: tuple[float, float]) -> None:
+    """Drag zone 1's gizmo with the mouse, one axis arrow at a time, to about xy."""
+    ui = demo.ui
+    assert ui is not None
+    client = next(iter(ui.server.get_clients().values()))
+    set_camera(client, *DRAG_CAMERA)
+    time.sleep(3.0)
+    fov = client.camera.fov
+    for axis in (0, 1):
+        zone = demo.call(lambda s: s.graph.zones["zone 1"])
+        grab = np.array([*zone.center, zone.bottom + 0.005])
+        grab[axis] += 0.6 * GIZMO_SCALE_M  # the middle of the axis arrow
+        goal = grab.copy()
+        goal[axis] += xy[axis] - zone.center[axis]
+        (x0, y0), (x1, y1) = (project(*DRAG_CAMERA, fov, VIEWPORT, p) for p in (grab, goal))
+        page.mouse.move(x0, y0)
+        page.mouse.down()
+        for k in range(1, 11):
+            page.mouse.move(x0 + (x1 - x0) * k / 10, y0 + (y1 - y0) * k / 10)
+            page.wait_for_timeout(80)
+        page.mouse.up()
+        page.wait_for_timeout(1000)
+    wait_for(demo, lambda s: np.allclose(s.graph.zones["zone 1"].center, xy, atol=0.02), 30,
+             "the dragged zone to arrive")
+
+
 def fired(system: System) -> int:
     rules = system.rules.rules()
     return rules[0].fire_count if rules else -1
@@ -131,7 +179,9 @@ def test_page_shows_the_robot(demo: BackgroundDemo, page: Any) -> None:
 
 
 def test_zone_rule_approve_reject_disable_delete(demo: BackgroundDemo, page: Any) -> None:
-    """Create a zone; reject then approve a zone rule; drag the zone; disable; delete."""
+    """Create a zone; reject then approve a zone rule; drag the zone over the yellow block
+    with the gizmo: the rule fires; disable it: moving the zone away and back does not fire
+    it; delete the zone: it leaves the scene graph and the zone file."""
     click(page, "New zone")
     wait_for(demo, lambda s: "zone 1" in s.graph.zones, 30, "zone 1 to exist")
     move_zone(demo, page, EMPTY_XY)
@@ -149,7 +199,7 @@ def test_zone_rule_approve_reject_disable_delete(demo: BackgroundDemo, page: Any
     page.get_by_text("1. wave").wait_for()
     assert demo.call(fired) == 0
 
-    move_zone(demo, page, YELLOW_XY)
+    drag_zone(demo, page, YELLOW_XY)
     wait_for(demo, lambda s: fired(s) >= 1, 60, "the zone rule to fire")
     wait_for(demo, lambda s: not s.dispatcher.busy, 90, "the wave to end")
 
@@ -176,11 +226,18 @@ def test_typed_command_stacks_red_on_blue(demo: BackgroundDemo, page: Any) -> No
     assert demo.call(lambda s: s.relations().on("blue block", "red block"))
     type_command(page, "stack the red block on the blue block")
     wait_for(demo, lambda s: s.dispatcher.busy, 30, "the robot to start")
-    out = os.environ.get("MARCER_UI_SCREENSHOT")
-    if out:
+    if SCREENSHOT:
+        ui = demo.ui
+        assert ui is not None
+        from marcer.ui.scene_view import camera_presets
+
+        set_camera(next(iter(ui.server.get_clients().values())),
+                   *camera_presets(demo.system)["person view"])  # type: ignore[arg-type]
+        close = page.locator(".mantine-Notification-closeButton")
+        if close.count():
+            close.first.click()
         wait_for(demo, lambda s: s.graph.held() is not None, 120, "the first pick")
-        time.sleep(1.0)
-        page.screenshot(path=out)
+        page.screenshot(path=SCREENSHOT)
     wait_for(demo, lambda s: not s.dispatcher.busy, 240, "the stack to finish")
     assert demo.call(lambda s: s.outcome.error) is None
     assert demo.call(lambda s: s.relations().on("red block", "blue block"))

@@ -7,6 +7,8 @@ from marcer.bench import (  # noqa: F401  (each module registers its suite)
     planning,
     rules,
     sim,
+    speech,
+    ui,
 )
 from marcer.bench.registry import SUITES, BenchOptions, Metric, Progress, suite
 

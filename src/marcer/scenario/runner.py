@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from pathlib import Path
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -83,7 +84,8 @@ class Runner:
                 return result
             event: Say | Approve | Audio = (
                 Say(step.value) if step.kind == "say" else
-                Approve(step.value) if step.kind == "approve" else Audio(step.value))
+                Approve(step.value) if step.kind == "approve" else
+                Audio(self._audio_path(step.value)))
             self.system.submit(event)
             self._settle(result, timeout)
             intent = self.system.outcome.intent
@@ -110,6 +112,14 @@ class Runner:
         result.reply = out.reply or None
         result.error = out.error.value if out.error else None
         return result
+
+    def _audio_path(self, value: str) -> str:
+        """An audio step's file, relative to the scenario file's folder."""
+        path = Path(value)
+        folder = Path(self.scenario.path).parent
+        if not path.is_absolute() and Path(self.scenario.path).is_file():
+            path = folder / path
+        return str(path)
 
     def _settle(self, result: StepResult, timeout: float) -> None:
         if not self.system.run_until_idle(timeout):

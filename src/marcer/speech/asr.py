@@ -132,7 +132,8 @@ class PocketsphinxRecognizer(Recognizer):
     def __init__(self, graph: SceneGraph, wake_word: str = "hey fetch", **options: Any):
         from pocketsphinx import Config, Decoder
 
-        self.decoder = Decoder(Config(loglevel="FATAL", lm=None))
+        config: dict[str, Any] = {"dither": True} | options  # dither: espeak's silence is zeros
+        self.decoder = Decoder(Config(loglevel="FATAL", lm=None, **config))
         self._grammar = ""
         super().__init__(graph, wake_word=wake_word)
 

@@ -110,67 +110,40 @@ def build_jsgf(graph: SceneGraph, wake_word: str = "hey fetch") -> str:
                          "cleanup", "tidy"})
     rules = {
         "wake": f"{spoken(wake_word)} | hello baxter",
-        "det": "the | a | an | this | that | my",
-        "quant": "all [of] the | all | every | each | both | any",
-        "size": "big | small | large | little | bigger | smaller | biggest | smallest",
-        "extreme": "left | right | leftmost | rightmost | closest | farthest | nearest | front "
-                   "| back | top | bottom | highest | lowest | other",
         "color": _alt(v.colors),
         "noun": _alt(nouns),
         "name": _alt(names),
         "category": _alt(v.categories) if v.categories else "food",
-        "head": "<name> | [<extreme>] [<size>] [<color>] <noun> | <color> <name> | <category> "
-                "| [<extreme>] [<size>] <color> [one]",
-        "rel": "left of | right of | next to | behind | in front of | near | beside | on | under "
-               "| on top of | to the left of | to the right of",
-        "np0": "[<det> | <quant>] <head> | it | them | that | that one | this one | everything "
-               "| anything | something",
-        "np": "<np0> [<rel> <np0>]",
+        "np": "[the | a | all the | all] (<name> | [<extreme>] [<color>] <noun> | <color> one "
+              "| <category>) | it | them | everything | anything",
+        "extreme": "left | right | leftmost | rightmost | closest | farthest | big | small "
+                   "| other | top | bottom",
         "place": "[the] " + _alt(place_names),
-        "target": "<place> | <np0>",
-        "prep": "on | in | onto | into | on top of | to | inside | at",
-        "move": "(put | place | move | stack | set | bring | take | get) <np> [back] <prep> "
-                "<target> [and <np0> <prep> <target>]",
-        "pick": "(pick up | grab | lift | get | hold | fetch) <np> | pick <np> up",
-        "putdown": "put down [<np>] | put <np> down | put it down",
-        "unstack": "(unstack | take off | remove) <np> [(from | off) [of] <target>]",
-        "clear": "clear [off] <target>",
-        "tower": "(build | make | stack) [me] a (tower | stack | pile) (of | with | from) <np0> "
-                 "[and | then] <np0> [[and | then] <np0> [[and | then] <np0>]]",
-        "pour": "pour [some] [water] [from | out of] [<np0>] (in | into | on) <np0>",
-        "wipe": "(wipe | clean) [down] <place> [with <np0>]",
-        "simple": "wave [hello | hi | goodbye | at me] | say hello | go home | get ready "
-                  "| go to the ready pose | go back home | reset | stop | stop moving | halt "
-                  "| cancel | (open | close) (your | the) (hand | gripper)",
-        "act": "<move> | <pick> | <putdown> | <unstack> | <clear> | <tower> | <pour> | <wipe> "
-               "| <simple>",
-        "query": "what is (on | in) <target> | where is <np> | where are <np> "
-                 "| what are you holding | what is in your hand | what do you see "
-                 "| what rules do i have | what are my rules | list my rules | show my rules",
+        "target": "<place> | <np>",
+        "act": "(put | move | stack | place | bring) <np> (on | in | into | onto | to) <target> "
+               "| (pick up | grab) <np> | put down <np> | put <np> down | unstack <np> "
+               "| clear <target> "
+               "| (build | make) a tower (of | with) <np> [and] <np> [and <np> [and <np>]] "
+               "| pour <np> (in | into) <np> | pour water (in | into) <np> "
+               "| (wipe | clean) <place> [with <np>] "
+               "| wave [hello] | say hello | go home | get ready | stop | cancel "
+               "| (open | close) your (hand | gripper)",
+        "query": "what is (on | in) <target> | where is <np> | what are you holding "
+                 "| what do you see | what rules do i have | list my rules",
         "num": _numbers(),
-        "unit": "second | seconds | minute | minutes | hour | hours",
-        "dur": "<num> <unit> | a (second | minute | an hour) | an hour | half a minute "
-               "| half an hour",
-        "hour": " | ".join(_ONES[1:13]),
-        "minute": "fifteen | thirty | forty five | (oh) (five | one | two | three | four "
-                  "| six | seven | eight | nine) | ten | twenty | forty | fifty",
-        "clock": "<hour> [<minute>] (am | pm | o'clock) | noon | midnight",
-        "when": "when | whenever | if | once | as soon as",
-        "subj": "<np0> | any <noun> | an object",
-        "trigger": "<when> <subj> (is | are | gets) [put] (in | on) <place> [then] "
-                   "| <when> <subj> (has | have) been (in | on) <place> for [more than] <dur> "
-                   "[then] | in <dur> [then] | every [<num>] <unit> [then] "
-                   "| every day at <clock> [then] | at <clock> [every day] [then]",
-        "rule": "<trigger> <act> | <act> (in | every) <dur> | <act> every <unit>",
-        "answer": "yes | yes please | yeah | sure | okay | do it | sounds good | no | no thanks "
-                  "| nope | reject | cancel that | never mind | (make it | use) <target> instead "
-                  "| (no) (make it | use) <target>",
-        "admin": "(disable | enable | delete | remove | turn off | turn on | pause | resume) "
-                 "the " + _alt(rule_names) + " rule | (disable | enable | delete | remove) rule "
-                 "<num>",
-        "polite": "please | can you | could you | would you | now | okay | robot",
-        "command": "[<polite>] (<act> | <query> | <rule> | <admin> | <answer>) [please | now "
-                   "| for me]",
+        "dur": "<num> (second | seconds | minute | minutes | hour | hours) | a minute | an hour",
+        "clock": "(" + " | ".join(_ONES[1:13]) + ") [fifteen | thirty | forty five] "
+                 "(am | pm | o'clock) | noon",
+        "trigger": "(when | whenever | if) <np> (is | are) (in | on) <place> [then] "
+                   "| (when | if) <np> (has | have) been (in | on) <place> for <dur> [then] "
+                   "| in <dur> [then] | every [<num>] (second | seconds | minute | minutes "
+                   "| hour | hours) [then] | every day at <clock> [then] | at <clock> [then]",
+        "answer": "yes | yes please | sure | okay | no | no thanks | reject "
+                  "| use <target> instead",
+        "admin": "(disable | enable | delete | remove) the " + _alt(rule_names) + " rule "
+                 "| (disable | enable | delete | remove) rule <num>",
+        "command": "[please | now] (<act> | <query> | <trigger> <act> | <admin> | <answer>) "
+                   "[please]",
     }
     body = "\n".join(f"<{k}> = {val};" for k, val in rules.items())
     return ("#JSGF V1.0;\ngrammar marcer;\n"

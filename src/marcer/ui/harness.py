@@ -93,7 +93,7 @@ class BackgroundDemo:
         """Run fn(system) on the loop's thread and return its result."""
         assert self.loop is not None and self.system is not None
         system = self.system
-        return self.loop.call(lambda: fn(system)).result(timeout_s)  # type: ignore[no-any-return]
+        return self.loop.call(lambda: fn(system)).result(timeout_s)
 
     def stop(self) -> None:
         """Stop the loop and the server."""

@@ -8,6 +8,7 @@ work to the loop with `call`. `sync()` runs on the loop's thread and reads the S
 from __future__ import annotations
 
 import copy
+import os
 import tempfile
 import threading
 from collections.abc import Callable
@@ -20,7 +21,7 @@ import viser
 from PIL import Image
 
 from marcer.errors import sentence
-from marcer.events import Approve, Say
+from marcer.events import Approve, Audio, Say
 from marcer.scene.draw import draw_graph
 from marcer.scene.graph import SceneGraph
 from marcer.system import System
@@ -29,6 +30,11 @@ from marcer.ui.scene_view import camera_presets
 LOG_LINES = 12
 Call = Callable[[Callable[[], Any]], "Future[Any]"]
 """Runs a function on the loop's thread (DemoLoop.call)."""
+
+
+def set_value(handle: object, value: object) -> None:
+    """Set a GUI input's value from the server (viser's stubs mark it read-only)."""
+    setattr(handle, "value", value)  # noqa: B010
 
 
 class ConversationPanel:
@@ -42,6 +48,8 @@ class ConversationPanel:
             self.command = gui.add_text("Command", "", hint="Type what you would say")
             self.send = gui.add_button("Send", icon=viser.Icon.SEND)
             self.stop = gui.add_button("Stop", color="red", icon=viser.Icon.PLAYER_STOP)
+            self.recording = gui.add_upload_button("Send a recording (WAV)", mime_type="audio/*",
+                                                   icon=viser.Icon.MICROPHONE)
             self.state = gui.add_markdown("**State:** IDLE")
             self.progress = gui.add_progress_bar(0.0, animated=False)
             self.error = gui.add_markdown("")
@@ -52,11 +60,25 @@ class ConversationPanel:
         @self.send.on_click
         def _(_: viser.GuiEvent) -> None:
             self.say(self.command.value)
-            self.command.value = ""
+            set_value(self.command, "")
 
         @self.stop.on_click
         def _(_: viser.GuiEvent) -> None:
             self.say("stop")
+
+        @self.recording.on_upload
+        def _(_: viser.GuiEvent) -> None:
+            self.hear(self.recording.value.content)
+
+    def hear(self, wav: bytes) -> None:
+        """Pass recorded speech to the System's speech part (wake word, then speech to text)."""
+        if not wav:
+            return
+        fd, path = tempfile.mkstemp(prefix="marcer-upload-", suffix=".wav")
+        with os.fdopen(fd, "wb") as f:
+            f.write(wav)
+        self.log.append("**You:** (a recording)")
+        self.system.submit(Audio(path))
 
     def say(self, text: str) -> None:
         """Send typed text through the same path as a heard utterance."""
@@ -80,7 +102,7 @@ class ConversationPanel:
         self._set(self.state, f"**State:** {state}{action}")
         value = 100.0 * (fb.progress if fb and not fb.done else 0.0)
         if abs(self.progress.value - value) > 0.5:
-            self.progress.value = value
+            set_value(self.progress, value)
         err = self.system.outcome.error
         self._set(self.error, f"**Error {err}:** {self.system.outcome.reply or sentence(err)}"
                   if err else "")
@@ -118,7 +140,7 @@ class ApprovalPanel:
         @self.send_feedback.on_click
         def _(_: viser.GuiEvent) -> None:
             self.answer(self.feedback.value)
-            self.feedback.value = ""
+            set_value(self.feedback, "")
 
     def answer(self, text: str) -> None:
         """Answer the pending draft, as a spoken answer would."""
@@ -191,7 +213,8 @@ def add_camera_buttons(server: viser.ViserServer, system: System) -> None:
         for label, (position, look_at) in presets.items():
             button = server.gui.add_button(label.capitalize())
 
-            def move(event: viser.GuiEvent, position: Any = position, look_at: Any = look_at) -> None:
+            def move(event: viser.GuiEvent, position: Any = position,
+                     look_at: Any = look_at) -> None:
                 if event.client is not None:
                     set_camera(event.client, position, look_at)
 

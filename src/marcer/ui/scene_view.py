@@ -24,6 +24,8 @@ from marcer.system import System
 
 ZONE_RGB = (50, 115, 255)
 HELD_RGB = (255, 200, 0)
+GIZMO_SCALE_M = 0.15
+"""Length of a zone gizmo's axis arrows (m)."""
 POSE_EPS = 1e-4
 """Poses that moved less than this (m, or quaternion units) are not re-sent."""
 ZoneDragged = Callable[[str, float, float], None]
@@ -118,8 +120,8 @@ class SceneView:
         label = self.server.scene.add_label(f"{node}/label", zone.name,
                                             position=(*zone.center, zone.bottom + zone.size[2]))
         gizmo = self.server.scene.add_transform_controls(
-            f"{node}/gizmo", scale=0.15, disable_rotations=True, active_axes=(True, True, False),
-            position=(*zone.center, zone.bottom + 0.005))
+            f"{node}/gizmo", scale=GIZMO_SCALE_M, disable_rotations=True,
+            active_axes=(True, True, False), position=(*zone.center, zone.bottom + 0.005))
         name = zone.name
 
         @gizmo.on_update

@@ -11,6 +11,8 @@ System's own inputs (Say / Approve events, System.say, System.set_zone on the lo
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
 from pathlib import Path
 
@@ -44,7 +46,8 @@ class WebUI:
     def __init__(self, system: System, loop: DemoLoop, host: str = LOCAL_HOST,
                  port: int = 8080, zone_store: ZoneStore | None = None):
         self.system, self.loop = system, loop
-        self.server = viser.ViserServer(host=host, port=port, label="MARCER", verbose=False)
+        with contextlib.redirect_stdout(sys.stderr):  # viser prints its banner on stdout
+            self.server = viser.ViserServer(host=host, port=port, label="MARCER", verbose=False)
         self.server.gui.configure_theme(control_width="large", show_logo=False)
         self.editor = ZoneEditor(system, zone_store)
         self.editor.restore()
@@ -91,7 +94,8 @@ class WebUI:
 
     def close(self) -> None:
         """Stop the server."""
-        self.server.stop()
+        with contextlib.redirect_stdout(sys.stderr):
+            self.server.stop()
 
 
 def zone_store_for(settings: Settings) -> ZoneStore:
@@ -111,6 +115,7 @@ def serve(spec: SceneSpec, settings: Settings, host: str = LOCAL_HOST, port: int
     ui = WebUI(system, loop, host=host, port=port, zone_store=zone_store_for(settings))
     print(f"MARCER is running: open http://{'localhost' if host == LOCAL_HOST else host}:"
           f"{ui.port} (Ctrl-C stops)", file=sys.stderr)
+    signal.signal(signal.SIGTERM, lambda *_: loop.stop())
     try:
         loop.run()
     except KeyboardInterrupt:

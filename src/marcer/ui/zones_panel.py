@@ -4,10 +4,12 @@ saved with the rule store, so zone triggers follow the zone."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import viser
 
 from marcer.system import System
-from marcer.ui.panels import Call
+from marcer.ui.panels import Call, set_value
 from marcer.ui.zone_store import SavedZone, ZoneStore
 
 DEFAULT_SIZE_M = (0.12, 0.12, 0.20)
@@ -110,7 +112,11 @@ class ZonesPanel:
         @self.apply.on_click
         def _(_: viser.GuiEvent) -> None:
             name, (x, y), size = self.zone.value, self.center.value, self.size.value
-            self._run(lambda: (self.editor.move(name, x, y), self.editor.resize(name, size)))
+            def edit() -> None:
+                self.editor.move(name, x, y)
+                self.editor.resize(name, size)
+
+            self._run(edit)
 
         @self.rename.on_click
         def _(_: viser.GuiEvent) -> None:
@@ -134,10 +140,9 @@ class ZonesPanel:
         """A gizmo moved a zone (called from a viser thread)."""
         self._run(lambda: self.editor.move(name, x, y))
 
-    def _run(self, edit: object) -> None:
+    def _run(self, edit: Callable[[], object]) -> None:
         def run() -> None:
             try:
-                assert callable(edit)
                 edit()
                 self.message.content = ""
             except (KeyError, ValueError) as exc:
@@ -154,10 +159,10 @@ class ZonesPanel:
             pending = self._pending
             current = pending if pending in zones else self.zone.value
             self.zone.options = list(names) or ["(none)"]
-            self.zone.value = current if current in zones else (names[0] if names else "(none)")
+            set_value(self.zone, current if current in zones else (names[0] if names else "(none)"))
             self._pending = None
         zone = zones.get(self.zone.value)
         if zone is not None and self._shown != (zone.name, zone):
             self._shown = (zone.name, zone)
-            self.center.value = (round(zone.center[0], 3), round(zone.center[1], 3))
-            self.size.value = tuple(round(v, 3) for v in zone.size)  # type: ignore[assignment]
+            set_value(self.center, (round(zone.center[0], 3), round(zone.center[1], 3)))
+            set_value(self.size, tuple(round(v, 3) for v in zone.size))
