@@ -3,7 +3,7 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
-SCENARIO ?= examples/scenarios/00_move_and_settle.yaml
+SCENARIO ?= examples/scenarios/stack_two.yaml
 
 .PHONY: setup demo run test test-fast lint bench clean
 

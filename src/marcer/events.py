@@ -34,4 +34,16 @@ class MoveObject:
     to: str | tuple[float, float]
 
 
-Event = Say | Approve | Audio | MoveObject
+@dataclass(frozen=True)
+class Execute:
+    """Go ahead with the motion plan that waits for approval (the plan-preview gate)."""
+
+
+@dataclass(frozen=True)
+class RequireExecute:
+    """Turn the plan-preview gate on or off: with it on, every motion waits for Execute."""
+
+    on: bool
+
+
+Event = Say | Approve | Audio | MoveObject | Execute | RequireExecute

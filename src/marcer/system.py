@@ -17,7 +17,7 @@ from marcer.clock import SimClock, parse_start_time
 from marcer.config import Settings
 from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
 from marcer.errors import ErrorCode
-from marcer.events import Approve, Audio, Event, MoveObject, Say
+from marcer.events import Approve, Audio, Event, Execute, MoveObject, RequireExecute, Say
 from marcer.language.answers import answer
 from marcer.language.approval import ApprovalSession
 from marcer.language.backends import rule_parser_for
@@ -49,10 +49,6 @@ from marcer.sim.world import TIME_STEP_S, World
 IDLE_SPEED_M_S = 0.01
 """Objects slower than this count as at rest when deciding the system is idle."""
 
-# Parts that later issues add; until then the runner reports them as not implemented yet.
-PARTS: dict[str, str] = {}
-
-
 class MoveError(ValueError):
     """A person's move that cannot be done: unknown object or place, or no free spot."""
 
@@ -83,7 +79,6 @@ class System:
         self.replies: list[str] = []
         self.feedback: list[Feedback] = []
         """Every dispatcher report, in order (the UI and speech read these too)."""
-        self.parts: dict[str, object] = {}
         self.graph = SceneGraph(spec, self.layout)
         self.perception = create_mode(self.settings.perception, self.world)
         self.tracker = Tracker()
@@ -99,11 +94,9 @@ class System:
         self.approval = ApprovalSession(self.rules, self.graph)
         self._firings: dict[int, int] = {}
         """Dispatcher job id → the rule firing it carries out."""
-        self.parts.update(language=self.interpreter, rules=self.rules)
         from marcer.speech.pipeline import SpeechPart  # the edge: audio in, voice out
 
         self.speech = SpeechPart(self)
-        self.parts["speech"] = self.speech
         self.realtime = realtime
         """Pace ticks to wall time (demo) instead of running as fast as possible."""
         self._wall_start: float | None = None
@@ -112,12 +105,6 @@ class System:
     def submit(self, event: Event) -> None:
         """Queue an event from any thread; it is handled at the start of the next tick."""
         self.events.put(event)
-
-    def missing(self, part: str) -> str | None:
-        """Why a part cannot be used yet, or None when it is wired in."""
-        if part in self.parts:
-            return None
-        return f"not implemented yet: {PARTS[part]}"
 
     # -- the loop -------------------------------------------------------------------------
     def tick(self) -> None:
@@ -216,6 +203,10 @@ class System:
     def _handle(self, event: Event) -> None:
         if isinstance(event, MoveObject):
             self.move_object(event.object, event.to)
+        elif isinstance(event, Execute):
+            self.dispatcher.execute()
+        elif isinstance(event, RequireExecute):
+            self.dispatcher.require_execute = event.on
         elif isinstance(event, Say):
             self.say(event.text)
         elif isinstance(event, Approve):

@@ -136,3 +136,18 @@ def test_constraints_are_checked_before_execution(blocks: System) -> None:
     assert blocks.run_until_idle(30.0)
     assert blocks.outcome.error is ErrorCode.PLACE_FAILED
     assert blocks.action_log == []
+
+
+def test_required_execute_holds_the_plan_until_approved(blocks: System) -> None:
+    from marcer.events import Execute, RequireExecute
+
+    blocks.submit(RequireExecute(True))
+    blocks.do([Action("pick", "blue block")])
+    _tick_until(blocks, lambda: blocks.dispatcher.state is State.AWAITING_EXECUTE)
+    start = list(blocks.world.robot.joint_positions())
+    blocks.advance(2.0)  # the plan is shown, and nothing moves
+    assert np.allclose(blocks.world.robot.joint_positions(), start, atol=1e-3)
+    assert blocks.motion.last_solution is not None  # what the UI previews
+    blocks.submit(Execute())
+    assert blocks.run_until_idle(60.0)
+    assert blocks.outcome.error is None and blocks.relations().holding() == "blue block"

@@ -167,14 +167,21 @@ def _wake_rows(clips: list[Clip], chatter: list[Clip], lis: Listener,
         found += bool(utts) and lis.spotter.find(clip.samples, utts[0]) is not None
         progress.advance()
     gap = np.zeros(SAMPLE_RATE, dtype=np.int16)
-    pieces = [p for c in chatter for p in (c.samples, gap)]
+    pieces, commands, at = [], [], 0
+    for c in chatter:
+        if c.text.startswith("hey fetch"):
+            commands.append((at, at + len(c.samples)))
+        pieces += [c.samples, gap]
+        at += len(c.samples) + len(gap)
     long = np.concatenate(pieces)
-    false = sum(lis.spotter.find(long, u) is not None for u in lis.spotter.utterances(long))
-    minutes = len(long) / SAMPLE_RATE / 60.0
+    false = sum(lis.spotter.find(long, u) is not None and
+                not any(a <= u.start < b for a, b in commands)
+                for u in lis.spotter.utterances(long))
+    minutes = (len(long) - sum(b - a for a, b in commands)) / SAMPLE_RATE / 60.0
     return [Metric("wake_detection_rate", round(found / max(len(clips), 1), 4), "ratio",
                    {"phrase": lis.wake_word, "clips": len(clips)}),
             Metric("false_wakes_per_minute", round(false / max(minutes, 1e-9), 3), "1/min",
-                   {"phrase": lis.wake_word, "minutes": round(minutes, 2)})]
+                   {"phrase": lis.wake_word, "minutes_of_other_speech": round(minutes, 2)})]
 
 
 @suite("speech")
@@ -209,4 +216,4 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
 def _spread(clips: list[Clip], n: int) -> list[Clip]:
     """n clips spread over the corpus and the voices."""
     step = max(1, len(clips) // max(n, 1))
-    return clips[::step][:n]
+    return [clips[(i * step + i) % len(clips)] for i in range(min(n, len(clips)))]

@@ -36,6 +36,9 @@ class Motion(Protocol):
     def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
         """A motion plan (opaque Solution) for an action over the belief, or a Failure."""
 
+    def show(self, solution: object) -> None:
+        """Offer a plan for preview before it runs (the UI draws it)."""
+
     def start(self, solution: object) -> None:
         """Begin executing a plan; progress comes from step()."""
 
@@ -103,6 +106,9 @@ class ActionDispatcher:
         self._ids = itertools.count(1)
         self.log: list[Action] = []
         """Every primitive action that executed to the end, in order."""
+        self.require_execute = False
+        """Show each motion plan and wait for execute() before moving (MARCER's AR preview)."""
+        self._planned: object | None = None
 
     # -- inputs ---------------------------------------------------------------------------
     def submit(self, actions: list[Action], source: str = "command") -> int:
@@ -111,9 +117,18 @@ class ActionDispatcher:
         self.jobs.append(job)
         return job.id
 
+    def execute(self) -> bool:
+        """Start the motion plan that waits for approval; False if none waits."""
+        if self.state is not State.AWAITING_EXECUTE or self._planned is None:
+            return False
+        solution, self._planned = self._planned, None
+        self._start(solution)
+        return True
+
     def stop(self) -> None:
         """Preempt: halt the arm safely now and drop everything queued."""
         self.jobs.clear()
+        self._planned = None
         if self.state is State.EXECUTING:
             self.ports.motion.preempt()
         elif self.job is not None:
@@ -244,8 +259,17 @@ class ActionDispatcher:
             if self._attempt > self.plan_retries:
                 self._fail(result)
             return
-        self.ports.motion.start(result)
-        assert self.job is not None
+        if self.require_execute:
+            self._planned = result
+            self.ports.motion.show(result)
+            self._publish(State.AWAITING_EXECUTE, message="Here is my plan. Press Execute to "
+                                                          "go ahead.")
+            return
+        self._start(result)
+
+    def _start(self, solution: object) -> None:
+        assert self.action is not None and self.job is not None
+        self.ports.motion.start(solution)
         self.job.moved = True
         self._publish(State.EXECUTING, message=progress_sentence(self.action.op,
                                                                  self.action.target))

@@ -17,6 +17,8 @@ class State(StrEnum):
     EXECUTING = "EXECUTING"
     VERIFYING = "VERIFYING"
     RECOVERY = "RECOVERY"
+    AWAITING_EXECUTE = "AWAITING_EXECUTE"
+    """A motion plan is shown and waits for the person's Execute (when that is required)."""
 
 
 _VERBS = {"pick": "Picking up the {t}.", "place": "Putting it on the {t}.",

@@ -61,6 +61,11 @@ class ManipulationNode:
         return self.manipulator.plan(request, belief_state(graph), robot.joint_positions(),
                                      robot.gripper_width())
 
+    def show(self, solution: object) -> None:
+        """Make a planned Solution the one the UI previews, without running it."""
+        assert isinstance(solution, Solution)
+        self.last_solution = solution
+
     def start(self, solution: object) -> None:
         """Begin executing a Solution."""
         assert isinstance(solution, Solution)

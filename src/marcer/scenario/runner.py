@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 from typing import Any
 
 from marcer.config import Settings
@@ -12,7 +12,7 @@ from marcer.events import Approve, Audio, Say
 from marcer.scenario.spec import Expect, MoveSpec, Scenario, Step
 from marcer.system import MoveError, System
 
-_SAY_PARTS = {"say": "language", "approve": "language", "audio": "speech"}
+_SPOKEN = frozenset({"say", "approve", "audio"})
 
 
 @dataclass
@@ -77,11 +77,7 @@ class Runner:
     def _run_step(self, step: Step) -> StepResult:
         result = StepResult(step.index, step.kind, True)
         timeout = self.settings.step_timeout_s
-        if step.kind in _SAY_PARTS:
-            missing = self.system.missing(_SAY_PARTS[step.kind])
-            if missing:
-                result.passed, result.detail = False, missing
-                return result
+        if step.kind in _SPOKEN:
             event: Say | Approve | Audio = (
                 Say(step.value) if step.kind == "say" else
                 Approve(step.value) if step.kind == "approve" else
@@ -107,7 +103,7 @@ class Runner:
         else:
             self._check(step.value, result)
         out = self.system.outcome
-        if step.kind in _SAY_PARTS:
+        if step.kind in _SPOKEN:
             result.intent = out.intent
         result.reply = out.reply or None
         result.error = out.error.value if out.error else None

@@ -21,10 +21,13 @@ from typing import Any
 import numpy as np
 
 from marcer.scene.graph import SceneGraph
-from marcer.speech.audio import SAMPLE_RATE, Samples
-from marcer.speech.grammar import build_jsgf, prompt_text, to_text
+from marcer.speech.audio import SAMPLE_RATE, Samples, add_noise
+from marcer.speech.grammar import accepts, build_jsgf, matcher, prompt_text, to_text
 
 N_BEST = 10
+COMFORT_NOISE_SNR_DB = 40.0
+"""Faint noise mixed in before grammar decoding: digital silence (synthetic speech) upsets
+the acoustic features; on 15 dB audio it changes nothing (WER 11 % → 3 % on espeak audio)."""
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,8 @@ class Recognizer:
     """A speech-to-text backend; implement transcribe(). set_scene() is a hook for grammars."""
 
     name = "base"
+    whole_utterance = False
+    """Hear the wake word too (open-vocabulary models do better with the whole sentence)."""
 
     def __init__(self, graph: SceneGraph, wake_word: str = "hey fetch", **options: Any):
         self.wake_word = wake_word
@@ -110,8 +115,8 @@ def pronounce(word: str) -> str | None:
         return None
     out = subprocess.run([exe, "-q", "-x", "-v", "en-us", word], capture_output=True,
                          text=True, timeout=10).stdout
-    s = re.sub(r"[',_:;!=|\s]", "", out.replace(":", ":")).replace("::", ":")
-    s = re.sub(r"(?<![Ai3uO]):", "", s)
+    s = re.sub(r"[',_;!=|\s]", "", out)  # stress marks and separators
+    s = re.sub(r"(?<![Ai3uO]):", "", s)  # length marks, except in the long vowels
     phones: list[str] = []
     i = 0
     while i < len(s):
@@ -132,8 +137,10 @@ class PocketsphinxRecognizer(Recognizer):
     def __init__(self, graph: SceneGraph, wake_word: str = "hey fetch", **options: Any):
         from pocketsphinx import Config, Decoder
 
-        config: dict[str, Any] = {"dither": True} | options  # dither: espeak's silence is zeros
+        # Dither: synthetic speech has digital silence, which upsets the features.
+        config: dict[str, Any] = {"dither": True, "beam": 1e-40, "wbeam": 1e-24} | options
         self.decoder = Decoder(Config(loglevel="FATAL", lm=None, **config))
+        self._accepts: re.Pattern[str] = re.compile("(?!)")
         self._grammar = ""
         super().__init__(graph, wake_word=wake_word)
 
@@ -144,14 +151,12 @@ class PocketsphinxRecognizer(Recognizer):
         if jsgf == self._grammar:
             return
         words = set(re.findall(r"(?<![<#])\b[a-z][a-z']*\b(?![>])", jsgf.split(";", 2)[2]))
-        for w in sorted(words):
-            if self.decoder.lookup_word(w) is None:
-                phones = pronounce(w)
-                if phones:
-                    self.decoder.add_word(w, phones, update=False)
-        self.decoder.add_word("<sil>", "SIL", update=True) if self.decoder.lookup_word(
-            "<sil>") is None else None
+        missing = [(w, p) for w in sorted(words) if self.decoder.lookup_word(w) is None
+                   for p in [pronounce(w)] if p]
+        for i, (w, phones) in enumerate(missing):
+            self.decoder.add_word(w, phones, update=i == len(missing) - 1)
         self.decoder.add_jsgf_string("scene", jsgf)
+        self._accepts = matcher(jsgf)
         self.decoder.activate_search("scene")
         self._grammar = jsgf
 
@@ -159,8 +164,9 @@ class PocketsphinxRecognizer(Recognizer):
         """Decode the utterance under the grammar; keep the distinct n-best strings."""
         t0 = time.perf_counter()
         d = self.decoder
+        audio = add_noise(np.asarray(samples, dtype=np.int16), COMFORT_NOISE_SNR_DB)
         d.start_utt()
-        d.process_raw(np.asarray(samples, dtype=np.int16).tobytes(), full_utt=True)
+        d.process_raw(audio.tobytes(), full_utt=True)
         d.end_utt()
         hyp = d.hyp()
         found: list[str] = []
@@ -176,9 +182,11 @@ class PocketsphinxRecognizer(Recognizer):
                 found.append(nb.hypstr)
         except (RuntimeError, AttributeError):
             pass
-        n_best = _distinct(to_text(h, self.graph) for h in found if h and h.strip())
-        if hyp is None:
-            n_best = tuple(f"{h} ..." for h in n_best)  # partial: not a whole sentence
+        # The search may end on a partial sentence: keep only whole ones.
+        whole = [h for h in found if h and accepts(self._accepts, _plain(h))]
+        n_best = _distinct(to_text(_plain(h), self.graph) for h in whole)
+        if not whole:
+            words = ()
         return Transcript(n_best[:N_BEST], time.perf_counter() - t0,
                           len(samples) / SAMPLE_RATE, words)
 
@@ -195,6 +203,8 @@ def whisper_model_path() -> Path | None:
 @register("whisper")
 class WhisperRecognizer(Recognizer):
     """faster-whisper on the CPU (int8, 2 threads), offline, with a vocabulary prompt."""
+
+    whole_utterance = True
 
     def __init__(self, graph: SceneGraph, wake_word: str = "hey fetch",
                  model_path: str | Path | None = None, **options: Any):
@@ -232,6 +242,11 @@ def normalize_written(text: str) -> str:
     t = re.sub(r"(\d):(\d)", r"\1<colon>\2", t)
     t = re.sub(r"[^a-z0-9' <>]+", " ", t).replace("<dot>", ".").replace("<colon>", ":")
     return " ".join(t.split())
+
+
+def _plain(words: str) -> str:
+    """A hypothesis without pronunciation variants ("on(2)") or fillers."""
+    return " ".join(w.split("(")[0] for w in words.split() if not w.startswith(("<", "[", "+")))
 
 
 def _distinct(items: Any) -> tuple[str, ...]:

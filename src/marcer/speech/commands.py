@@ -84,7 +84,7 @@ def say_test(args: argparse.Namespace) -> int:
     from marcer.speech.tts import Speaker
 
     speaker = Speaker("wav" if args.wav_dir else "speaker", args.wav_dir)
-    spoken = []
+    spoken: list[dict[str, Any]] = []
     for code in ErrorCode:
         text = sentence(code)
         try:

@@ -12,7 +12,6 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from marcer.language.lexicon import KIND_WORDS
 from marcer.scene.graph import SceneGraph
 
 _ONES = ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
@@ -21,9 +20,8 @@ _ONES = ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight",
 _TENS = {20: "twenty", 30: "thirty", 40: "forty", 50: "fifty", 60: "sixty", 70: "seventy",
          80: "eighty", 90: "ninety"}
 _WORD_VALUE = {w: i for i, w in enumerate(_ONES)} | {w: n for n, w in _TENS.items()}
-_MORE_KIND_NOUNS = {"box": ("boxes",), "block": ("cube", "cubes"), "cylinder": ("can", "cans"),
-                    "cup": ("glass",), "bottle": (), "sponge": ()}
-GENERIC = ("one", "object", "thing")
+_MORE_KIND_NOUNS = {"block": ("cube",), "cylinder": ("can",)}
+GENERIC = ("one",)
 
 
 def number_words(n: int) -> str:
@@ -72,7 +70,7 @@ class Vocabulary:
                 v.objects[spoken(n)] = n
             v.colors.add(spoken(o.color))
             v.categories.update(spoken(c) for c in o.categories)
-            v.nouns.update(w for w, k in KIND_WORDS.items() if k == o.kind)
+            v.nouns.update((o.kind, o.kind + ("es" if o.kind.endswith("x") else "s")))
             v.nouns.update(_MORE_KIND_NOUNS.get(o.kind, ()))
         for place in [*graph.surfaces(), *graph.zones]:
             v.places[spoken(place)] = place
@@ -103,7 +101,7 @@ def _numbers() -> str:
 def build_jsgf(graph: SceneGraph, wake_word: str = "hey fetch") -> str:
     """The JSGF grammar text for this scene; its public rule is <utterance>."""
     v = Vocabulary.of(graph)
-    nouns = sorted(v.nouns | set(GENERIC) | {n + "s" for n in GENERIC})
+    nouns = sorted(v.nouns | set(GENERIC))
     names = sorted(v.objects)
     place_names = sorted(v.places)
     rule_names = sorted({*place_names, *names, *v.categories, "shelf", "zone", "table", "dish",
@@ -114,10 +112,10 @@ def build_jsgf(graph: SceneGraph, wake_word: str = "hey fetch") -> str:
         "noun": _alt(nouns),
         "name": _alt(names),
         "category": _alt(v.categories) if v.categories else "food",
-        "np": "[the | a | all the | all] (<name> | [<extreme>] [<color>] <noun> | <color> one "
-              "| <category>) | it | them | everything | anything",
+        "np": "[the | a] (<name> | [<extreme>] [<color>] <noun> | <color> one) | it",
+        "subj": "<np> | anything | something | <category>",
         "extreme": "left | right | leftmost | rightmost | closest | farthest | big | small "
-                   "| other | top | bottom",
+                   "| other",
         "place": "[the] " + _alt(place_names),
         "target": "<place> | <np>",
         "act": "(put | move | stack | place | bring) <np> (on | in | into | onto | to) <target> "
@@ -134,8 +132,8 @@ def build_jsgf(graph: SceneGraph, wake_word: str = "hey fetch") -> str:
         "dur": "<num> (second | seconds | minute | minutes | hour | hours) | a minute | an hour",
         "clock": "(" + " | ".join(_ONES[1:13]) + ") [fifteen | thirty | forty five] "
                  "(am | pm | o'clock) | noon",
-        "trigger": "(when | whenever | if) <np> (is | are) (in | on) <place> [then] "
-                   "| (when | if) <np> (has | have) been (in | on) <place> for <dur> [then] "
+        "trigger": "(when | whenever | if) <subj> (is | are) (in | on) <place> [then] "
+                   "| (when | if) <subj> (has | have) been (in | on) <place> for <dur> [then] "
                    "| in <dur> [then] | every [<num>] (second | seconds | minute | minutes "
                    "| hour | hours) [then] | every day at <clock> [then] | at <clock> [then]",
         "answer": "yes | yes please | sure | okay | no | no thanks | reject "
@@ -148,6 +146,34 @@ def build_jsgf(graph: SceneGraph, wake_word: str = "hey fetch") -> str:
     body = "\n".join(f"<{k}> = {val};" for k, val in rules.items())
     return ("#JSGF V1.0;\ngrammar marcer;\n"
             "public <utterance> = [<wake>] <command>;\n" + body + "\n")
+
+
+def matcher(jsgf: str) -> re.Pattern[str]:
+    """A regular expression accepting the grammar's word strings, each word followed by a space.
+
+    The grammar is not recursive, so it expands to one pattern; use `accepts`.
+    """
+    rules = dict(re.findall(r"^(?:public )?<(\w+)> = (.*);$", jsgf, flags=re.M))
+    done: dict[str, str] = {}
+    pieces = {"(": "(?:", ")": ")", "[": "(?:", "]": ")?", "|": "|"}
+
+    def expand(name: str) -> str:
+        if name not in done:
+            out = []
+            for tok in re.findall(r"<\w+>|[()\[\]|]|[a-z0-9']+", rules[name]):
+                if tok.startswith("<"):
+                    out.append(expand(tok[1:-1]))
+                else:
+                    out.append(pieces.get(tok, re.escape(tok) + " "))
+            done[name] = "(?:" + "".join(out) + ")"
+        return done[name]
+
+    return re.compile(expand("utterance"))
+
+
+def accepts(pattern: re.Pattern[str], words: str) -> bool:
+    """Whether a word string is a whole sentence of the grammar."""
+    return pattern.fullmatch(" ".join(words.split()) + " ") is not None
 
 
 _CLOCK = re.compile(r"\bat (?P<h>" + "|".join(_ONES[1:13]) + r")(?: (?P<m>fifteen|thirty|"

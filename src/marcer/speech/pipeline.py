@@ -104,12 +104,13 @@ class Listener:
         t0 = time.perf_counter()
         wake = self.spotter.find(samples, utt)
         if wake is not None:
-            command = wake.command
-            transcript = self.asr.transcribe(samples[command.start:command.end])
-            texts = self._texts(transcript, samples[command.start:command.end])
+            part = utt if self.asr.whole_utterance else wake.command
+            audio = samples[part.start:part.end]
+            texts = [self._after_wake(t) for t in self._texts(self.asr.transcribe(audio), audio)]
         else:
             transcript = self.asr.transcribe(samples[utt.start:utt.end])
-            texts = [t for t in self._texts(transcript, samples[utt.start:utt.end])
+            texts = [strip_wake_word(t, self.wake_word)[0]
+                     for t in self._texts(transcript, samples[utt.start:utt.end])
                      if strip_wake_word(t, self.wake_word)[1]]
             if not texts:
                 return None
@@ -120,6 +121,14 @@ class Listener:
             heard.error = Failure(ErrorCode.NOT_UNDERSTOOD, "that")
         heard.seconds = time.perf_counter() - t0
         return heard
+
+    def _after_wake(self, text: str) -> str:
+        """The words after the wake phrase (misheard ones too, "stay fetch", when the whole
+        utterance was transcribed)."""
+        rest, had = strip_wake_word(text, self.wake_word)
+        if had or not self.asr.whole_utterance:
+            return rest
+        return " ".join(text.split()[len(self.wake_word.split()):])
 
     def _texts(self, transcript: Transcript, audio: Samples) -> list[str]:
         """The n-best, or none when the words leave most of the speech unexplained."""

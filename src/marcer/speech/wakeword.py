@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marcer.speech.audio import SAMPLE_RATE, Samples, Segment, speech_segments
+from marcer.speech.audio import SAMPLE_RATE, Samples, Segment, add_noise, speech_segments
 
 MAX_WAKE_S = 1.3
 """The longest a spoken wake phrase may take (s)."""
@@ -79,7 +79,7 @@ class WakeWordSpotter:
         if found is None:
             return None
         wake, command = found
-        clip = samples[wake.start:wake.end + int(0.05 * SAMPLE_RATE)]
+        clip = add_noise(samples[wake.start:wake.end + int(0.05 * SAMPLE_RATE)], 40.0)
         if self.heard_phrase(clip) or self.spotted(clip):
             return Wake(wake, command)
         return None

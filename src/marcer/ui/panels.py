@@ -21,7 +21,7 @@ import viser
 from PIL import Image
 
 from marcer.errors import sentence
-from marcer.events import Approve, Audio, Say
+from marcer.events import Approve, Audio, Execute, RequireExecute, Say
 from marcer.scene.draw import draw_graph
 from marcer.scene.graph import SceneGraph
 from marcer.system import System
@@ -48,6 +48,8 @@ class ConversationPanel:
             self.command = gui.add_text("Command", "", hint="Type what you would say")
             self.send = gui.add_button("Send", icon=viser.Icon.SEND)
             self.stop = gui.add_button("Stop", color="red", icon=viser.Icon.PLAYER_STOP)
+            self.gate = gui.add_checkbox("Require Execute before motion", False)
+            self.execute = gui.add_button("Execute", color="green", icon=viser.Icon.PLAYER_PLAY)
             self.recording = gui.add_upload_button("Send a recording (WAV)", mime_type="audio/*",
                                                    icon=viser.Icon.MICROPHONE)
             self.state = gui.add_markdown("**State:** IDLE")
@@ -65,6 +67,14 @@ class ConversationPanel:
         @self.stop.on_click
         def _(_: viser.GuiEvent) -> None:
             self.say("stop")
+
+        @self.gate.on_update
+        def _(_: viser.GuiEvent) -> None:
+            self.system.submit(RequireExecute(bool(self.gate.value)))
+
+        @self.execute.on_click
+        def _(_: viser.GuiEvent) -> None:
+            self.system.submit(Execute())
 
         @self.recording.on_upload
         def _(_: viser.GuiEvent) -> None:

@@ -1,0 +1,22 @@
+"""The `speech` benchmark suite runs (quick sizes) and reports the metric names of the spec."""
+
+from __future__ import annotations
+
+import pytest
+
+from marcer.bench import SUITES, BenchOptions, Progress
+from tests.speech.conftest import needs_espeak
+
+pytestmark = needs_espeak
+
+
+@pytest.mark.slow
+def test_quick_speech_suite_reports_every_metric():
+    rows = SUITES["speech"](BenchOptions(quick=True, extra={"backends": "pocketsphinx"}),
+                            Progress())
+    names = {r.name for r in rows}
+    assert names == {"word_error_rate", "exact_intent_rate", "realtime_factor",
+                     "wake_detection_rate", "false_wakes_per_minute"}
+    overall = {r.name: r.value for r in rows
+               if r.params.get("voice") == "all" and r.params.get("noise") == "clean"}
+    assert overall["exact_intent_rate"] >= 0.8 and overall["realtime_factor"] < 0.5

@@ -1,0 +1,80 @@
+"""Speech inside the System: an `audio` scenario step makes the robot act."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from marcer.config import Settings
+from marcer.errors import ErrorCode
+from marcer.events import Audio
+from marcer.scenario.runner import Runner
+from marcer.scenario.spec import load_scenario
+from marcer.scene.spec import load_scene
+from marcer.system import System
+from tests.conftest import SCENES
+from tests.speech.conftest import needs_espeak
+
+pytestmark = needs_espeak
+
+
+@pytest.fixture
+def system():
+    s = System(load_scene(SCENES / "blocks.yaml"), Settings())
+    yield s
+    s.close()
+
+
+@pytest.mark.slow
+def test_audio_step_stacks_the_blocks(tmp_path, speak, write_yaml):
+    shutil.copy(speak("hey fetch, stack the red block on the blue block"), tmp_path / "stack.wav")
+    path = write_yaml("stack.yaml", {
+        "scene": str(SCENES / "blocks.yaml"),
+        "steps": [{"audio": "stack.wav"},
+                  {"expect": {"on": [["red block", "blue block"]], "error": "none"}}]})
+    runner = Runner(load_scenario(path))
+    relations = []
+    original = runner.system.close
+    runner.system.close = lambda: (relations.append(runner.system.relations()), original())
+    result = runner.run()
+    assert result.passed, result.to_json()
+    assert result.steps[0].intent == {"type": "goal",
+                                      "literals": [["on", "red block", "blue block"]]}
+    assert relations[0].on("red block", "blue block")
+
+
+def test_audio_without_wake_word_does_nothing(system, speak):
+    before = system.outcome
+    system.submit(Audio(str(speak("yesterday I watched a long movie about sailing ships"))))
+    system.advance(0.05)
+    assert system.outcome is before and not system.dispatcher.busy and not system.replies
+
+
+def test_chatter_after_wake_is_not_understood(system, speak):
+    system.submit(Audio(str(speak(
+        "hey fetch, my grandmother knitted a purple scarf for the winter"))))
+    system.advance(0.05)
+    assert system.outcome.error is ErrorCode.NOT_UNDERSTOOD
+    assert "say again" in system.outcome.reply.lower()
+    assert system.replies[-1] == system.outcome.reply
+    assert not system.dispatcher.busy
+
+
+def test_nothing_is_heard_while_the_robot_speaks(system, speak):
+    with system.speech.gate:
+        system.submit(Audio(str(speak("hey fetch, pick up the yellow block"))))
+        system.advance(0.05)
+    assert system.outcome.intent is None and not system.dispatcher.busy
+
+
+def test_replies_are_spoken_when_tts_is_on(tmp_path, speak):
+    settings = Settings().model_copy(update={"speech": Settings().speech.model_copy(
+        update={"tts": "wav", "tts_dir": tmp_path})})
+    s = System(load_scene(SCENES / "blocks.yaml"), settings)
+    try:
+        s.say("hey fetch, where is the red block")
+        assert s.speech.speaker.spoken == [s.outcome.reply]
+        assert len(list(tmp_path.glob("*.wav"))) == 1
+    finally:
+        s.close()
