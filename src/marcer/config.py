@@ -37,6 +37,8 @@ class Settings(BaseModel):
         os.environ.get("XDG_DATA_HOME", Path.home() / ".local" / "share")) / "marcer")
     """Where the rule store (SQLite) and logs live."""
     perception: Literal["mocap", "rgbd"] = "mocap"
+    perception_rate_hz: float | None = Field(default=None, gt=0)
+    """Frames per simulated second; default 10 for mocap, 5 for rgbd (a render is ~0.1 s)."""
     language: Literal["grammar", "llm"] = "grammar"
     wake_word: str = "hey fetch"
     seed: int = 0

@@ -46,6 +46,8 @@ from marcer.scene.relations import Relations, world_aabb
 from marcer.scene.spec import SceneSpec
 from marcer.sim.world import TIME_STEP_S, World
 
+DEFAULT_RATES_HZ = {"mocap": 10.0, "rgbd": 5.0}
+"""The belief changes only at perception's rate; 10 Hz keeps zone triggers within 0.1 s."""
 IDLE_SPEED_M_S = 0.01
 """Objects slower than this count as at rest when deciding the system is idle."""
 
@@ -80,7 +82,8 @@ class System:
         self.feedback: list[Feedback] = []
         """Every dispatcher report, in order (the UI and speech read these too)."""
         self.graph = SceneGraph(spec, self.layout)
-        self.perception = create_mode(self.settings.perception, self.world)
+        rate = self.settings.perception_rate_hz or DEFAULT_RATES_HZ[self.settings.perception]
+        self.perception = create_mode(self.settings.perception, self.world, rate_hz=rate)
         self.tracker = Tracker()
         self.tracker.seed(self.graph.detections())
         self.motion = ManipulationNode(self.world, Manipulator(spec, self.layout,

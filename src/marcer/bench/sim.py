@@ -31,8 +31,15 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
         t0 = time.perf_counter()
         system.advance(sim_s)
         wall = time.perf_counter() - t0
+        # The same span of physics alone, without perception, rules and dispatch.
+        t0 = time.perf_counter()
+        system.world.step(round(sim_s * 240))
+        physics = time.perf_counter() - t0
         system.close()
         metrics.append(Metric("scene_build_seconds", round(build_s, 4), "s", {"objects": n}))
-        metrics.append(Metric("realtime_factor", round(sim_s / wall, 1), "x", {"objects": n}))
+        metrics.append(Metric("realtime_factor", round(sim_s / wall, 1), "x",
+                              {"objects": n, "loop": "system tick"}))
+        metrics.append(Metric("realtime_factor", round(sim_s / physics, 1), "x",
+                              {"objects": n, "loop": "physics only"}))
         progress.advance()
     return metrics
