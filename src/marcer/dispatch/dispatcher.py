@@ -21,13 +21,12 @@ from typing import Protocol
 from marcer.actions import Action
 from marcer.dispatch.feedback import Feedback, State, progress_sentence
 from marcer.errors import ErrorCode, Failure
-from marcer.planning.belief import goal_holds, planning_input
+from marcer.planning.belief import goal_holds, literal_holds, planning_input
 from marcer.planning.engines import DEFAULT_ENGINE
-from marcer.planning.goals import Goal
+from marcer.planning.goals import Goal, Literal
 from marcer.planning.planner import PlanStep, plan_goal
 from marcer.scene.graph import SceneGraph
-
-CONTAINER_KINDS = frozenset({"cup", "bottle"})
+from marcer.scene.spec import CONTAINER_KINDS
 
 
 class Motion(Protocol):
@@ -312,7 +311,7 @@ class ActionDispatcher:
             if held is not None or obj is None:
                 return Failure(ErrorCode.PLACE_FAILED, action.target or "", "still holding")
             target = action.target or ""
-            if target and obj in graph.objects() and not _rests_on(graph, obj, target):
+            if target and obj in graph.objects() and not _placed(graph, obj, target):
                 return Failure(ErrorCode.VERIFY_FAILED, obj,
                                f"the {obj} is not on the {target} after placing")
         return None
@@ -375,13 +374,8 @@ def _primitive(step: PlanStep) -> Action:
     return Action("place", slot.support if slot else step.target, xy=slot.xy if slot else None)
 
 
-def _rests_on(graph: SceneGraph, obj: str, target: str) -> bool:
-    """Whether the belief has obj on (or in) a place or object."""
-    support = graph.support_of(obj)
-    if support == target:
-        return True
-    if target in graph.layout.shelves:
-        return support in graph.layout.shelves[target].boards
-    if target in graph.zones or (target in graph.regions and graph.regions[target].kind == "area"):
-        return obj in graph.objects_in(target)
-    return False
+def _placed(graph: SceneGraph, obj: str, target: str) -> bool:
+    """Whether the belief has obj on a place or object, or inside a zone or area."""
+    zone_like = target in graph.zones or (
+        target in graph.regions and graph.regions[target].kind == "area")
+    return literal_holds(graph, Literal("in" if zone_like else "on", (obj, target)))

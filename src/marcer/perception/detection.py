@@ -8,26 +8,12 @@ from dataclasses import dataclass, replace
 Vec3 = tuple[float, float, float]
 
 
-@dataclass(frozen=True)
-class Detection:
-    """One object seen at one time: identity, class, colour, pose and size (world frame)."""
+class BoxGeometry:
+    """Heights, volume and local frame of an upright box with position, yaw_deg and size_m."""
 
-    id: str
-    """Track or object id; "" until the tracker assigns one (rgbd), the object's name (mocap)."""
-    kind: str
-    """The class: block | box | cylinder | cup | bottle | sponge (vision_msgs class_id)."""
-    color: str
-    """A named colour (red, green, ...)."""
     position: Vec3
-    """Centre of the object's box in the world frame (m)."""
     yaw_deg: float
-    """Rotation about the world z axis (deg); upright objects only."""
     size_m: Vec3
-    """Extents along the object's own x, y and z axes (m)."""
-    confidence: float = 1.0
-    """0..1: how sure the mode is that this object is really there."""
-    timestamp_s: float = 0.0
-    """Simulation time of the frame the detection came from (s)."""
 
     @property
     def bottom_z(self) -> float:
@@ -49,6 +35,28 @@ class Detection:
         c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
         dx, dy = x - self.position[0], y - self.position[1]
         return (c * dx + s * dy, -s * dx + c * dy)
+
+
+@dataclass(frozen=True)
+class Detection(BoxGeometry):
+    """One object seen at one time: identity, class, colour, pose and size (world frame)."""
+
+    id: str
+    """Track or object id; "" until the tracker assigns one (rgbd), the object's name (mocap)."""
+    kind: str
+    """The class: block | box | cylinder | cup | bottle | sponge (vision_msgs class_id)."""
+    color: str
+    """A named colour (red, green, ...)."""
+    position: Vec3
+    """Centre of the object's box in the world frame (m)."""
+    yaw_deg: float
+    """Rotation about the world z axis (deg); upright objects only."""
+    size_m: Vec3
+    """Extents along the object's own x, y and z axes (m)."""
+    confidence: float = 1.0
+    """0..1: how sure the mode is that this object is really there."""
+    timestamp_s: float = 0.0
+    """Simulation time of the frame the detection came from (s)."""
 
     def with_id(self, new_id: str) -> Detection:
         """The same detection under another id."""

@@ -18,6 +18,7 @@ from marcer.actions import Action
 from marcer.errors import ErrorCode, Failure
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger
 from marcer.rules.sandbox import Program
+from marcer.scene.spec import CONTAINER_KINDS
 
 if TYPE_CHECKING:
     from marcer.scene.graph import SceneGraph
@@ -27,7 +28,6 @@ MAX_STEPS = 20_000
 QUERY_STEPS = 20
 """Extra steps charged per rule API call."""
 MAX_ACTIONS = 64
-CONTAINER_KINDS = frozenset({"cup", "bottle"})
 ANYTHING = frozenset({"anything", "something", "everything", "any object", "an object"})
 
 Value = str | int | float | bool | None | tuple[Any, ...]

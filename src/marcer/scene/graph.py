@@ -24,7 +24,7 @@ from typing import Any
 
 import networkx as nx
 
-from marcer.perception.detection import Detection
+from marcer.perception.detection import BoxGeometry, Detection
 from marcer.scene.layout import Layout, Region, ZoneBox
 from marcer.scene.relations import AREA_HEIGHT_M
 from marcer.scene.spec import SceneSpec, Vec2, Vec3
@@ -41,7 +41,7 @@ SMALL_WORDS = frozenset({"small", "little", "smaller", "smallest", "tiny"})
 
 
 @dataclass(frozen=True)
-class ObjectBelief:
+class ObjectBelief(BoxGeometry):
     """What the graph believes about one object: identity from the scene, pose from perception."""
 
     name: str
@@ -58,26 +58,9 @@ class ObjectBelief:
     seen_s: float = 0.0
     """When perception last saw it (s)."""
 
-    @property
-    def bottom_z(self) -> float:
-        """Height of its underside (m)."""
-        return self.position[2] - self.size_m[2] / 2
-
-    @property
-    def top_z(self) -> float:
-        """Height of its top face (m)."""
-        return self.position[2] + self.size_m[2] / 2
-
-    @property
-    def volume_m3(self) -> float:
-        """Volume of its box (m^3)."""
-        return self.size_m[0] * self.size_m[1] * self.size_m[2]
-
     def over(self, x: float, y: float, margin: float = OVER_MARGIN_M) -> bool:
         """Whether a world point lies over this object's top face (in its own frame)."""
-        c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
-        dx, dy = x - self.position[0], y - self.position[1]
-        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        lx, ly = self.local_xy(x, y)
         return abs(lx) <= self.size_m[0] / 2 + margin and abs(ly) <= self.size_m[1] / 2 + margin
 
 

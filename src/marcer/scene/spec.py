@@ -29,6 +29,8 @@ SurfaceKind = Literal["table", "shelf", "tray", "area"]
 ObjectKind = Literal["block", "box", "cylinder", "cup", "bottle", "sponge"]
 BOX_KINDS: frozenset[str] = frozenset({"block", "box", "sponge"})
 ROUND_KINDS: frozenset[str] = frozenset({"cylinder", "cup", "bottle"})
+CONTAINER_KINDS: frozenset[str] = frozenset({"cup", "bottle"})
+"""What can be poured from or into."""
 # Nothing is stacked on these in a scene file: their tops are round, open or soft.
 NOT_SUPPORTING_KINDS: frozenset[str] = frozenset({"cup", "bottle", "sponge"})
 
