@@ -353,6 +353,10 @@ def build_parser() -> argparse.ArgumentParser:
     from marcer.rules.commands import add_parser as add_rules_parser
 
     add_rules_parser(sub, cmd_rules)  # list show enable disable remove move export import check
+    from marcer.ros.commands import add_parser as add_ros_parser
+    from marcer.ros.commands import cmd_ros
+
+    add_ros_parser(sub, cmd_ros)
     return parser
 
 

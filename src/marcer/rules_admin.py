@@ -5,10 +5,10 @@ from __future__ import annotations
 from marcer.errors import ErrorCode
 from marcer.language.intents import RuleAdminIntent
 from marcer.language.lexicon import number
-from marcer.rules import RuleMonitor
+from marcer.rules.book import RuleBook
 
 
-def find_rule(monitor: RuleMonitor, ref: str | None) -> str | None:
+def find_rule(monitor: RuleBook, ref: str | None) -> str | None:
     """The rule a number (1 = first) or some words of its name or description refer to."""
     rules = monitor.rules()
     if not ref or not rules:
@@ -22,7 +22,7 @@ def find_rule(monitor: RuleMonitor, ref: str | None) -> str | None:
     return hits[0] if len(hits) == 1 else None
 
 
-def list_rules(monitor: RuleMonitor) -> str:
+def list_rules(monitor: RuleBook) -> str:
     """Every rule, numbered, with its description and whether it is on."""
     rules = monitor.rules()
     if not rules:
@@ -32,7 +32,7 @@ def list_rules(monitor: RuleMonitor) -> str:
     return f"You have {len(rules)} rule{'s' if len(rules) != 1 else ''}. " + " ".join(lines)
 
 
-def administer(monitor: RuleMonitor, intent: RuleAdminIntent) -> tuple[str, ErrorCode | None]:
+def administer(monitor: RuleBook, intent: RuleAdminIntent) -> tuple[str, ErrorCode | None]:
     """Carry out a rule-admin intent; the reply, and an error code if it could not be done."""
     if intent.op == "list":
         return list_rules(monitor), None

@@ -15,45 +15,32 @@ from typing import Any
 from marcer.actions import Action
 from marcer.clock import SimClock, parse_start_time
 from marcer.config import Settings
+from marcer.conversation import respond
 from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
 from marcer.errors import ErrorCode
 from marcer.events import Approve, Audio, Event, Execute, MoveObject, RequireExecute, Say
-from marcer.language.answers import answer
 from marcer.language.approval import ApprovalSession
 from marcer.language.backends import rule_parser_for
-from marcer.language.intents import (
-    ActionsIntent,
-    ApprovalIntent,
-    GoalIntent,
-    Interpretation,
-    QueryIntent,
-    RuleAdminIntent,
-    RuleDraftIntent,
-    StopIntent,
-)
+from marcer.language.intents import Interpretation
 from marcer.language.interpreter import Interpreter
-from marcer.language.reference import Resolver
 from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.node import ManipulationNode
 from marcer.perception import Tracker, create_mode
 from marcer.planning.goals import Goal
 from marcer.rules import RuleMonitor, RuleStore
-from marcer.rules_admin import administer, list_rules
 from marcer.scene.graph import SceneGraph
-from marcer.scene.layout import Layout, Region, ZoneBox
-from marcer.scene.placement import Footprint, free_spot
-from marcer.scene.relations import Relations, world_aabb
+from marcer.scene.layout import Layout, ZoneBox
+from marcer.scene.relations import Relations
 from marcer.scene.spec import SceneSpec
+from marcer.sim.person import MoveError, move_object
 from marcer.sim.world import TIME_STEP_S, World
+
+__all__ = ["MoveError", "Outcome", "System"]
 
 DEFAULT_RATES_HZ = {"mocap": 10.0, "rgbd": 5.0}
 """The belief changes only at perception's rate; 10 Hz keeps zone triggers within 0.1 s."""
 IDLE_SPEED_M_S = 0.01
 """Objects slower than this count as at rest when deciding the system is idle."""
-
-class MoveError(ValueError):
-    """A person's move that cannot be done: unknown object or place, or no free spot."""
-
 
 @dataclass
 class Outcome:
@@ -223,36 +210,14 @@ class System:
 
         With approval, the text answers the pending rule draft whatever it looks like.
         """
-        self.interpreter.draft_pending = self.approval.pending is not None
-        interp = (self.interpreter.interpret_approval(text) if approval
-                  else self.interpreter.interpret(text))
-        intent = interp.intent
-        reply, error = interp.reply, interp.error.code if interp.error else None
-        if isinstance(intent, GoalIntent):
-            self.achieve(intent.goal, source="speech")
-            reply = "Okay."
-        elif isinstance(intent, ActionsIntent):
-            self.do(list(intent.actions), source="speech")
-            reply = "Okay."
-        elif isinstance(intent, StopIntent):
-            self.stop()
-            reply = "Stopping."
-        elif isinstance(intent, QueryIntent):
-            reply = list_rules(self.rules) if intent.question == "rules" else \
-                answer(intent, self.graph)
-        elif isinstance(intent, RuleDraftIntent):
-            reply = self.approval.propose(intent)
-        elif isinstance(intent, ApprovalIntent):
-            result = self.approval.answer(intent, Resolver(self.graph), now_s=self.clock.sim_s)
-            reply, error = result.reply, result.error
-            intent = result.draft or intent
-        elif isinstance(intent, RuleAdminIntent):
-            reply, error = administer(self.rules, intent)
-        self.interpreter.draft_pending = self.approval.pending is not None
-        self.outcome = Outcome(error=error, reply=reply,
-                               intent=intent.to_json() if intent else None)
-        self.replies.append(reply)
-        return interp
+        r = respond(text, self.interpreter, self, approval=approval)
+        self.outcome = Outcome(error=r.error, reply=r.text, intent=r.intent)
+        self.replies.append(r.text)
+        return r.interpretation
+
+    def now_s(self) -> float:
+        """Simulated seconds: the clock rules count from."""
+        return self.clock.sim_s
 
     # -- truth (tests and scenario expectations) -----------------------------------------
     def relations(self) -> Relations:
@@ -272,76 +237,13 @@ class System:
         """Delete a zone from the scene graph, the world and the planning copy."""
         self.graph.remove_zone(name)
         self.world.remove_zone(name)
-        self.motion.manipulator.scene.world.zones.pop(name, None)
+        self.motion.remove_zone(name)
 
     def move_object(self, name: str, to: str | tuple[float, float]) -> None:
         """Move an object as a person would: onto a place at a free spot, or onto an object."""
-        if name not in self.world.objects:
-            raise MoveError(f"no object named {name!r}")
-        dims = self.layout.placements[name].dims
-        yaw = self.world.object_pose(name).yaw_deg
-        x, y, z = self._drop_point(name, to, dims, yaw)
-        self.world.teleport(name, (x, y, z + dims[2] / 2 + 0.001), yaw)
-
-    def _drop_point(self, name: str, to: str | tuple[float, float],
-                    dims: tuple[float, float, float], yaw: float) -> tuple[float, float, float]:
-        if not isinstance(to, str):
-            region = self.layout.region_at(to[0], to[1])
-            if region is None:
-                raise MoveError(f"[{to[0]:.2f}, {to[1]:.2f}] is not over any surface")
-            return (to[0], to[1], region.top)
-        if to in self.world.objects:
-            if to == name:
-                raise MoveError(f"cannot put {name!r} on itself")
-            pos = self.world.object_pose(to).position
-            top = float(world_aabb(self.world.object_state(to))[1][2])
-            return (pos[0], pos[1], top)
-        region, within = self._target_region(to)
-        spot = free_spot(region, dims, yaw, self._occupied(name, region), within=within,
-                         near=_center(within) if within else None)
-        if spot is None:
-            raise MoveError(f"no free spot for {name!r} on {to!r}")
-        return (spot[0], spot[1], region.top)
-
-    def _target_region(self, to: str) -> tuple[Region, tuple[float, float, float, float] | None]:
-        if to in self.world.zones:
-            zone = self.world.zones[to]
-            region = (self.layout.regions.get(zone.on or "")
-                      or self.layout.region_at(*zone.center))
-            if region is None:
-                raise MoveError(f"zone {to!r} is not over any surface")
-            if region.kind == "area":
-                region = self.layout.regions[region.parent or ""]
-            hx, hy = zone.size[0] / 2, zone.size[1] / 2
-            cx, cy = zone.center
-            return region, (cx - hx, cx + hx, cy - hy, cy + hy)
-        if to in self.layout.shelves:
-            return self.layout.regions[self.layout.shelves[to].boards[0]], None
-        region = self.layout.regions.get(to)
-        if region is None:
-            raise MoveError(f"no zone, surface, board, area or object named {to!r}")
-        if region.kind == "area":
-            return self.layout.regions[region.parent or ""], region.bounds
-        return region, None
-
-    def _occupied(self, name: str, region: Region) -> list[Footprint]:
-        out = []
-        for other in self.world.objects:
-            if other == name:
-                continue
-            st = self.world.object_state(other)
-            lo, hi = world_aabb(st)
-            if hi[2] > region.top + 0.002 and lo[2] < region.top + 0.3:
-                half = ((hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2)
-                out.append(Footprint((st.position[0], st.position[1]), half))
-        return out
+        move_object(self.world, self.layout, name, to)
 
     def close(self) -> None:
         """Release the simulator and the planning copy."""
         self.motion.close()
         self.world.close()
-
-
-def _center(b: tuple[float, float, float, float]) -> tuple[float, float]:
-    return ((b[0] + b[1]) / 2, (b[2] + b[3]) / 2)
-

@@ -1,6 +1,7 @@
 """The browser interface end to end: headless Debian chromium against the demo's server.
 
 One server and one page for the module (software WebGL is slow); the tests run in order.
+The browser's fake microphone plays a command spoken with espeak-ng (push-to-talk tests).
 Set MARCER_UI_SCREENSHOT=path to save a screenshot of the page while the robot stacks.
 """
 
@@ -8,6 +9,7 @@ from __future__ import annotations
 
 import io
 import os
+import shutil
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -18,6 +20,8 @@ import pytest
 from PIL import Image
 
 from marcer.scene.spec import load_scene
+from marcer.speech.audio import SAMPLE_RATE, read_wav, resample, write_wav
+from marcer.speech.tts import synthesize
 from marcer.system import System
 from tests.conftest import SCENES
 
@@ -26,9 +30,9 @@ pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(not Path("/usr/bin/chromium").exists(),
                                  reason="Debian chromium is not installed")]
 
-from marcer.ui.harness import BackgroundDemo, launch_chromium  # noqa: E402
+from marcer.ui.harness import BackgroundDemo, fake_microphone_args, launch_chromium  # noqa: E402
 from marcer.ui.panels import set_camera  # noqa: E402
-from marcer.ui.scene_view import GIZMO_SCALE_M  # noqa: E402
+from marcer.ui.scene_view import CORNER_GIZMO_SCALE_M, GIZMO_SCALE_M  # noqa: E402
 
 SCREENSHOT = os.environ.get("MARCER_UI_SCREENSHOT")
 SPEED = 1.0 if SCREENSHOT else 3.0
@@ -42,6 +46,32 @@ VIEWPORT = (1280, 800)
 DRAG_CAMERA = ((0.45, -0.7, 1.3), (0.5, -0.1, 0.0))
 """Eye and target of the camera the gizmo is dragged under (m, world frame)."""
 Vec3 = tuple[float, float, float]
+WAKE = "hey fetch"
+SPOKEN = "stack the green block on the red block"
+"""Said after the typed stack (red on blue): one pick and place onto the red block."""
+WAKE_PAUSE_S = 0.2
+"""Silence put between the two espeak clips. espeak already ends "hey fetch" with ~0.33 s of
+silence; the wake word needs a pause of 0.12 s..0.7 s (longer splits the utterance)."""
+HOLD_S = 6.5
+"""How long push-to-talk is held: the whole fake recording (about 5.4 s) and a margin."""
+
+
+def spoken_command(folder: Path) -> Path:
+    """ "hey fetch", a pause, the command, with silence around, as a 48 kHz WAV."""
+    wake = read_wav(synthesize(WAKE, folder / "wake.wav"))
+    command = read_wav(synthesize(SPOKEN, folder / "command.wav"))
+    def quiet(s: float) -> np.ndarray:
+        return np.zeros(int(s * SAMPLE_RATE), np.int16)
+    # Leading silence: the first moments of capture may be lost while Web Audio starts.
+    samples = np.concatenate([quiet(0.5), wake, quiet(WAKE_PAUSE_S), command, quiet(1.5)])
+    return write_wav(folder / "microphone.wav", resample(samples, SAMPLE_RATE, 48000), 48000)
+
+
+@pytest.fixture(scope="module")
+def microphone_wav(tmp_path_factory: pytest.TempPathFactory) -> Path | None:
+    if shutil.which("espeak-ng") is None:
+        return None
+    return spoken_command(tmp_path_factory.mktemp("microphone"))
 
 
 @pytest.fixture(scope="module")
@@ -52,9 +82,10 @@ def demo(tmp_path_factory: pytest.TempPathFactory) -> Iterator[BackgroundDemo]:
 
 
 @pytest.fixture(scope="module")
-def page(demo: BackgroundDemo) -> Iterator[Any]:
+def page(demo: BackgroundDemo, microphone_wav: Path | None) -> Iterator[Any]:
     with playwright_api.sync_playwright() as pw:
-        browser = launch_chromium(pw)
+        browser = launch_chromium(pw, fake_microphone_args(microphone_wav)
+                                  if microphone_wav else [])
         pg = browser.new_page(viewport={"width": VIEWPORT[0], "height": VIEWPORT[1]})
         pg.set_default_timeout(LOAD_S * 1000)
         pg.goto(demo.url)
@@ -127,6 +158,18 @@ def project(eye: Vec3, target: Vec3, fov_rad: float, size: tuple[int, int],
     return (float((x + 1) / 2 * w), float((1 - y) / 2 * h))
 
 
+def drag_along(page: Any, fov: float, grab: np.ndarray, goal: np.ndarray) -> None:
+    """Drag with the mouse from one world point to another, under DRAG_CAMERA."""
+    (x0, y0), (x1, y1) = (project(*DRAG_CAMERA, fov, VIEWPORT, p) for p in (grab, goal))
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    for k in range(1, 11):
+        page.mouse.move(x0 + (x1 - x0) * k / 10, y0 + (y1 - y0) * k / 10)
+        page.wait_for_timeout(80)
+    page.mouse.up()
+    page.wait_for_timeout(1000)
+
+
 def drag_zone(demo: BackgroundDemo, page: Any, xy: tuple[float, float]) -> None:
     """Drag zone 1's gizmo with the mouse, one axis arrow at a time, to about xy."""
     ui = demo.ui
@@ -141,14 +184,7 @@ def drag_zone(demo: BackgroundDemo, page: Any, xy: tuple[float, float]) -> None:
         grab[axis] += 0.6 * GIZMO_SCALE_M  # the middle of the axis arrow
         goal = grab.copy()
         goal[axis] += xy[axis] - zone.center[axis]
-        (x0, y0), (x1, y1) = (project(*DRAG_CAMERA, fov, VIEWPORT, p) for p in (grab, goal))
-        page.mouse.move(x0, y0)
-        page.mouse.down()
-        for k in range(1, 11):
-            page.mouse.move(x0 + (x1 - x0) * k / 10, y0 + (y1 - y0) * k / 10)
-            page.wait_for_timeout(80)
-        page.mouse.up()
-        page.wait_for_timeout(1000)
+        drag_along(page, fov, grab, goal)
     wait_for(demo, lambda s: np.allclose(s.graph.zones["zone 1"].center, xy, atol=0.02), 30,
              "the dragged zone to arrive")
 
@@ -242,3 +278,112 @@ def test_typed_command_stacks_red_on_blue(demo: BackgroundDemo, page: Any) -> No
     assert demo.call(lambda s: s.outcome.error) is None
     assert demo.call(lambda s: s.relations().on("red block", "blue block"))
     page.get_by_text("State: IDLE").wait_for()
+
+
+def hold_to_talk(page: Any, seconds: float) -> None:
+    """Press the push-to-talk button with the mouse, hold it, let go."""
+    button = page.locator("#marcer-ptt")
+    button.scroll_into_view_if_needed()
+    box = button.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    page.wait_for_timeout(int(seconds * 1000))
+    page.mouse.up()
+
+
+RELEASE_JS = """() => new Promise(done => { const t0 = Date.now(); const id = setInterval(() => {
+    if (marcerPtt.state() === 'recording' && Date.now() - t0 >= 420) {
+        clearInterval(id);
+        document.getElementById('marcer-ptt').dispatchEvent(
+            new PointerEvent('pointerup', {bubbles: true}));
+        done(); } }, 5); })"""
+"""Let go in the page itself, just past a tap (which would keep recording) and as soon as
+recording runs: Playwright's round trips under load could let half a second of audio in."""
+
+
+def short_press(page: Any) -> None:
+    """Press push-to-talk for far too little audio for a command."""
+    button = page.locator("#marcer-ptt")
+    box = button.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()  # a real press: the page may start audio
+    page.evaluate(RELEASE_JS)
+    page.mouse.up()  # ignored: the page already let go
+
+
+def ptt_note(page: Any) -> str:
+    return str(page.locator("#marcer-ptt-note").text_content())
+
+
+def test_push_to_talk_stacks_green_on_red(demo: BackgroundDemo, page: Any,
+                                          microphone_wav: Path | None) -> None:
+    """Hold to talk while the fake microphone says the command: it is heard, shown in the
+    conversation and carried out."""
+    if microphone_wav is None:
+        pytest.skip("espeak-ng is not installed")
+    assert not demo.call(lambda s: s.relations().on("green block", "red block"))
+    page.locator("#marcer-ptt", has_text="Hold to talk").wait_for()
+    hold_to_talk(page, HOLD_S)
+    page.get_by_text(f"Heard: {SPOKEN}").wait_for()
+    heard = demo.call(lambda s: s.speech.heard[-1])
+    assert heard.chosen == SPOKEN, heard.to_json()
+    assert "Sent" in ptt_note(page)
+    # No wait for the start: under load the page may show "Heard" after the robot is done.
+    wait_for(demo, lambda s: not s.dispatcher.busy and s.relations().on("green block",
+                                                                         "red block"),
+             240, "the stack to finish")
+    assert demo.call(lambda s: s.outcome.error) is None
+
+
+def test_push_to_talk_explains_denied_microphone_and_short_press(demo: BackgroundDemo,
+                                                                  page: Any) -> None:
+    """Permission denied and a press too short for a command each give a clear line under
+    the button, and nothing reaches the robot."""
+    heard = demo.call(lambda s: s.speech.recordings)
+    page.evaluate("""() => { window._realGum = navigator.mediaDevices.getUserMedia;
+        navigator.mediaDevices.getUserMedia = () =>
+            Promise.reject(new DOMException('denied', 'NotAllowedError')); }""")
+    try:
+        hold_to_talk(page, 0.6)
+        page.get_by_text("Microphone permission was denied").wait_for()
+        page.evaluate("""() => { navigator.mediaDevices.getUserMedia = () =>
+            Promise.reject(new DOMException('none', 'NotFoundError')); }""")
+        hold_to_talk(page, 0.6)
+        page.get_by_text("No microphone was found").wait_for()
+    finally:
+        page.evaluate("() => { navigator.mediaDevices.getUserMedia = window._realGum; }")
+    short_press(page)
+    page.wait_for_function("() => marcerPtt.state() === 'idle'")
+    assert "Too short" in ptt_note(page), ptt_note(page)
+    assert page.locator("#marcer-ptt").text_content() == "Hold to talk"
+    time.sleep(2.0)
+    assert demo.call(lambda s: s.speech.recordings) == heard
+
+
+def test_corner_gizmo_resizes_a_zone(demo: BackgroundDemo, page: Any) -> None:
+    """Drag the small gizmo at a zone's corner out along x, then y: the zone grows to match."""
+    click(page, "New zone")
+    name = "zone 1"  # the first free number: the zone test deleted its zone 1
+    wait_for(demo, lambda s: name in s.graph.zones, 30, "a new zone")
+    move_zone(demo, page, EMPTY_XY)
+    ui = demo.ui
+    assert ui is not None
+    client = next(iter(ui.server.get_clients().values()))
+    set_camera(client, *DRAG_CAMERA)
+    time.sleep(3.0)
+    want = [0.18, 0.16]
+    for axis in (0, 1):
+        zone = demo.call(lambda s: s.graph.zones[name])
+        corner = np.array([zone.center[0] + zone.size[0] / 2, zone.center[1] + zone.size[1] / 2,
+                           zone.bottom + 0.005])
+        grab = corner.copy()
+        grab[axis] += 0.6 * CORNER_GIZMO_SCALE_M  # the middle of the axis arrow
+        goal = grab.copy()
+        goal[axis] += (want[axis] - zone.size[axis]) / 2  # the centre stays: half the growth
+        drag_along(page, client.camera.fov, grab, goal)
+        wait_for(demo, lambda s, a=axis: abs(s.graph.zones[name].size[a] - want[a]) < 0.02,
+                 30, f"the zone to resize along axis {axis}")
+    zone = demo.call(lambda s: s.graph.zones[name])
+    assert zone.center == EMPTY_XY and zone.size[2] == pytest.approx(0.20)
+    click(page, "Delete zone")
+    wait_for(demo, lambda s: name not in s.graph.zones, 30, "the zone to be deleted")

@@ -10,7 +10,8 @@ from marcer.language.lexicon import normalize
 from marcer.language.parser import ParseError
 from marcer.language.reference import Resolver
 from marcer.language.rulegen import revise_draft
-from marcer.rules import Rule, RuleMonitor
+from marcer.rules import Rule
+from marcer.rules.book import RuleBook
 from marcer.scene.graph import SceneGraph
 
 
@@ -27,7 +28,7 @@ class ApprovalResult:
 class ApprovalSession:
     """Holds at most one pending draft; answers go to the Rule Monitor."""
 
-    def __init__(self, monitor: RuleMonitor, graph: SceneGraph):
+    def __init__(self, monitor: RuleBook, graph: SceneGraph):
         self.monitor, self.graph = monitor, graph
         self.pending: RuleDraftIntent | None = None
 

@@ -52,13 +52,17 @@ class ManipulationNode:
 
     def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
         """Plan one action over the belief from the robot's current joint state."""
+        return self.plan_state(action, belief_state(graph))
+
+    def plan_state(self, action: Action, belief: WorldState) -> Solution | Failure:
+        """Plan one action over a belief snapshot (how the ROS sim node is asked)."""
         robot = self.world.robot
         try:
             request = task_request(action)
         except ValueError as exc:
             return Failure(ErrorCode.NOT_UNDERSTOOD, action.op, str(exc))
         self.manipulator.set_held(self.holding())
-        return self.manipulator.plan(request, belief_state(graph), robot.joint_positions(),
+        return self.manipulator.plan(request, belief, robot.joint_positions(),
                                      robot.gripper_width())
 
     def show(self, solution: object) -> None:
@@ -107,6 +111,10 @@ class ManipulationNode:
     def set_zone(self, zone: object) -> None:
         """Mirror a zone change into the planning copy."""
         self.manipulator.set_zone(zone)
+
+    def remove_zone(self, name: str) -> None:
+        """Drop a zone from the planning copy."""
+        self.manipulator.scene.world.zones.pop(name, None)
 
     def close(self) -> None:
         """Release the planning copy."""

@@ -3,15 +3,25 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from marcer.perception.base import PerceptionMode, register_mode
 from marcer.perception.detection import Detection
+from marcer.scene.layout import Layout
+from marcer.scene.state import WorldState
 
-if TYPE_CHECKING:
-    from marcer.sim.world import World
+
+class TruthSource(Protocol):
+    """Where true poses come from: the simulated World, or the sim node's state topic."""
+
+    @property
+    def layout(self) -> Layout:
+        """The scene's geometry (object kinds and colours)."""
+
+    def state(self) -> WorldState:
+        """Every object's true pose now."""
 
 
 def _yaw_deg(q: tuple[float, float, float, float]) -> float:
@@ -26,7 +36,7 @@ class MocapPerception(PerceptionMode):
     Markers identify objects, so each detection already carries the object's name as id.
     """
 
-    def __init__(self, world: World, *, noise_m: float = 0.0, yaw_noise_deg: float = 0.0,
+    def __init__(self, world: TruthSource, *, noise_m: float = 0.0, yaw_noise_deg: float = 0.0,
                  dropout: float = 0.0, rate_hz: float = 30.0, seed: int = 0):
         super().__init__(rate_hz)
         if not 0.0 <= dropout < 1.0:

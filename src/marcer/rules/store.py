@@ -40,12 +40,14 @@ def default_path(settings: Settings | None = None) -> Path:
 class RuleStore:
     """Rules, their state and the event log in one SQLite file."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, *, shared: bool = False):
+        """Open (or create) the store; shared lets several threads use it, one at a time."""
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
             # Autocommit mode: transactions are opened explicitly in `transaction()`.
-            self._db = sqlite3.connect(self.path, isolation_level=None, timeout=10.0)
+            self._db = sqlite3.connect(self.path, isolation_level=None, timeout=10.0,
+                                       check_same_thread=not shared)
             self._db.execute("PRAGMA journal_mode=WAL")
             self._sync = ""
             self._set_sync(durable=True)

@@ -14,25 +14,15 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from marcer.scene.layout import (
-    BOARD_THICKNESS_M,
-    SHELF_PANEL_M,
-    TABLE_THICKNESS_M,
-    TRAY_RIM_HEIGHT_M,
-    TRAY_RIM_M,
-    Layout,
-    ZoneBox,
-)
-from marcer.scene.spec import ROUND_KINDS, ObjectSpec, SceneSpec, SurfaceSpec
+from marcer.scene.bodies import static_boxes
+from marcer.scene.layout import Layout, ZoneBox
+from marcer.scene.spec import ROUND_KINDS, ObjectSpec, SceneSpec
 from marcer.scene.state import GripperState, ObjectState, WorldState
 from marcer.sim import robots
 from marcer.sim.camera import CameraImage, CameraSpec
 
 TIME_STEP_S = 1.0 / 240.0
 FLOOR_Z_M = -0.72
-WOOD = (0.62, 0.47, 0.32, 1.0)
-SHELF_WOOD = (0.55, 0.38, 0.22, 1.0)
-AREA_RGBA = (0.3, 0.3, 0.35, 1.0)
 ZONE_RGBA = (0.2, 0.45, 1.0, 1.0)
 ZONE_EDGE_M = 0.004
 
@@ -180,56 +170,8 @@ class World:
     def _build_static(self) -> None:
         floor = p.loadURDF("plane.urdf", [0, 0, FLOOR_Z_M], physicsClientId=self.client)
         self.labels[floor] = "floor"
-        for s in self.spec.surfaces:
-            if s.kind == "table":
-                self._static(s.name, (s.center[0], s.center[1], s.top - TABLE_THICKNESS_M / 2),
-                             (s.size[0], s.size[1], TABLE_THICKNESS_M), WOOD)
-            elif s.kind == "tray":
-                self._build_tray(s)
-            elif s.kind == "shelf":
-                self._build_shelf(s)
-        for s in self.spec.surfaces:
-            if s.kind == "area":
-                region = self.layout.regions[s.name]
-                # A marked patch, drawn only: objects rest on the surface underneath.
-                self._static(s.name, (s.center[0], s.center[1], region.top + 0.0008),
-                             (s.size[0], s.size[1], 0.0015), AREA_RGBA, collide=False)
-
-    def _build_tray(self, s: SurfaceSpec) -> None:
-        cx, cy = s.center
-        sx, sy = s.size
-        self._static(s.name, (cx, cy, s.top - 0.005), (sx, sy, 0.01), (0.3, 0.3, 0.3, 1))
-        zc = s.top + TRAY_RIM_HEIGHT_M / 2
-        for dx, dy, size in [(sx / 2 - TRAY_RIM_M / 2, 0, (TRAY_RIM_M, sy, TRAY_RIM_HEIGHT_M)),
-                             (-sx / 2 + TRAY_RIM_M / 2, 0, (TRAY_RIM_M, sy, TRAY_RIM_HEIGHT_M)),
-                             (0, sy / 2 - TRAY_RIM_M / 2, (sx, TRAY_RIM_M, TRAY_RIM_HEIGHT_M)),
-                             (0, -sy / 2 + TRAY_RIM_M / 2, (sx, TRAY_RIM_M, TRAY_RIM_HEIGHT_M))]:
-            self._static(s.name, (cx + dx, cy + dy, zc), size, (0.3, 0.3, 0.3, 1))
-
-    def _build_shelf(self, s: SurfaceSpec) -> None:
-        frame = self.layout.shelves[s.name]
-        a, sign = frame.front_axis, frame.front_sign
-        across = 1 - a
-        height = frame.height
-        for board in frame.boards:
-            r = self.layout.regions[board]
-            size3 = [r.size[0], r.size[1], BOARD_THICKNESS_M]
-            size3[a] += SHELF_PANEL_M * 0.0  # boards end at the back panel
-            self._static(s.name, (r.center[0], r.center[1], r.top - BOARD_THICKNESS_M / 2),
-                         (size3[0], size3[1], size3[2]), SHELF_WOOD)
-        # Back panel and two side panels, from the base up to the highest board.
-        back = [s.center[0], s.center[1], height / 2]
-        back[a] = s.center[a] - sign * (s.size[a] / 2 - SHELF_PANEL_M / 2)
-        back_size = [0.0, 0.0, height]
-        back_size[a], back_size[across] = SHELF_PANEL_M, s.size[across]
-        self._static(s.name, (back[0], back[1], back[2]),
-                     (back_size[0], back_size[1], back_size[2]), SHELF_WOOD)
-        for side in (-1, 1):
-            c = [s.center[0], s.center[1], height / 2]
-            c[across] = s.center[across] + side * (s.size[across] / 2 - SHELF_PANEL_M / 2)
-            size = [0.0, 0.0, height]
-            size[a], size[across] = s.size[a], SHELF_PANEL_M
-            self._static(s.name, (c[0], c[1], c[2]), (size[0], size[1], size[2]), SHELF_WOOD)
+        for box in static_boxes(self.layout):
+            self._static(box.name, box.center, box.size, box.rgba, collide=box.collide)
 
     def _add_object(self, obj: ObjectSpec) -> None:
         placement = self.layout.placements[obj.name]

@@ -167,6 +167,8 @@ class SpeechPart:
         self._listener: Listener | None = None
         self.heard: list[Heard] = []
         """Every woken utterance so far."""
+        self.recordings = 0
+        """How many recordings on_audio has handled, woken or not (the UI reports misses)."""
 
     @property
     def listener(self) -> Listener:
@@ -182,6 +184,7 @@ class SpeechPart:
 
     def on_audio(self, path: str | Path) -> list[Heard]:
         """Run the pipeline on a WAV file and act on what was understood."""
+        self.recordings += 1
         if self.gate.muted:
             return []  # the robot is speaking: never hear itself
         samples = read_wav(path)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import socket
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import Any, TypeVar
@@ -35,9 +35,16 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def launch_chromium(playwright: Any) -> Any:
+def fake_microphone_args(wav: str | Path) -> list[str]:
+    """Chromium flags for a microphone that plays a WAV file once, allowed without asking."""
+    return ["--use-fake-ui-for-media-stream", "--use-fake-device-for-media-stream",
+            f"--use-file-for-fake-audio-capture={wav}%noloop"]
+
+
+def launch_chromium(playwright: Any, extra_args: Sequence[str] = ()) -> Any:
     """Debian's chromium, headless, through Playwright (no browser download)."""
-    return playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+    return playwright.chromium.launch(executable_path=CHROMIUM,
+                                      args=[*CHROMIUM_ARGS, *extra_args])
 
 
 class BackgroundDemo:

@@ -25,6 +25,7 @@ from marcer.events import Approve, Audio, Execute, RequireExecute, Say
 from marcer.scene.draw import draw_graph
 from marcer.scene.graph import SceneGraph
 from marcer.system import System
+from marcer.ui.microphone import MIC_FILENAME, UPLOAD_LABEL, check_recording, push_to_talk_html
 from marcer.ui.scene_view import camera_presets
 
 LOG_LINES = 12
@@ -38,7 +39,7 @@ def set_value(handle: object, value: object) -> None:
 
 
 class ConversationPanel:
-    """Command box, conversation log, dispatcher state, progress and the error line."""
+    """Command box, push-to-talk, conversation log, dispatcher state, progress, error line."""
 
     def __init__(self, server: viser.ViserServer, system: System):
         self.system = system
@@ -47,16 +48,22 @@ class ConversationPanel:
         with gui.add_folder("Command", order=10):
             self.command = gui.add_text("Command", "", hint="Type what you would say")
             self.send = gui.add_button("Send", icon=viser.Icon.SEND)
+            self.talk = gui.add_html(push_to_talk_html())
             self.stop = gui.add_button("Stop", color="red", icon=viser.Icon.PLAYER_STOP)
             self.gate = gui.add_checkbox("Require Execute before motion", False)
             self.execute = gui.add_button("Execute", color="green", icon=viser.Icon.PLAYER_PLAY)
-            self.recording = gui.add_upload_button("Send a recording (WAV)", mime_type="audio/*",
+            # Push-to-talk delivers its WAV through this button's file input, too.
+            self.recording = gui.add_upload_button(UPLOAD_LABEL, mime_type="audio/*",
                                                    icon=viser.Icon.MICROPHONE)
             self.state = gui.add_markdown("**State:** IDLE")
             self.progress = gui.add_progress_bar(0.0, animated=False)
             self.error = gui.add_markdown("")
             self.conversation = gui.add_markdown("*No conversation yet.*")
         self._seen_replies = 0
+        self._seen_heard = 0
+        self._seen_recordings = 0
+        self.notice = ""
+        """Why the last recording was refused, shown on the error line until the next input."""
         self._shown: dict[str, str] = {}
 
         @self.send.on_click
@@ -78,27 +85,37 @@ class ConversationPanel:
 
         @self.recording.on_upload
         def _(_: viser.GuiEvent) -> None:
-            self.hear(self.recording.value.content)
+            upload = self.recording.value
+            self.hear(upload.content, upload.name)
 
-    def hear(self, wav: bytes) -> None:
-        """Pass recorded speech to the System's speech part (wake word, then speech to text)."""
-        if not wav:
-            return
+    def hear(self, wav: bytes, name: str = "") -> bool:
+        """Check a recording and pass it to the System's speech part (wake word, then speech
+        to text); a refused one only shows why. Returns whether it was passed on."""
+        check = check_recording(wav)
+        where = "from the microphone" if name == MIC_FILENAME else "a recording"
+        if not check.ok:
+            self.notice = f"**Recording not used:** {check.problem}."
+            self.log.append(f"**You:** ({where}) — *not used: {check.problem}*")
+            return False
         fd, path = tempfile.mkstemp(prefix="marcer-upload-", suffix=".wav")
         with os.fdopen(fd, "wb") as f:
             f.write(wav)
-        self.log.append("**You:** (a recording)")
+        self.notice = ""
+        self.log.append(f"**You:** ({where}, {check.seconds:.1f} s)")
         self.system.submit(Audio(path))
+        return True
 
     def say(self, text: str) -> None:
         """Send typed text through the same path as a heard utterance."""
         text = " ".join(text.split())
+        self.notice = ""
         if text:
             self.log.append(f"**You:** {text}")
             self.system.submit(Say(text))
 
     def sync(self) -> None:
-        """Show new replies, the dispatcher's state and progress, and the last error."""
+        """Show what was heard, new replies, the dispatcher's state and progress, the error."""
+        self._sync_heard()
         replies = self.system.replies
         for reply in replies[self._seen_replies:]:
             line = f"**Robot:** {reply}"
@@ -114,8 +131,21 @@ class ConversationPanel:
         if abs(self.progress.value - value) > 0.5:
             set_value(self.progress, value)
         err = self.system.outcome.error
-        self._set(self.error, f"**Error {err}:** {self.system.outcome.reply or sentence(err)}"
-                  if err else "")
+        self._set(self.error, self.notice or (
+            f"**Error {err}:** {self.system.outcome.reply or sentence(err)}" if err else ""))
+
+    def _sync_heard(self) -> None:
+        """One line per woken utterance in the recordings speech has handled since."""
+        speech = self.system.speech
+        heard = speech.heard[self._seen_heard:]
+        for h in heard:
+            self.log.append(f"**Heard:** {h.heard}" if h.heard
+                            else "**Heard:** the wake word, then nothing I could make out")
+        if speech.recordings > self._seen_recordings and not heard:
+            wake = self.system.settings.wake_word
+            self.log.append(f"*No command heard: start with “{wake}”, then pause briefly.*")
+        self._seen_heard += len(heard)
+        self._seen_recordings = speech.recordings
 
     def _set(self, handle: viser.GuiMarkdownHandle, content: str) -> None:
         key = str(id(handle))

@@ -1,5 +1,5 @@
 """The rules panel: every rule with its description and trigger, its Python source on demand,
-and enable / disable, move up and delete.
+and enable / disable, move up, move down and delete.
 
 Each button says the matching sentence ("disable rule 2") through System.say on the loop's
 thread, so the browser and the voice share one validated path.
@@ -77,19 +77,21 @@ class RulesPanel:
                     toggle = gui.add_button("Disable" if rule.enabled else "Enable")
                     show = gui.add_button("Show source")
                     up = gui.add_button("Move up", disabled=i == 0)
+                    down = gui.add_button("Move down", disabled=i == len(rules) - 1)
                     delete = gui.add_button("Delete", color="red")
-                self._wire(rule, toggle, show, up, delete, source)
+                self._wire(rule, toggle, show, (up, down), delete, source)
 
     def _wire(self, rule: Rule, toggle: viser.GuiButtonHandle, show: viser.GuiButtonHandle,
-              up: viser.GuiButtonHandle, delete: viser.GuiButtonHandle,
-              source: viser.GuiMarkdownHandle) -> None:
+              moves: tuple[viser.GuiButtonHandle, viser.GuiButtonHandle],
+              delete: viser.GuiButtonHandle, source: viser.GuiMarkdownHandle) -> None:
         name, enabled = rule.name, rule.enabled
 
         def on(handler: Callable[[], None]) -> Callable[[viser.GuiEvent], None]:
             return lambda _event: handler()
 
         toggle.on_click(on(lambda: self.admin("disable" if enabled else "enable", name)))
-        up.on_click(on(lambda: self._move_up(name)))
+        moves[0].on_click(on(lambda: self.move(name, -1)))
+        moves[1].on_click(on(lambda: self.move(name, +1)))
         delete.on_click(on(lambda: self.admin("delete", name)))
 
         def flip() -> None:
@@ -98,12 +100,14 @@ class RulesPanel:
 
         show.on_click(on(flip))
 
-    def _move_up(self, name: str) -> None:
+    def move(self, name: str, step: int) -> None:
+        """Say "move rule <n> to <n + step>" (step -1 is up), on the loop's thread; a move past
+        either end of the list says nothing."""
         def run() -> None:
             names = [r.name for r in self.system.rules.rules()]
-            if name in names and names.index(name) > 0:
+            if name in names and 0 <= names.index(name) + step < len(names):
                 i = names.index(name) + 1
-                text = f"move rule {i} to {i - 1}"
+                text = f"move rule {i} to {i + step}"
                 self.log.append(f"**You:** {text}")
                 self.system.say(text)
 

@@ -26,10 +26,14 @@ ZONE_RGB = (50, 115, 255)
 HELD_RGB = (255, 200, 0)
 GIZMO_SCALE_M = 0.15
 """Length of a zone gizmo's axis arrows (m)."""
+CORNER_GIZMO_SCALE_M = 0.06
+"""Length of the arrows of the small gizmo at a zone's +x +y corner that resizes it (m)."""
 POSE_EPS = 1e-4
 """Poses that moved less than this (m, or quaternion units) are not re-sent."""
 ZoneDragged = Callable[[str, float, float], None]
 """Called (from a viser thread) with a zone's name and its new centre x, y (m)."""
+ZoneResized = Callable[[str, float, float], None]
+"""Called (from a viser thread) with a zone's name and its new x, y extents (m)."""
 
 
 def urdf_path(model: robots.RobotModel) -> Path:
@@ -59,9 +63,10 @@ class SceneView:
     """The 3D scene in the browser, mirrored from the simulation."""
 
     def __init__(self, server: viser.ViserServer, system: System,
-                 on_zone_drag: ZoneDragged | None = None):
+                 on_zone_drag: ZoneDragged | None = None,
+                 on_zone_resize: ZoneResized | None = None):
         self.server, self.system = server, system
-        self.on_zone_drag = on_zone_drag
+        self.on_zone_drag, self.on_zone_resize = on_zone_drag, on_zone_resize
         world = system.world
         server.scene.set_up_direction("+z")
         server.scene.add_grid("/floor", width=3.0, height=3.0, cell_size=0.1,
@@ -82,6 +87,7 @@ class SceneView:
         for obj in system.spec.objects:
             self._add_object(obj.name, obj.kind, _rgb(obj.rgb))
         self._zones: dict[str, tuple[viser.BoxHandle, viser.LabelHandle,
+                                     viser.TransformControlsHandle,
                                      viser.TransformControlsHandle]] = {}
         self._zone_state: dict[str, ZoneBox] = {}
         self._held: str | None = None
@@ -130,7 +136,20 @@ class SceneView:
                 x, y = float(event.target.position[0]), float(event.target.position[1])
                 self.on_zone_drag(name, x, y)
 
-        self._zones[zone.name] = (box, label, gizmo)
+        (cx, cy), (sx, sy) = zone.center, zone.size[:2]
+        corner = self.server.scene.add_transform_controls(
+            f"{node}/corner", scale=CORNER_GIZMO_SCALE_M, disable_rotations=True,
+            active_axes=(True, True, False),
+            position=(cx + sx / 2, cy + sy / 2, zone.bottom + 0.005))
+
+        @corner.on_update
+        def _(event: viser.TransformControlsEvent) -> None:
+            # Only on release: a resize redraws the zone, which would drop a gizmo mid-drag.
+            if event.phase == "end" and self.on_zone_resize is not None:
+                x, y = float(event.target.position[0]), float(event.target.position[1])
+                self.on_zone_resize(name, 2 * abs(x - cx), 2 * abs(y - cy))
+
+        self._zones[zone.name] = (box, label, gizmo, corner)
         self._zone_state[zone.name] = zone
 
     def _remove_zone_nodes(self, name: str) -> None:

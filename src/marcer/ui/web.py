@@ -6,7 +6,8 @@ conversation, rules with approval, the scene graph picture.
     loop.run()                            # ticks, and syncs the UI at 20 Hz
 
 Safety: binds 127.0.0.1 unless told otherwise, and every browser action goes through the
-System's own inputs (Say / Approve events, System.say, System.set_zone on the loop's thread).
+System's own inputs (Say / Approve / Audio events, System.say, System.set_zone on the
+loop's thread); uploaded and microphone recordings are checked before they become Audio.
 """
 
 from __future__ import annotations
@@ -59,7 +60,8 @@ class WebUI:
         with self.server.gui.add_folder("Settings", order=50, expand_by_default=False):
             self.show_preview = self.server.gui.add_checkbox("Show plan preview", True)
         add_camera_buttons(self.server, system)
-        self.scene = SceneView(self.server, system, on_zone_drag=self.zones.dragged)
+        self.scene = SceneView(self.server, system, on_zone_drag=self.zones.dragged,
+                               on_zone_resize=self.zones.resized)
         self.preview = PlanPreview(self.server, system)
         person = camera_presets(system)["person view"]
 

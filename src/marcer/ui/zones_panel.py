@@ -1,6 +1,7 @@
-"""Zones: create on a chosen surface, drag (gizmo) or type a new centre and size, rename,
-delete. Every edit runs on the loop's thread through System.set_zone / remove_zone and is
-saved with the rule store, so zone triggers follow the zone."""
+"""Zones: create on a chosen surface, drag (gizmo) or type a new centre, drag the corner
+gizmo or type a new size, rename, delete. Every edit runs on the loop's thread through
+System.set_zone / remove_zone and is saved with the rule store, so zone triggers follow the
+zone."""
 
 from __future__ import annotations
 
@@ -139,6 +140,14 @@ class ZonesPanel:
     def dragged(self, name: str, x: float, y: float) -> None:
         """A gizmo moved a zone (called from a viser thread)."""
         self._run(lambda: self.editor.move(name, x, y))
+
+    def resized(self, name: str, size_x: float, size_y: float) -> None:
+        """A corner gizmo gave a zone new x, y extents (called from a viser thread)."""
+        def edit() -> None:
+            height = self.system.graph.zones[name].size[2]
+            self.editor.resize(name, (size_x, size_y, height))
+
+        self._run(edit)
 
     def _run(self, edit: Callable[[], object]) -> None:
         def run() -> None:

@@ -1,0 +1,199 @@
+"""The sim node: the PyBullet world and the manipulation executor, paced to wall time.
+
+It plans motions on request (over the belief the dispatcher sends, like a move_group), runs
+them in physics, and publishes the truth a robot and its motion-capture system would:
+/joint_states, /tf, /sim/state (true poses, what the hand holds, execution status) and the
+scene as a MarkerArray for RViz.
+"""
+
+from __future__ import annotations
+
+import itertools
+import threading
+import time
+from typing import Any
+
+from marcer.config import Settings
+from marcer.errors import Failure
+from marcer.manipulation.manipulator import Manipulator
+from marcer.manipulation.node import ManipulationNode
+from marcer.manipulation.solution import Solution
+from marcer.ros import names, visual
+from marcer.ros.codec import (
+    action_from_wire,
+    failure_to_wire,
+    state_from_wire,
+    state_to_wire,
+    zone_args,
+)
+from marcer.ros.env import rospy, sensor_msgs, tf2_msgs, trajectory_msgs, visualization_msgs
+from marcer.ros.node import Part
+from marcer.ros.wire import JsonPublisher, serve, subscribe
+from marcer.scene.layout import Layout
+from marcer.scene.relations import Relations
+from marcer.scene.spec import SceneSpec
+from marcer.sim.person import MoveError, move_object
+from marcer.sim.world import TIME_STEP_S, World
+
+MAX_CATCH_UP_STEPS = 48
+"""Physics steps per loop at most (0.2 s): after a stall the sim slows rather than jumps."""
+KEEP_PLANS = 16
+
+
+class SimPart(Part):
+    """World + ManipulationNode behind /sim/* services and the robot's state topics."""
+
+    name = "sim"
+    rate_hz = 60.0
+
+    def __init__(self, spec: SceneSpec, settings: Settings | None = None):
+        settings = settings or Settings()
+        self.layout = Layout(spec)
+        self.world = World(spec, layout=self.layout)
+        self.motion = ManipulationNode(self.world, Manipulator(spec, self.layout,
+                                                               seed=settings.seed))
+        self.lock = threading.Lock()
+        """PyBullet and the planning copy are touched by the loop and by service threads."""
+        self.plans: dict[int, Solution] = {}
+        self._ids = itertools.count(1)
+        self.execution: dict[str, Any] | None = None
+        self._wall_start = time.monotonic()
+        self._last_pub = {"state": 0.0, "joints": 0.0, "markers": 0.0}
+        self.model = self.world.robot.model
+
+    def start(self) -> None:
+        """Topics and services."""
+        self.state_pub = JsonPublisher(names.SIM_STATE, "sim_state", queue_size=2)
+        self.joint_pub = rospy.Publisher(names.JOINT_STATES, sensor_msgs.JointState,
+                                         queue_size=2)
+        self.tf_pub = rospy.Publisher(names.TF, tf2_msgs.TFMessage, queue_size=2)
+        self.marker_pub = rospy.Publisher(names.MARKERS, visualization_msgs.MarkerArray,
+                                          queue_size=1, latch=True)
+        self.traj_pub = rospy.Publisher(names.PLANNED_TRAJECTORY,
+                                        trajectory_msgs.JointTrajectory, queue_size=2, latch=True)
+        serve(names.SIM_PLAN, "plan", self._plan)
+        serve(names.SIM_START, "start", self._start)
+        serve(names.SIM_PREEMPT, "preempt", self._preempt)
+        serve(names.SIM_MOVE_OBJECT, "move_object", self._move_object)
+        serve(names.SIM_TRUTH, "truth", self._truth)
+        subscribe(names.GRAPH_STATE, "graph_state", self._on_graph)
+
+    # -- the loop -------------------------------------------------------------------------
+    def step(self, dt: float) -> None:
+        """Catch physics up with wall time, then publish what is due."""
+        with self.lock:
+            behind = (time.monotonic() - self._wall_start) - self.world.time_s
+            for _ in range(min(MAX_CATCH_UP_STEPS, max(0, int(behind / TIME_STEP_S)))):
+                self._physics_step()
+            if self.world.time_s < time.monotonic() - self._wall_start - 0.2:
+                self._wall_start = time.monotonic() - self.world.time_s  # slowed: re-anchor
+            self._publish()
+
+    def _physics_step(self) -> None:
+        ex = self.execution
+        if ex is not None and ex["status"] == "running":
+            ex["status"] = self.motion.step()
+            ex["progress"] = round(self.motion.progress(), 3)
+            if ex["status"] != "running":
+                ex["failure"] = failure_to_wire(self.motion.failure())
+                rospy.loginfo("plan %d %s", ex["plan"], ex["status"])
+        self.world.step()
+
+    def _publish(self) -> None:
+        now = time.monotonic()
+        stamp = rospy.Time.now()
+        if now - self._last_pub["joints"] >= 1 / 30:
+            self._last_pub["joints"] = now
+            q = self.world.robot.joint_positions()
+            half = self.world.robot.gripper_width() / 2
+            joint_names = [*self.model.arm_joints, *self.model.gripper_joints]
+            self.joint_pub.publish(visual.joint_state(
+                joint_names, [*q, *[half] * len(self.model.gripper_joints)], stamp))
+            self.tf_pub.publish(visual.object_transforms(self.world.state(), stamp))
+        if now - self._last_pub["state"] >= 1 / 20:
+            self._last_pub["state"] = now
+            self.state_pub.publish(self._state())
+        if now - self._last_pub["markers"] >= 0.5:
+            self._last_pub["markers"] = now
+            self.marker_pub.publish(visual.scene_markers(
+                self.layout, self.world.state(), self.world.zones, self.motion.holding(), stamp))
+
+    def _state(self) -> dict[str, Any]:
+        return {"time_s": self.world.time_s, "world": state_to_wire(self.world.state()),
+                "held": self.motion.holding(),
+                "ee_position": list(self.world.robot.ee_pose().position),
+                "joints": self.world.robot.joint_positions(),
+                "execution": dict(self.execution) if self.execution else None}
+
+    # -- services -------------------------------------------------------------------------
+    def _plan(self, d: dict[str, Any]) -> dict[str, Any]:
+        action = action_from_wire(d["action"])
+        belief = state_from_wire(d["belief"])
+        with self.lock:
+            result = self.motion.plan_state(action, belief)
+        if isinstance(result, Failure):
+            return {"failure": failure_to_wire(result)}
+        plan_id = next(self._ids)
+        self.plans[plan_id] = result
+        for old in [k for k in self.plans if k <= plan_id - KEEP_PLANS]:
+            del self.plans[old]
+        self.traj_pub.publish(visual.joint_trajectory(result, self.model.arm_joints,
+                                                      rospy.Time.now()))
+        return {"plan": plan_id, "task": result.task, "duration_s": result.duration_s}
+
+    def _start(self, d: dict[str, Any]) -> dict[str, Any]:
+        plan_id = int(d["plan"])
+        solution = self.plans.get(plan_id)
+        if solution is None:
+            raise ValueError(f"no plan {plan_id} (plans are kept for {KEEP_PLANS} requests)")
+        with self.lock:
+            if self.execution and self.execution["status"] == "running":
+                raise ValueError(f"plan {self.execution['plan']} is still running")
+            self.motion.start(solution)
+            self.execution = {"plan": plan_id, "status": "running", "progress": 0.0,
+                              "failure": None}
+        rospy.loginfo("plan %d started (%s %s)", plan_id, solution.task, solution.target)
+        return {"plan": plan_id}
+
+    def _preempt(self, d: dict[str, Any]) -> dict[str, Any]:
+        with self.lock:
+            self.motion.preempt()
+        return {}
+
+    def _move_object(self, d: dict[str, Any]) -> dict[str, Any]:
+        to = d["to"]
+        target = to if isinstance(to, str) else (float(to[0]), float(to[1]))
+        with self.lock:
+            try:
+                move_object(self.world, self.layout, str(d["object"]), target)
+            except MoveError as exc:
+                raise ValueError(str(exc)) from None
+        return {}
+
+    def _truth(self, d: dict[str, Any]) -> dict[str, Any]:
+        with self.lock:
+            rel = Relations(self.layout, self.world.state(), zones=self.world.zones)
+            objects = {name: {"support": rel.support_of(name),
+                              "position": list(rel.state.objects[name].position),
+                              "zones": [z for z in self.world.zones if rel.inside(name, z)]}
+                       for name in self.world.objects}
+            return {"time_s": self.world.time_s, "holding": rel.holding(),
+                    "speed_m_s": self.world.max_object_speed(), "objects": objects}
+
+    def _on_graph(self, d: dict[str, Any]) -> None:
+        zones = {z[0]: z for z in (zone_args(z) for z in d["zones"])}
+        with self.lock:
+            for name in [n for n in self.world.zones if n not in zones]:
+                self.world.remove_zone(name)
+                self.motion.remove_zone(name)
+            for name, center, size, on in zones.values():
+                old = self.world.zones.get(name)
+                if old is None or (old.center, old.size, old.on) != (center, size, on):
+                    zone = self.layout.zone_box(name, center, size, on)
+                    self.world.set_zone(zone)
+                    self.motion.set_zone(zone)
+
+    def close(self) -> None:
+        """Release PyBullet."""
+        self.motion.close()
+        self.world.close()

@@ -1,0 +1,85 @@
+"""A test's ROS client in its own process: JSON commands on stdin, one JSON answer per line.
+
+Keeps rospy (one master per process, for life) out of pytest's own process, so each test
+module can have its own master and network settings.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from typing import Any
+
+ANSWERS = sys.stdout
+sys.stdout = sys.stderr  # rospy logs to stdout; answers alone go to the real one
+
+from marcer.ros.env import rospy, std_msgs  # noqa: E402
+from marcer.ros.wire import CallError, call  # noqa: E402
+
+publishers: dict[str, Any] = {}
+latest: dict[str, str] = {}
+seen: dict[str, list[Any]] = {}
+"""Topic → [message count, message type] for topics of any type."""
+
+
+def _count(msg: Any, topic: str) -> None:
+    seen[topic][0] += 1
+    seen[topic][1] = msg._connection_header["type"]
+
+
+def handle(cmd: dict[str, Any]) -> dict[str, Any]:
+    """Carry out one command."""
+    op = cmd["op"]
+    if op == "call":
+        try:
+            return {"ok": True, "data": call(cmd["service"], cmd["kind"], cmd.get("data", {}),
+                                             timeout_s=cmd.get("timeout_s", 20.0))}
+        except CallError as exc:
+            return {"ok": False, "error": str(exc)}
+    if op == "publish":
+        topic = cmd["topic"]
+        pub = publishers.get(topic)
+        if pub is None:
+            pub = publishers[topic] = rospy.Publisher(topic, std_msgs.String, queue_size=10)
+        end = time.monotonic() + cmd.get("timeout_s", 15.0)
+        while pub.get_num_connections() < cmd.get("subscribers", 1):
+            if time.monotonic() > end:
+                return {"ok": False, "error": f"nobody subscribes to {topic}"}
+            time.sleep(0.05)
+        pub.publish(std_msgs.String(data=cmd["text"]))
+        return {"ok": True}
+    if op == "latest":
+        topic = cmd["topic"]
+        if topic not in latest:
+            latest[topic] = ""
+            rospy.Subscriber(topic, std_msgs.String,
+                             lambda m, t=topic: latest.__setitem__(t, m.data))
+        return {"ok": True, "text": latest[topic]}
+    if op == "seen":
+        topic = cmd["topic"]
+        if topic not in seen:
+            seen[topic] = [0, ""]
+            rospy.Subscriber(topic, rospy.AnyMsg, _count, callback_args=topic)
+        return {"ok": True, "count": seen[topic][0], "type": seen[topic][1]}
+    if op == "node_uri":
+        import rosgraph
+
+        return {"ok": True, "uri": rosgraph.Master(rospy.get_name()).lookupNode(cmd["node"])}
+    return {"ok": False, "error": f"unknown op {op!r}"}
+
+
+def main() -> None:
+    """Serve commands until stdin closes."""
+    rospy.init_node("marcer_test_client", anonymous=True, disable_signals=True)
+    print(json.dumps({"ok": True, "ready": True}), file=ANSWERS, flush=True)
+    for line in sys.stdin:
+        try:
+            out = handle(json.loads(line))
+        except Exception as exc:  # report, keep serving
+            out = {"ok": False, "error": f"{type(exc).__name__}: {exc}"}
+        print(json.dumps(out), file=ANSWERS, flush=True)
+
+
+if __name__ == "__main__":
+    main()
