@@ -64,7 +64,7 @@ class RosGraph:
     def node(self, node: str, *args: str, env: dict[str, str] | None = None,
              prefix: list[str] | None = None) -> subprocess.Popen[bytes]:
         """Start `marcer ros NODE ...` as its own process."""
-        scene = ["--scene", SCENE] if node in ("sim", "scene_graph", "perception") else []
+        scene = ["--scene", SCENE] if node in ("sim", "scene_graph", "perception", "all") else []
         return self.spawn(node, [MARCER, "ros", node, *scene, *args], env=env, prefix=prefix)
 
     def kill(self, name: str, sig: int = signal.SIGKILL) -> None:
@@ -182,6 +182,9 @@ def start_core(graph: RosGraph) -> None:
     graph.start_master()
     for node in CORE_NODES:
         graph.node(node)
+        if node == "action_dispatcher":  # its peers come up only once it says it waits
+            graph.wait(lambda: "waiting for" in graph.log("action_dispatcher"), 60,
+                       "the dispatcher to wait for its peers")
     graph.wait(lambda: graph.try_call(names.SIM_TRUTH)["ok"], 90, "the sim node")
 
 

@@ -103,3 +103,56 @@ def test_a_malformed_message_is_dropped_with_a_log_line(ros: RosGraph, topic: st
     for n, o in ros.truth()["objects"].items():
         assert o["position"] == pytest.approx(positions[n], abs=1e-3), n
     assert all(p.poll() is None for p in ros.procs.values()), "a node died"
+
+
+def _timed_utterance() -> str:
+    """A daily rule due twelve hours from now, so it cannot fire during the test."""
+    from datetime import datetime
+
+    hour = (datetime.now().hour + 12) % 24
+    return f"every day at {hour % 12 or 12} {'am' if hour < 12 else 'pm'} " \
+        "put the green block on the red block"
+
+
+def _pending(ros: RosGraph) -> dict[str, object] | None:
+    text = ros.latest(names.GENERATOR_STATE)
+    return json.loads(text)["data"]["pending"] if text else None
+
+
+def test_a_draft_waits_for_the_approval_service_then_reaches_the_monitor(ros: RosGraph) -> None:
+    """Rejecting adds nothing; approving adds the rule; /rule_generator/state shows the draft."""
+    names_before = [r["name"] for r in ros.call(names.rule_service("list"))["rules"]]
+    ros.latest(names.GENERATOR_STATE)
+    ros.publish_raw(names.USER_INPUT, encode("user_input", {"text": _timed_utterance()}))
+    draft = ros.wait(lambda: _pending(ros), 20, "the draft on /rule_generator/state")
+    assert draft["name"] == "green_block_to_red_block"
+    assert "Shall I add this rule?" in str(draft["question"])
+    no = ros.call(names.GENERATOR_APPROVE, {"answer": "no"})
+    assert no["error"] == "RULE_REJECTED"
+    assert [r["name"] for r in ros.call(names.rule_service("list"))["rules"]] == names_before
+    ros.wait(lambda: _pending(ros) is None, 10, "the draft to be dropped")
+    ros.publish_raw(names.USER_INPUT, encode("user_input", {"text": _timed_utterance()}))
+    ros.wait(lambda: _pending(ros), 20, "the second draft")
+    yes = ros.call(names.GENERATOR_APPROVE, {"answer": "yes"})
+    assert yes["error"] is None and "added the rule" in str(yes["reply"])
+    listed = ros.call(names.rule_service("list"))["rules"]
+    assert [r["name"] for r in listed] == [*names_before, "green_block_to_red_block"]
+    assert listed[-1]["trigger"]["class"] == "time"
+
+
+def test_the_monitor_services_reorder_disable_enable_and_remove(ros: RosGraph) -> None:
+    """Each service changes the stored rules, and /rule_monitor/rules follows."""
+    rule = "green_block_to_red_block"
+    def order() -> list[str]:
+        return [r["name"] for r in ros.call(names.rule_service("list"))["rules"]]
+    assert rule in order()
+    ros.call(names.rule_service("reorder"), {"name": rule, "position": 0})
+    assert order()[0] == rule
+    ros.call(names.rule_service("disable"), {"name": rule, "reason": "test"})
+    ros.wait(lambda: '"enabled":false' in ros.latest(names.RULES), 10, "the rules topic")
+    ros.call(names.rule_service("enable"), {"name": rule})
+    assert ros.call(names.rule_service("list"))["rules"][0]["enabled"] is True
+    missing = ros.try_call(names.rule_service("remove"), {"name": "no_such_rule"})
+    assert not missing["ok"] and "no_such_rule" in missing["error"]
+    ros.call(names.rule_service("remove"), {"name": rule})
+    assert rule not in order()

@@ -35,6 +35,11 @@ class ApprovalSession:
     def propose(self, draft: RuleDraftIntent) -> str:
         """Show a draft; returns the question to ask."""
         self.pending = draft
+        return self.question(draft)
+
+    @staticmethod
+    def question(draft: RuleDraftIntent) -> str:
+        """What the person is asked about a draft."""
         note = f"{draft.note} " if draft.note else ""
         return f"{note}{draft.description} Shall I add this rule?"
 

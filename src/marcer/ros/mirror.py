@@ -12,7 +12,7 @@ from typing import Any
 
 from marcer.ros import names
 from marcer.ros.codec import detection_from_wire, detection_to_wire, zone_args, zone_to_wire
-from marcer.ros.wire import subscribe, wait_until
+from marcer.ros.wire import Awaited, subscribe
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneSpec, parse_scene
@@ -49,16 +49,14 @@ class GraphMirror:
         self.spec: SceneSpec | None = None
         self.graph: SceneGraph | None = None
         self.updates = 0
+        self.ready = Awaited(f"the scene on {names.SCENE} (the scene_graph node)",
+                             lambda: self.graph is not None)
+        """Call to check (and log) whether the scene has arrived."""
 
     def start(self) -> None:
         """Subscribe to the scene and the belief."""
         subscribe(names.SCENE, "scene", self._on_scene)
         subscribe(names.GRAPH_STATE, "graph_state", self.apply)
-
-    def wait(self, timeout_s: float | None = None) -> bool:
-        """Block until the scene has arrived, logging while it has not."""
-        return wait_until(lambda: self.graph is not None,
-                          f"the scene on {names.SCENE} (the scene_graph node)", timeout_s)
 
     def _on_scene(self, data: dict[str, Any]) -> None:
         spec = parse_scene(data["scene"], file=names.SCENE)

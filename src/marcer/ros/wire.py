@@ -57,10 +57,9 @@ class JsonPublisher:
         """Send one payload."""
         self.pub.publish(std_msgs.String(data=encode(self.kind, data)))
 
-    def wait_for_subscribers(self, what: str, timeout_s: float | None = None) -> bool:
-        """Block until someone listens (ROS 1 drops messages sent before that)."""
-        return wait_until(lambda: self.pub.get_num_connections() > 0,
-                          f"a subscriber to {self.pub.resolved_name} ({what})", timeout_s)
+    def subscribed(self) -> bool:
+        """Whether anyone listens yet (ROS 1 drops what is sent before that)."""
+        return bool(self.pub.get_num_connections() > 0)
 
 
 def subscribe(topic: str, kind: str, callback: Callable[[dict[str, Any]], object],
@@ -134,34 +133,47 @@ def call(name: str, kind: str, data: dict[str, Any], timeout_s: float = 10.0) ->
     return data_out if isinstance(data_out, dict) else {}
 
 
-def wait_until(ready: Callable[[], bool], what: str, timeout_s: float | None = None,
-               every_s: float = 5.0) -> bool:
-    """Wait for a peer with a clear log line now and every few seconds; False on timeout."""
-    if ready():
-        return True
-    rospy.loginfo("waiting for %s ...", what)
-    start = last = time.monotonic()
-    while not rospy.is_shutdown():
-        if ready():
-            rospy.loginfo("found %s after %.1f s", what, time.monotonic() - start)
+class Awaited:
+    """A peer a part waits for without blocking its loop.
+
+    Calling it checks once; it logs when the wait starts, every few seconds while it lasts,
+    and when the peer is found.
+    """
+
+    def __init__(self, what: str, check: Callable[[], bool], every_s: float = 5.0):
+        self.what, self.check, self.every_s = what, check, every_s
+        self._since: float | None = None
+        self._said = 0.0
+        self.found = False
+
+    def lost(self) -> None:
+        """The peer went away: wait (and log) again."""
+        if self.found:
+            rospy.logwarn("lost %s; waiting for it again", self.what)
+        self.found, self._since = False, None
+
+    def __call__(self) -> bool:
+        if self.found:
             return True
         now = time.monotonic()
-        if timeout_s is not None and now - start > timeout_s:
-            rospy.logwarn("gave up waiting for %s after %.0f s", what, timeout_s)
-            return False
-        if now - last >= every_s:
-            rospy.loginfo("still waiting for %s (%.0f s)", what, now - start)
-            last = now
-        time.sleep(0.05)
-    return False
-
-
-def wait_for_service(name: str, peer: str, timeout_s: float | None = None) -> bool:
-    """Wait for a service of a peer node, logging while it is missing."""
-    def ready() -> bool:
-        try:
-            rospy.wait_for_service(name, timeout=0.05)
+        if self.check():
+            self.found = True
+            if self._since is not None:
+                rospy.loginfo("found %s after %.1f s", self.what, now - self._since)
             return True
-        except rospy.ROSException:
-            return False
-    return wait_until(ready, f"service {name} (the {peer} node)", timeout_s)
+        if self._since is None:
+            self._since = self._said = now
+            rospy.loginfo("waiting for %s ...", self.what)
+        elif now - self._said >= self.every_s:
+            self._said = now
+            rospy.loginfo("still waiting for %s (%.0f s)", self.what, now - self._since)
+        return False
+
+
+def service_up(name: str) -> bool:
+    """Whether a service answers now (checks for at most 50 ms)."""
+    try:
+        rospy.wait_for_service(name, timeout=0.05)
+        return True
+    except rospy.ROSException:
+        return False

@@ -7,8 +7,8 @@ The ActionDispatcher runs here unchanged; its motion port is the sim node's /sim
 from __future__ import annotations
 
 import queue
-import threading
 import time
+from functools import partial
 from typing import Any
 
 from marcer.actions import Action
@@ -26,7 +26,7 @@ from marcer.ros.codec import (
 from marcer.ros.env import rospy
 from marcer.ros.mirror import GraphMirror
 from marcer.ros.node import Part
-from marcer.ros.wire import CallError, JsonPublisher, call, subscribe, wait_for_service
+from marcer.ros.wire import Awaited, CallError, JsonPublisher, call, service_up, subscribe
 from marcer.scene.graph import SceneGraph
 
 SIM_SILENT_S = 5.0
@@ -122,7 +122,9 @@ class DispatcherPart(Part):
         """Dispatcher job → the goal's request id, for feedback and result."""
         self._last_state: dict[str, Any] | None = None
         self._state_at = 0.0
-        self._ready = threading.Event()
+        self.peers = [self.mirror.ready] + [
+            Awaited(f"service {service} (the {peer} node)", partial(service_up, service))
+            for service, peer in ((names.SIM_PLAN, "sim"), (names.GRAPH_REFRESH, "scene_graph"))]
 
     def start(self) -> None:
         """Topics; the dispatcher is built once the scene is known."""
@@ -142,11 +144,8 @@ class DispatcherPart(Part):
         self.inbox.put(("goal", (request, str(d.get("source", "ros")), actions)))
 
     def _build(self) -> bool:
-        if not self.mirror.wait(timeout_s=0.5):
+        if not all(peer() for peer in self.peers):
             return False
-        for service, peer in ((names.SIM_PLAN, "sim"), (names.GRAPH_REFRESH, "scene_graph")):
-            if not wait_for_service(service, peer, timeout_s=0.5):
-                return False
         assert self.mirror.graph is not None
         self.dispatcher = ActionDispatcher(DispatchPorts(
             self.motion, self.mirror.graph, perceive=self._perceive, publish=self._on_feedback))

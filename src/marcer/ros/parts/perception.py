@@ -15,7 +15,7 @@ from marcer.perception.detection import Detection
 from marcer.ros import names
 from marcer.ros.codec import detection_to_wire, state_from_wire
 from marcer.ros.node import Part
-from marcer.ros.wire import JsonPublisher, serve, subscribe, wait_until
+from marcer.ros.wire import Awaited, JsonPublisher, serve, subscribe
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneSpec
@@ -63,7 +63,8 @@ class PerceptionPart(Part):
         self.tracker = Tracker()
         self.tracker.seed(SceneGraph(spec, layout).detections())
         self.lock = threading.Lock()
-        self._waited = False
+        self.sim_up = Awaited(f"{names.SIM_STATE} (the sim node)",
+                              lambda: self.feed.world is not None)
 
     def start(self) -> None:
         """Topics and the detect service."""
@@ -73,11 +74,8 @@ class PerceptionPart(Part):
 
     def step(self, dt: float) -> None:
         """Publish a frame at the mode's rate once the sim is heard."""
-        if not self._waited:
-            self._waited = wait_until(lambda: self.feed.world is not None,
-                                      f"{names.SIM_STATE} (the sim node)")
-            return
-        self.frame()
+        if self.sim_up():
+            self.frame()
 
     def frame(self) -> dict[str, Any]:
         """Detect and track now, publish the frame and return it."""

@@ -160,10 +160,11 @@ class RuleGeneratorPart(Part):
         return self._say(answer, approval=True)
 
     def _ready(self) -> bool:
-        if self.interpreter is None and self.mirror.graph is not None:
-            self.interpreter = Interpreter(self.mirror.graph, wake_word=self.settings.wake_word,
+        if self.interpreter is None and self.mirror.ready():
+            graph = self.graph
+            self.interpreter = Interpreter(graph, wake_word=self.settings.wake_word,
                                            rule_parser=rule_parser_for(self.settings))
-            self._approval = ApprovalSession(self.rules, self.mirror.graph)
+            self._approval = ApprovalSession(self.rules, graph)
             self._publish_state()
             rospy.loginfo("rule generator ready")
         return self.interpreter is not None
@@ -171,7 +172,6 @@ class RuleGeneratorPart(Part):
     def step(self, dt: float) -> None:
         """Answer what was heard, in order."""
         if not self._ready():
-            self.mirror.wait(timeout_s=0.5)
             return
         while not self.inbox.empty():
             d = self.inbox.get_nowait()
@@ -193,4 +193,4 @@ class RuleGeneratorPart(Part):
         self.state_pub.publish({
             "ready": self.interpreter is not None, "last": self.last,
             "pending": None if pending is None else {
-                **pending.to_json(), "question": self.approval.propose(pending)}})
+                **pending.to_json(), "question": ApprovalSession.question(pending)}})

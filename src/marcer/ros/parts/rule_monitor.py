@@ -19,7 +19,7 @@ from marcer.ros.codec import action_to_wire
 from marcer.ros.env import rospy
 from marcer.ros.mirror import GraphMirror
 from marcer.ros.node import Part
-from marcer.ros.wire import JsonPublisher, serve, subscribe
+from marcer.ros.wire import Awaited, JsonPublisher, serve, subscribe
 from marcer.rules import RuleMonitor, RuleStore
 from marcer.rules.model import Rule
 
@@ -43,7 +43,9 @@ class RuleMonitorPart(Part):
         self._session = uuid.uuid4().hex[:6]
         self._dispatcher: dict[str, Any] | None = None
         self._heard = 0.0
-        self._waiting_logged = False
+        self.dispatcher_up = Awaited(
+            "the action_dispatcher node (its state and a goal connection) before firing rules",
+            self._dispatcher_ready)
         rospy.loginfo("rule store %s: %d rules", store_path, len(self.monitor))
 
     def start(self) -> None:
@@ -108,14 +110,19 @@ class RuleMonitorPart(Part):
     def _on_dispatcher(self, d: dict[str, Any]) -> None:
         self._dispatcher, self._heard = d, time.monotonic()
 
-    def _dispatcher_busy(self) -> bool:
+    def _dispatcher_ready(self) -> bool:
         d = self._dispatcher
-        up = (d is not None and bool(d.get("ready")) and time.monotonic() - self._heard
-              < DISPATCHER_SILENT_S and self.goal_pub.pub.get_num_connections() > 0)
-        if not up and not self._waiting_logged:
-            rospy.loginfo("waiting for the action_dispatcher node before firing rules ...")
-        self._waiting_logged = not up
-        return not up or bool(d and d.get("busy"))
+        return (d is not None and bool(d.get("ready")) and self.goal_pub.subscribed()
+                and time.monotonic() - self._heard < DISPATCHER_SILENT_S)
+
+    def _dispatcher_busy(self) -> bool:
+        if not self._dispatcher_ready():
+            if self.dispatcher_up.found:  # it was up and went silent
+                self.dispatcher_up.lost()
+            self.dispatcher_up()
+            return True
+        self.dispatcher_up()
+        return bool(self._dispatcher and self._dispatcher.get("busy"))
 
     def _on_result(self, d: dict[str, Any]) -> None:
         firing = self.firings.pop(str(d["id"]), None)

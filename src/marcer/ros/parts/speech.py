@@ -18,7 +18,7 @@ from marcer.ros import names
 from marcer.ros.env import rospy
 from marcer.ros.mirror import GraphMirror
 from marcer.ros.node import Part
-from marcer.ros.wire import JsonPublisher, subscribe
+from marcer.ros.wire import Awaited, JsonPublisher, subscribe
 from marcer.speech.audio import Microphone, NoAudioDevice, read_wav
 from marcer.speech.tts import Speaker
 
@@ -40,12 +40,14 @@ class SpeechInputPart(Part):
                                voice=self.settings.speech.voice)
         self.mirror = GraphMirror()
         self._listener: Any = None
-        self._connected = False
+        self.listened: Awaited | None = None
         self.replies: list[str] = []
 
     def start(self) -> None:
         """The input topic, and replies to speak."""
         self.pub = JsonPublisher(names.USER_INPUT, "user_input")
+        self.listened = Awaited(f"a subscriber to {names.USER_INPUT} (the rule_generator node)",
+                                self.pub.subscribed)
         subscribe(names.USER_OUTPUT, "reply", self._on_reply)
         if self.wavs or self.microphone:
             self.mirror.start()
@@ -60,9 +62,8 @@ class SpeechInputPart(Part):
         """Send typed lines, then recordings, then listen to the microphone."""
         if not (self.texts or self.wavs or self.microphone):
             return
-        if not self._connected:
-            self._connected = self.pub.wait_for_subscribers("the rule_generator node",
-                                                            timeout_s=0.5)
+        assert self.listened is not None
+        if not self.listened():
             return
         if self.texts:
             self.send(self.texts.popleft(), "text")
@@ -88,7 +89,7 @@ class SpeechInputPart(Part):
 
     def _ensure_listener(self) -> Any:
         if self._listener is None:
-            if not self.mirror.wait(timeout_s=0.5):
+            if not self.mirror.ready():
                 return None
             from marcer.speech.pipeline import Listener
 
