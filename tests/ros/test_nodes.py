@@ -156,3 +156,19 @@ def test_the_monitor_services_reorder_disable_enable_and_remove(ros: RosGraph) -
     assert not missing["ok"] and "no_such_rule" in missing["error"]
     ros.call(names.rule_service("remove"), {"name": rule})
     assert rule not in order()
+
+
+def test_a_rule_firing_lost_with_the_dispatcher_is_ended_as_failed(ros: RosGraph) -> None:
+    """Kill the dispatcher mid-firing and restart it: the monitor ends that firing (so the
+    rule is free to fire again) instead of waiting forever for its result."""
+    fired = ros.log("action_dispatcher").count("goal rule-")
+    ros.call(names.SIM_MOVE_OBJECT, {"object": "green block", "to": "zone 1"})
+    ros.wait(lambda: ros.log("action_dispatcher").count("goal rule-") > fired, 30,
+             "the rule's goal to reach the dispatcher")
+    ros.kill("action_dispatcher")
+    ros.node("action_dispatcher")
+    ros.wait(lambda: "lost: the action dispatcher" in ros.log("rule_monitor"), 60,
+             "the monitor to end the lost firing")
+    assert re.search(r"rule firing rule-\w+-\d+ lost", ros.log("rule_monitor"))
+    ros.wait(lambda: "action dispatcher ready" in ros.log("action_dispatcher"), 60,
+             "the restarted dispatcher")

@@ -8,13 +8,14 @@ same SceneGraph from them, as tf listeners rebuild the transform tree.
 from __future__ import annotations
 
 import threading
+from collections.abc import Mapping
 from typing import Any
 
 from marcer.ros import names
 from marcer.ros.codec import detection_from_wire, detection_to_wire, zone_args, zone_to_wire
 from marcer.ros.wire import Awaited, subscribe
 from marcer.scene.graph import SceneGraph
-from marcer.scene.layout import Layout
+from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.spec import SceneSpec, parse_scene
 
 
@@ -25,16 +26,28 @@ def graph_state(graph: SceneGraph) -> dict[str, Any]:
             "zones": [zone_to_wire(z) for z in graph.zones.values()]}
 
 
+ZoneArgs = tuple[str, tuple[float, float], tuple[float, float, float], str | None]
+
+
+def zone_changes(have: Mapping[str, ZoneBox],
+                 published: list[dict[str, Any]]) -> tuple[list[str], list[ZoneArgs]]:
+    """The zones to remove and the ones to create or change, to match a published list."""
+    wanted = [zone_args(z) for z in published]
+    names = {z[0] for z in wanted}
+    gone = [n for n in have if n not in names]
+    changed = [z for z in wanted if (old := have.get(z[0])) is None
+               or (old.center, old.size, old.on) != z[1:]]
+    return gone, changed
+
+
 def apply_state(graph: SceneGraph, data: dict[str, Any]) -> None:
     """Make a graph hold the published belief (zones, objects, what is held)."""
-    zones = [zone_args(z) for z in data["zones"]]
+    gone, changed = zone_changes(graph.zones, data["zones"])
     detections = [detection_from_wire(d) for d in data["detections"]]
-    for name in [n for n in graph.zones if n not in {z[0] for z in zones}]:
+    for name in gone:
         graph.remove_zone(name)
-    for name, center, size, on in zones:
-        old = graph.zones.get(name)
-        if old is None or (old.center, old.size, old.on) != (center, size, on):
-            graph.set_zone(name, center, size, on)
+    for name, center, size, on in changed:
+        graph.set_zone(name, center, size, on)
     graph.update(detections, float(data["time_s"]))
     held = data.get("held")
     graph.set_held(held if held in graph.objects() else None)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import queue
 import time
+import uuid
 from functools import partial
 from typing import Any
 
@@ -122,6 +123,8 @@ class DispatcherPart(Part):
         """Dispatcher job → the goal's request id, for feedback and result."""
         self._last_state: dict[str, Any] | None = None
         self._state_at = 0.0
+        self.session = uuid.uuid4().hex[:8]
+        """Changes when the node restarts, so senders know their goals are gone."""
         self.peers = [self.mirror.ready] + [
             Awaited(f"service {service} (the {peer} node)", partial(service_up, service))
             for service, peer in ((names.SIM_PLAN, "sim"), (names.GRAPH_REFRESH, "scene_graph"))]
@@ -170,7 +173,7 @@ class DispatcherPart(Part):
     def step(self, dt: float) -> None:
         """Take new goals and cancels, advance the dispatcher, publish its state."""
         if self.dispatcher is None and not self._build():
-            self._publish_state(force=False)
+            self._publish_state()
             return
         d = self.dispatcher
         assert d is not None
@@ -185,16 +188,17 @@ class DispatcherPart(Part):
                               ", ".join(str(a) for a in actions))
         with self.mirror.lock:
             d.step(dt)
-        self._publish_state(force=False)
+        self._publish_state()
 
-    def _publish_state(self, force: bool) -> None:
+    def _publish_state(self) -> None:
         d = self.dispatcher
-        state = {"ready": d is not None, "state": d.state.value if d else "starting",
+        state = {"session": self.session, "ready": d is not None,
+                 "state": d.state.value if d else "starting",
                  "busy": d.busy if d else True,
                  "request": self.requests.get(d.job.id, "") if d and d.job else "",
                  "action": str(d.action) if d and d.action and d.job else "",
                  "queued": len(d.jobs) if d else 0}
         now = time.monotonic()
-        if force or state != self._last_state or now - self._state_at > 1.0:
+        if state != self._last_state or now - self._state_at > 1.0:
             self._last_state, self._state_at = state, now
             self.state_pub.publish(state)

@@ -13,7 +13,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from marcer.errors import ErrorCode
+from marcer.errors import ErrorCode, Failure
 from marcer.ros import names
 from marcer.ros.codec import action_to_wire
 from marcer.ros.env import rospy
@@ -108,7 +108,19 @@ class RuleMonitorPart(Part):
 
     # -- the dispatcher -------------------------------------------------------------------
     def _on_dispatcher(self, d: dict[str, Any]) -> None:
+        old = self._dispatcher
+        if old is not None and old.get("session") != d.get("session"):
+            self._abandon("the action dispatcher restarted")
         self._dispatcher, self._heard = d, time.monotonic()
+
+    def _abandon(self, why: str) -> None:
+        """Firings sent to a dispatcher that is gone will never report: end them as failed."""
+        with self.lock:
+            for request, firing in list(self.firings.items()):
+                rospy.logwarn("rule firing %s lost: %s", request, why)
+                self.monitor.finished(firing, Failure(ErrorCode.PREEMPTED, "", why))
+            self.firings.clear()
+            self._drain()
 
     def _dispatcher_ready(self) -> bool:
         d = self._dispatcher
@@ -119,6 +131,7 @@ class RuleMonitorPart(Part):
         if not self._dispatcher_ready():
             if self.dispatcher_up.found:  # it was up and went silent
                 self.dispatcher_up.lost()
+                self._abandon("the action dispatcher went silent")
             self.dispatcher_up()
             return True
         self.dispatcher_up()

@@ -20,6 +20,7 @@ class SceneGraphPart(Part):
 
     name = "scene_graph"
     rate_hz = 1.0
+    """Purely reactive; its topics are latched, so a restarted subscriber catches up."""
 
     def __init__(self, spec: SceneSpec):
         self.spec = spec
@@ -96,8 +97,3 @@ class SceneGraphPart(Part):
             self.graph.remove_zone(name)
             self._publish()
         return {}
-
-    def step(self, dt: float) -> None:
-        """Re-publish the belief now and then, so a restarted subscriber catches up."""
-        with self.lock:
-            self.state_pub.publish(graph_state(self.graph))

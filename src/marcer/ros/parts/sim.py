@@ -24,9 +24,9 @@ from marcer.ros.codec import (
     failure_to_wire,
     state_from_wire,
     state_to_wire,
-    zone_args,
 )
 from marcer.ros.env import rospy, sensor_msgs, tf2_msgs, trajectory_msgs, visualization_msgs
+from marcer.ros.mirror import zone_changes
 from marcer.ros.node import Part
 from marcer.ros.wire import JsonPublisher, serve, subscribe
 from marcer.scene.layout import Layout
@@ -38,6 +38,9 @@ from marcer.sim.world import TIME_STEP_S, World
 MAX_CATCH_UP_STEPS = 48
 """Physics steps per loop at most (0.2 s): after a stall the sim slows rather than jumps."""
 KEEP_PLANS = 16
+"""Plans kept for /sim/start; the dispatcher starts the one it just asked for."""
+PERIODS_S = {"joints": 1 / 30, "state": 1 / 20, "markers": 0.5}
+"""How often each output goes out: /joint_states and /tf, /sim/state, /scene/markers."""
 
 
 class SimPart(Part):
@@ -58,7 +61,7 @@ class SimPart(Part):
         self._ids = itertools.count(1)
         self.execution: dict[str, Any] | None = None
         self._wall_start = time.monotonic()
-        self._last_pub = {"state": 0.0, "joints": 0.0, "markers": 0.0}
+        self._last_pub = dict.fromkeys(PERIODS_S, 0.0)
         self.model = self.world.robot.model
 
     def start(self) -> None:
@@ -99,31 +102,36 @@ class SimPart(Part):
                 rospy.loginfo("plan %d %s", ex["plan"], ex["status"])
         self.world.step()
 
+    def _due(self, what: str, now: float) -> bool:
+        if now - self._last_pub[what] < PERIODS_S[what]:
+            return False
+        self._last_pub[what] = now
+        return True
+
     def _publish(self) -> None:
         now = time.monotonic()
+        due = [w for w in PERIODS_S if self._due(w, now)]
+        if not due:
+            return
         stamp = rospy.Time.now()
-        if now - self._last_pub["joints"] >= 1 / 30:
-            self._last_pub["joints"] = now
+        world = self.world.state()
+        held = self.motion.holding()
+        if "joints" in due:
             q = self.world.robot.joint_positions()
             half = self.world.robot.gripper_width() / 2
             joint_names = [*self.model.arm_joints, *self.model.gripper_joints]
             self.joint_pub.publish(visual.joint_state(
                 joint_names, [*q, *[half] * len(self.model.gripper_joints)], stamp))
-            self.tf_pub.publish(visual.object_transforms(self.world.state(), stamp))
-        if now - self._last_pub["state"] >= 1 / 20:
-            self._last_pub["state"] = now
-            self.state_pub.publish(self._state())
-        if now - self._last_pub["markers"] >= 0.5:
-            self._last_pub["markers"] = now
-            self.marker_pub.publish(visual.scene_markers(
-                self.layout, self.world.state(), self.world.zones, self.motion.holding(), stamp))
-
-    def _state(self) -> dict[str, Any]:
-        return {"time_s": self.world.time_s, "world": state_to_wire(self.world.state()),
-                "held": self.motion.holding(),
+            self.tf_pub.publish(visual.object_transforms(world, stamp))
+        if "state" in due:
+            self.state_pub.publish({
+                "time_s": self.world.time_s, "world": state_to_wire(world), "held": held,
                 "ee_position": list(self.world.robot.ee_pose().position),
                 "joints": self.world.robot.joint_positions(),
-                "execution": dict(self.execution) if self.execution else None}
+                "execution": dict(self.execution) if self.execution else None})
+        if "markers" in due:
+            self.marker_pub.publish(visual.scene_markers(self.layout, world, self.world.zones,
+                                                         held, stamp))
 
     # -- services -------------------------------------------------------------------------
     def _plan(self, d: dict[str, Any]) -> dict[str, Any]:
@@ -181,17 +189,16 @@ class SimPart(Part):
                     "speed_m_s": self.world.max_object_speed(), "objects": objects}
 
     def _on_graph(self, d: dict[str, Any]) -> None:
-        zones = {z[0]: z for z in (zone_args(z) for z in d["zones"])}
+        """Zones live in the scene graph; the world draws them and the planner avoids them."""
         with self.lock:
-            for name in [n for n in self.world.zones if n not in zones]:
+            gone, changed = zone_changes(self.world.zones, d["zones"])
+            for name in gone:
                 self.world.remove_zone(name)
                 self.motion.remove_zone(name)
-            for name, center, size, on in zones.values():
-                old = self.world.zones.get(name)
-                if old is None or (old.center, old.size, old.on) != (center, size, on):
-                    zone = self.layout.zone_box(name, center, size, on)
-                    self.world.set_zone(zone)
-                    self.motion.set_zone(zone)
+            for name, center, size, on in changed:
+                zone = self.layout.zone_box(name, center, size, on)
+                self.world.set_zone(zone)
+                self.motion.set_zone(zone)
 
     def close(self) -> None:
         """Release PyBullet."""
