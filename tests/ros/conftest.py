@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
-import os
 import signal
-import socket
 import subprocess
 import sys
-import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -17,66 +13,49 @@ from typing import Any
 import pytest
 
 from marcer.ros import names
+from marcer.ros.launch import CORE_NODES, RosLauncher, wait_until
 
 ROOT = Path(__file__).resolve().parents[2]
-MARCER = str(Path(sys.executable).with_name("marcer"))
-SCENE = str(ROOT / "examples" / "scenes" / "blocks.yaml")
-
-
-def free_port() -> int:
-    """A TCP port nobody listens on now."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
+SCENE = ROOT / "examples" / "scenes" / "blocks.yaml"
 
 
 class RosGraph:
-    """One master, the node processes started on it, and a client to talk to them."""
+    """One master, the node processes started on it (a RosLauncher), and a client."""
 
     def __init__(self, tmp: Path, host: str = "127.0.0.1", port: int | None = None):
         self.tmp, self.host = tmp, host
-        self.port = port or free_port()
-        self.env = {**os.environ, "ROS_MASTER_URI": f"http://{host}:{self.port}",
-                    "ROS_IP": host, "ROS_HOME": str(tmp / "ros_home"),
-                    "MARCER_DATA_DIR": str(tmp / "data"), "PYTHONUNBUFFERED": "1"}
-        self.env.pop("ROS_HOSTNAME", None)
-        self.procs: dict[str, subprocess.Popen[bytes]] = {}
+        self.launch = RosLauncher(tmp, host=host, port=port, scene=SCENE, cwd=ROOT,
+                                  env={"MARCER_DATA_DIR": str(tmp / "data")})
+        self.port = self.launch.port
+        self.env = self.launch.env
+        self.procs = self.launch.procs
         self.client: subprocess.Popen[str] | None = None
-        self._logs: dict[str, Path] = {}
 
     # -- processes ----------------------------------------------------------------------
     def spawn(self, name: str, argv: list[str], env: dict[str, str] | None = None,
               prefix: list[str] | None = None) -> subprocess.Popen[bytes]:
         """Start a process in its own session, output to tmp/<name>.log."""
-        log = self.tmp / f"{name}.log"
-        self._logs[name] = log
-        with open(log, "ab") as out:
-            proc = subprocess.Popen([*(prefix or []), *argv], env=env or self.env, stdout=out,
-                                    stderr=subprocess.STDOUT, cwd=ROOT, start_new_session=True)
-        self.procs[name] = proc
-        return proc
+        return self.launch.spawn(name, argv, env=env, prefix=prefix)
 
     def start_master(self) -> None:
         """roscore on our port; wait until it answers."""
-        self.spawn("roscore", ["roscore", "-p", str(self.port)])
-        self.wait(lambda: _port_open(self.host, self.port), 30, "roscore to listen")
+        try:
+            self.launch.start_master(timeout_s=30)
+        except (TimeoutError, RuntimeError) as exc:
+            pytest.fail(str(exc))
 
     def node(self, node: str, *args: str, env: dict[str, str] | None = None,
              prefix: list[str] | None = None) -> subprocess.Popen[bytes]:
         """Start `marcer ros NODE ...` as its own process."""
-        scene = ["--scene", SCENE] if node in ("sim", "scene_graph", "perception", "all") else []
-        return self.spawn(node, [MARCER, "ros", node, *scene, *args], env=env, prefix=prefix)
+        return self.launch.node(node, *args, env=env, prefix=prefix)
 
     def kill(self, name: str, sig: int = signal.SIGKILL) -> None:
         """Kill a process and its children."""
-        proc = self.procs.pop(name)
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(proc.pid, sig)
-        proc.wait(timeout=20)
+        self.launch.kill(name, sig)
 
     def log(self, name: str) -> str:
         """Everything a process printed so far."""
-        return self._logs[name].read_text(errors="replace")
+        return self.launch.log(name)
 
     def close(self) -> None:
         """Stop the client, the nodes, then the master."""
@@ -84,9 +63,7 @@ class RosGraph:
             self.client.stdin.close()  # type: ignore[union-attr]
             self.client.kill()
             self.client.wait()
-        for name in [n for n in self.procs if n != "roscore"] + ["roscore"]:
-            if name in self.procs:
-                self.kill(name, signal.SIGINT if name == "roscore" else signal.SIGKILL)
+        self.launch.stop(sig=signal.SIGKILL)
 
     # -- talking ------------------------------------------------------------------------
     def _client(self) -> subprocess.Popen[str]:
@@ -148,14 +125,10 @@ class RosGraph:
     @staticmethod
     def wait(ok: Callable[[], object], timeout_s: float, what: str, every_s: float = 0.5) -> Any:
         """Poll until ok() is truthy; fail naming what was awaited."""
-        end = time.monotonic() + timeout_s
-        while True:
-            got = ok()
-            if got:
-                return got
-            if time.monotonic() > end:
-                pytest.fail(f"timed out after {timeout_s:.0f} s waiting for {what}")
-            time.sleep(every_s)
+        try:
+            return wait_until(ok, timeout_s, what, every_s)
+        except TimeoutError as exc:
+            pytest.fail(str(exc))
 
     def settled_support(self, obj: str, want: str, timeout_s: float) -> None:
         """Wait until obj rests on want and everything is still, in physics."""
@@ -164,17 +137,6 @@ class RosGraph:
             return bool(t["objects"][obj]["support"] == want and t["speed_m_s"] < 0.01
                         and t["holding"] is None)
         self.wait(done, timeout_s, f"{obj} to rest on {want} in the sim", every_s=1.0)
-
-
-def _port_open(host: str, port: int) -> bool:
-    with socket.socket() as s:
-        s.settimeout(0.2)
-        return s.connect_ex((host, port)) == 0
-
-
-CORE_NODES = ("rule_generator", "rule_monitor", "action_dispatcher", "scene_graph",
-              "perception", "sim")
-"""Started in this order, the reverse of the data flow: every node must wait for its peers."""
 
 
 def start_core(graph: RosGraph) -> None:

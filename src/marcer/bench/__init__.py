@@ -5,6 +5,7 @@ from marcer.bench import (  # noqa: F401  (each module registers its suite)
     manipulation,
     perception,
     planning,
+    ros,
     rules,
     sim,
     speech,
