@@ -30,7 +30,9 @@ def _drop_point(world: World, layout: Layout, name: str, to: str | tuple[float, 
         region = layout.region_at(to[0], to[1])
         if region is None:
             raise MoveError(f"[{to[0]:.2f}, {to[1]:.2f}] is not over any surface")
-        return (to[0], to[1], region.top)
+        # Set down there, it rests on whatever already stands at that spot, never inside it.
+        return (to[0], to[1], _top_under(world, name, to, max(dims[0], dims[1]) / 2,
+                                         region.top))
     if to in world.objects:
         if to == name:
             raise MoveError(f"cannot put {name!r} on itself")
@@ -43,6 +45,19 @@ def _drop_point(world: World, layout: Layout, name: str, to: str | tuple[float, 
     if spot is None:
         raise MoveError(f"no free spot for {name!r} on {to!r}")
     return (spot[0], spot[1], region.top)
+
+
+def _top_under(world: World, name: str, xy: tuple[float, float], reach: float,
+               floor: float) -> float:
+    """The highest top among other objects within reach of a spot, or the floor's height."""
+    top = floor
+    for other in world.objects:
+        if other == name:
+            continue
+        lo, hi = world_aabb(world.object_state(other))
+        if lo[0] - reach < xy[0] < hi[0] + reach and lo[1] - reach < xy[1] < hi[1] + reach:
+            top = max(top, float(hi[2]))
+    return top
 
 
 def _target_region(world: World, layout: Layout, to: str) -> tuple[Region, Bounds | None]:
