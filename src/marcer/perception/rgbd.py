@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import cv2
 import numpy as np
@@ -39,8 +39,21 @@ from marcer.scene.layout import (
 )
 from marcer.sim.camera import CameraImage, CameraSpec
 
-if TYPE_CHECKING:
-    from marcer.sim.world import World
+
+class CameraSource(Protocol):
+    """Where frames come from: the simulated World, or the sim node's camera topics."""
+
+    @property
+    def layout(self) -> Layout:
+        """The scene's static geometry."""
+
+    @property
+    def time_s(self) -> float:
+        """The time of the newest frame (s)."""
+
+    def render(self, camera: CameraSpec | None = None, *,
+               hide_zones: bool = False) -> CameraImage:
+        """A frame from the camera."""
 
 HEAD_ELEVATION_DEG = 60.0
 """How steeply the head camera looks down: tops are seen whole, fronts still show."""
@@ -382,7 +395,8 @@ def _detection(blob: _Blob, timestamp_s: float) -> Detection:
 class RgbdPerception(PerceptionMode):
     """Renders the world's camera and runs the pipeline; detections come without ids."""
 
-    def __init__(self, world: World, *, config: RgbdConfig | None = None, rate_hz: float = 5.0):
+    def __init__(self, world: CameraSource, *, config: RgbdConfig | None = None,
+                 rate_hz: float = 5.0):
         super().__init__(rate_hz)
         self.world = world
         self.pipeline = RgbdPipeline(world.layout, config)

@@ -27,6 +27,9 @@ def add_parser(sub: Any, func: Callable[[argparse.Namespace], int]) -> None:
     ros.add_argument("--wav", action="append", default=[], type=Path,
                      help="speech: hear this recording (repeatable)")
     ros.add_argument("--mic", action="store_true", help="speech: listen to the microphone")
+    ros.add_argument("--perception", choices=["mocap", "rgbd"], default=None,
+                     help="perception: true poses with noise (mocap, default) or the camera's "
+                          "images through the RGB-D pipeline (rgbd)")
     ros.add_argument("--perception-rate", type=float, default=10.0, help="Hz (perception)")
     ros.add_argument("--name", help="the ROS node name (default: marcer_<node>)")
     ros.set_defaults(func=func)
@@ -50,7 +53,8 @@ def parts_for(args: argparse.Namespace) -> list[Any]:
         parts.append(SceneGraphPart(spec))  # type: ignore[arg-type]
     if node in ("perception", "all"):
         from marcer.ros.parts.perception import PerceptionPart
-        parts.append(PerceptionPart(spec, rate_hz=args.perception_rate))  # type: ignore[arg-type]
+        parts.append(PerceptionPart(spec, args.perception or settings.perception,  # type: ignore[arg-type]
+                                    rate_hz=args.perception_rate))
     if node in ("action_dispatcher", "all"):
         from marcer.ros.parts.dispatcher import DispatcherPart
         parts.append(DispatcherPart())

@@ -6,6 +6,8 @@ Parts talk only over topics and services, even when they share a process.
 
 from __future__ import annotations
 
+import faulthandler
+import signal
 import threading
 import time
 import traceback
@@ -62,6 +64,7 @@ def wait_for_master(every_s: float = 5.0) -> None:
 
 def run(node_name: str, parts: Sequence[Part]) -> None:
     """Register with the master, start the parts and loop them until shutdown (Ctrl-C)."""
+    faulthandler.register(signal.SIGUSR1)  # `kill -USR1 PID` prints every thread's stack
     wait_for_master()
     rospy.init_node(node_name, anonymous=False, disable_signals=False)
     for part in parts:

@@ -29,6 +29,17 @@ class CameraSpec:
                    target=(target_xy[0], target_xy[1], 0.0), **kw)  # type: ignore[arg-type]
 
 
+def camera_matrices(cam: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
+    """The 4 x 4 view (world → camera) and OpenGL projection matrices, row-major."""
+    import pybullet as p  # pure math here: no physics client is needed
+
+    view = p.computeViewMatrix(cam.eye, cam.target, cam.up)
+    proj = p.computeProjectionMatrixFOV(cam.fov_deg, cam.width / cam.height, cam.near_m,
+                                        cam.far_m)
+    return (np.asarray(view, dtype=np.float64).reshape(4, 4).T,
+            np.asarray(proj, dtype=np.float64).reshape(4, 4).T)
+
+
 @dataclass
 class CameraImage:
     """One rendered frame: colour, depth in metres, and the body id under each pixel."""

@@ -19,7 +19,7 @@ from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.spec import ROUND_KINDS, ObjectSpec, SceneSpec
 from marcer.scene.state import GripperState, ObjectState, WorldState
 from marcer.sim import robots
-from marcer.sim.camera import CameraImage, CameraSpec
+from marcer.sim.camera import CameraImage, CameraSpec, camera_matrices
 
 TIME_STEP_S = 1.0 / 240.0
 FLOOR_Z_M = -0.72
@@ -333,14 +333,14 @@ class World:
         camera would not see them (perception renders with it).
         """
         cam = camera or CameraSpec.facing(self.spec.user.position)
-        view = p.computeViewMatrix(cam.eye, cam.target, cam.up)
-        proj = p.computeProjectionMatrixFOV(cam.fov_deg, cam.width / cam.height, cam.near_m,
-                                            cam.far_m)
+        view_m, proj_m = camera_matrices(cam)
         if hide_zones:
             self._park_zones(True)
         t0 = time.perf_counter()
         try:
-            _, _, rgba, depth, seg = p.getCameraImage(cam.width, cam.height, view, proj,
+            _, _, rgba, depth, seg = p.getCameraImage(cam.width, cam.height,
+                                                      view_m.T.ravel().tolist(),
+                                                      proj_m.T.ravel().tolist(),
                                                       renderer=p.ER_TINY_RENDERER,
                                                       physicsClientId=self.client)
         finally:
@@ -352,10 +352,7 @@ class World:
         n, f = cam.near_m, cam.far_m
         depth_m = (f * n / (f - (f - n) * buf)).astype(np.float32)
         segm = np.asarray(seg, dtype=np.int32).reshape(cam.height, cam.width)
-        return CameraImage(cam, rgb.copy(), depth_m, segm,
-                           np.asarray(view, dtype=np.float64).reshape(4, 4).T,
-                           np.asarray(proj, dtype=np.float64).reshape(4, 4).T,
-                           dict(self.labels), ms)
+        return CameraImage(cam, rgb.copy(), depth_m, segm, view_m, proj_m, dict(self.labels), ms)
 
     def close(self) -> None:
         """Disconnect from the physics server."""

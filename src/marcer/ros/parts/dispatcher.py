@@ -163,6 +163,8 @@ class DispatcherPart(Part):
 
     def _on_feedback(self, fb: Feedback) -> None:
         request = self.requests.get(fb.job, "")
+        rospy.loginfo("%s %s%s%s", request, fb.state.value, f" {fb.action}" if fb.action else "",
+                      f": {fb.error.value} {fb.message}" if fb.error else "")
         self.feedback_pub.publish({"id": request, **feedback_to_wire(fb)})
         if fb.done:
             self.requests.pop(fb.job, None)

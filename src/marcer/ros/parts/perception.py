@@ -1,20 +1,25 @@
 """The perception node: detections at the mode's rate, from what the sim node publishes.
 
-In the lab, motion capture streams rigid-body poses; here the sim node's /sim/state carries
-the true poses, and the mocap mode adds its noise and dropout to them, then the tracker keeps
-identities (and carries the held object with the hand), exactly as in one process.
+mocap: in the lab, motion capture streams rigid-body poses; here the sim node's /sim/state
+carries the true poses and the mode adds its noise and dropout. rgbd: the RGB-D pipeline on
+the sim's camera topics. Either way the tracker keeps identities (and carries the held
+object with the hand), exactly as in one process.
 """
 
 from __future__ import annotations
 
 import threading
+import time
 from typing import Any
 
 from marcer.perception import Tracker, create_mode
 from marcer.perception.detection import Detection
 from marcer.ros import names
 from marcer.ros.codec import detection_to_wire, state_from_wire
+from marcer.ros.env import rospy, sensor_msgs
 from marcer.ros.node import Part
+from marcer.ros.parts import camera
+from marcer.ros.parts.camera import CameraFeed
 from marcer.ros.wire import Awaited, JsonPublisher, serve, subscribe
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout
@@ -51,37 +56,73 @@ class SimFeed:
 
 
 class PerceptionPart(Part):
-    """mocap detections + tracking on /perception/detections, and a fresh frame on request."""
+    """mocap or rgbd detections + tracking on /perception/detections; a fresh frame on request."""
 
     name = "perception"
 
-    def __init__(self, spec: SceneSpec, rate_hz: float = 10.0, noise_m: float = 0.0):
+    def __init__(self, spec: SceneSpec, mode: str = "mocap", rate_hz: float = 10.0,
+                 noise_m: float = 0.0):
         self.rate_hz = rate_hz
         layout = Layout(spec)
         self.feed = SimFeed(layout)
-        self.mode = create_mode("mocap", self.feed, rate_hz=rate_hz, noise_m=noise_m)
+        self.camera: CameraFeed | None = None
+        if mode == "rgbd":
+            self.camera = CameraFeed(layout)
+            self.mode = create_mode("rgbd", self.camera, rate_hz=camera.CAMERA_HZ)
+        elif mode == "mocap":
+            self.mode = create_mode("mocap", self.feed, rate_hz=rate_hz, noise_m=noise_m)
+        else:
+            raise ValueError(f"perception mode {mode!r} does not run over ROS (mocap or rgbd)")
         self.tracker = Tracker()
         self.tracker.seed(SceneGraph(spec, layout).detections())
         self.lock = threading.Lock()
         self.sim_up = Awaited(f"{names.SIM_STATE} (the sim node)",
                               lambda: self.feed.world is not None)
+        self.frames_up = Awaited(f"frames on {camera.COLOR} and {camera.DEPTH} (the sim node)",
+                                 lambda: self.camera is None or self.camera.frame is not None)
+        self._used = 0
+        """Camera frames already turned into detections."""
 
     def start(self) -> None:
         """Topics and the detect service."""
         self.pub = JsonPublisher(names.DETECTIONS, "detections", queue_size=2)
         subscribe(names.SIM_STATE, "sim_state", self.feed.take, queue_size=1)
-        serve(names.DETECT, "detect", lambda d: self.frame())
+        if self.camera is not None:
+            for topic, depth in ((camera.COLOR, False), (camera.DEPTH, True)):
+                rospy.Subscriber(topic, sensor_msgs.Image, self._on_image, callback_args=depth,
+                                 queue_size=1, buff_size=2**24)
+        serve(names.DETECT, "detect", self._detect)
+
+    def _on_image(self, msg: Any, depth: bool) -> None:
+        assert self.camera is not None
+        try:
+            self.camera.take(msg, depth)
+        except ValueError as exc:
+            rospy.logwarn("dropped a camera image: %s", exc)
 
     def step(self, dt: float) -> None:
-        """Publish a frame at the mode's rate once the sim is heard."""
-        if self.sim_up():
+        """Publish a frame at the mode's rate (rgbd: each new camera frame) once fed."""
+        if not (self.sim_up() and self.frames_up()):
+            return
+        if self.camera is None or self.camera.frames > self._used:
             self.frame()
+
+    def _detect(self, d: dict[str, Any]) -> dict[str, Any]:
+        """A frame now; with the camera, from the next image pair (at most a second away)."""
+        if self.camera is not None:
+            wanted, end = self.camera.frames + 1, time.monotonic() + 1.0
+            while self.camera.frames < wanted and time.monotonic() < end:
+                time.sleep(0.01)
+        return self.frame()
 
     def frame(self) -> dict[str, Any]:
         """Detect and track now, publish the frame and return it."""
         with self.lock:
             world = self.feed.state()
             held = self.feed.held
+            if self.camera is not None:
+                self._used = self.camera.frames
+                self.camera.time_s = world.time_s
             if held:
                 self.tracker.carry(held, self.feed.ee, world.time_s)
             detections: list[Detection] = self.tracker.update(

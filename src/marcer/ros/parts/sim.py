@@ -28,6 +28,7 @@ from marcer.ros.codec import (
 from marcer.ros.env import rospy, sensor_msgs, tf2_msgs, trajectory_msgs, visualization_msgs
 from marcer.ros.mirror import zone_changes
 from marcer.ros.node import Part
+from marcer.ros.parts import camera
 from marcer.ros.wire import JsonPublisher, serve, subscribe
 from marcer.scene.layout import Layout
 from marcer.scene.relations import Relations
@@ -39,8 +40,9 @@ MAX_CATCH_UP_STEPS = 48
 """Physics steps per loop at most (0.2 s): after a stall the sim slows rather than jumps."""
 KEEP_PLANS = 16
 """Plans kept for /sim/start; the dispatcher starts the one it just asked for."""
-PERIODS_S = {"joints": 1 / 30, "state": 1 / 20, "markers": 0.5}
-"""How often each output goes out: /joint_states and /tf, /sim/state, /scene/markers."""
+PERIODS_S = {"joints": 1 / 30, "state": 1 / 20, "markers": 0.5, "camera": 1 / camera.CAMERA_HZ}
+"""How often each output goes out: /joint_states and /tf, /sim/state, /scene/markers, and
+the camera's frames (only while subscribed)."""
 
 
 class SimPart(Part):
@@ -63,6 +65,7 @@ class SimPart(Part):
         self._wall_start = time.monotonic()
         self._last_pub = dict.fromkeys(PERIODS_S, 0.0)
         self.model = self.world.robot.model
+        self.camera = camera.scene_camera(self.layout)
 
     def start(self) -> None:
         """Topics and services."""
@@ -74,6 +77,9 @@ class SimPart(Part):
                                           queue_size=1, latch=True)
         self.traj_pub = rospy.Publisher(names.PLANNED_TRAJECTORY,
                                         trajectory_msgs.JointTrajectory, queue_size=2, latch=True)
+        self.camera_pubs = [rospy.Publisher(topic, msg_type, queue_size=1) for topic, msg_type in
+                            ((camera.COLOR, sensor_msgs.Image), (camera.DEPTH, sensor_msgs.Image),
+                             (camera.INFO, sensor_msgs.CameraInfo))]
         serve(names.SIM_PLAN, "plan", self._plan)
         serve(names.SIM_START, "start", self._start)
         serve(names.SIM_PREEMPT, "preempt", self._preempt)
@@ -91,6 +97,18 @@ class SimPart(Part):
             if self.world.time_s < time.monotonic() - self._wall_start - 0.2:
                 self._wall_start = time.monotonic() - self.world.time_s  # slowed: re-anchor
             self._publish()
+            self._publish_camera()
+
+    def _publish_camera(self) -> None:
+        """A frame at the camera's rate, only while someone subscribes (rendering is dear)."""
+        if not any(pub.get_num_connections() for pub in self.camera_pubs[:2]):
+            return
+        if not self._due("camera", time.monotonic()):
+            return
+        frame = self.world.render(self.camera, hide_zones=True)
+        for pub, msg in zip(self.camera_pubs, camera.image_messages(frame, rospy.Time.now()),
+                            strict=True):
+            pub.publish(msg)
 
     def _physics_step(self) -> None:
         ex = self.execution
@@ -110,7 +128,7 @@ class SimPart(Part):
 
     def _publish(self) -> None:
         now = time.monotonic()
-        due = [w for w in PERIODS_S if self._due(w, now)]
+        due = [w for w in ("joints", "state", "markers") if self._due(w, now)]
         if not due:
             return
         stamp = rospy.Time.now()
@@ -140,6 +158,8 @@ class SimPart(Part):
         with self.lock:
             result = self.motion.plan_state(action, belief)
         if isinstance(result, Failure):
+            rospy.logwarn("no motion plan for %s: %s %s", action, result.code.value,
+                          result.detail or result.what)
             return {"failure": failure_to_wire(result)}
         plan_id = next(self._ids)
         self.plans[plan_id] = result
