@@ -112,3 +112,24 @@ def test_a_held_object_keeps_its_size() -> None:
     lifted = Detection("", "block", "red", (0.5, -0.25, 0.3), 0.0, (0.05, 0.05, 0.32), 1.0, 0.2)
     out = tr.update([lifted, _block("", 0.5, 0.25)], 0.2, keep=["red block 1"])
     assert {d.id: d.size_m for d in out}["red block 1"] == (0.05, 0.05, 0.05)
+
+
+def _seen_in_the_hand(t: float) -> Detection:
+    """The held green block as the camera sees it in the gripper: a tall box down to the table."""
+    return Detection("", "box", "green", (0.41, 0.01, 0.11), 0.0, (0.05, 0.017, 0.25), 1.0, t)
+
+
+def test_what_the_camera_sees_in_the_hand_starts_no_track_of_its_own() -> None:
+    tr = _seeded()
+    for t in (0.2, 0.4, 0.6):
+        tr.carry("green block", (0.41, 0.0, 0.24), t)
+        out = tr.update([_seen_in_the_hand(t)], t, keep=["green block"])
+    assert sorted(d.id for d in out) == ["green block", "red block 1", "red block 2"]
+    assert {d.id: d.position for d in out}["green block"] == (0.41, 0.0, 0.24)
+
+
+def test_without_a_held_object_the_same_detection_becomes_a_new_track() -> None:
+    tr = _seeded()
+    for t in (0.2, 0.4, 0.6):
+        out = tr.update([_seen_in_the_hand(t)], t)
+    assert "green box" in {d.id for d in out}

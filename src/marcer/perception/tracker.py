@@ -10,6 +10,7 @@ back in view gets its old id), else starts a new track, reported once seen twice
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
@@ -152,6 +153,7 @@ class Tracker:
         for gated in (True, False):
             self._assign([t for t in self.tracks.values() if t.id not in seen], dets, free,
                          seen, time_s, gated)
+        self._absorb_held(dets, free)
         # Objects unseen past the grace period are found again by how they look.
         for t in self._assign(list(self.lost.values()), dets, free, seen, time_s, False):
             del self.lost[t.id]
@@ -168,6 +170,18 @@ class Tracker:
             if t.confirmed:
                 self.lost[t.id] = t
         return self.current()
+
+    def _absorb_held(self, dets: list[Detection], free: list[int]) -> None:
+        """What the camera sees in the hand is the held object, whatever shape the fingers
+        and the missing support make of it: it must not start a track of its own."""
+        for tid in self._frozen:
+            held = self.tracks.get(tid)
+            if held is None:
+                continue
+            hx, hy = held.last.position[0], held.last.position[1]
+            for j in [k for k in free if dets[k].color == held.last.color and math.hypot(
+                    dets[k].position[0] - hx, dets[k].position[1] - hy) <= self.gate_m]:
+                free.remove(j)
 
     def _assign(self, tracks: list[Track], dets: list[Detection], free: list[int],
                 seen: set[str], time_s: float, gated: bool) -> list[Track]:
