@@ -7,6 +7,7 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 from marcer.perception.detection import Detection
+from marcer.registry import Registry
 
 
 class PerceptionMode(ABC):
@@ -37,26 +38,19 @@ class PerceptionMode(ABC):
 
 
 ModeT = TypeVar("ModeT", bound=type[PerceptionMode])
-MODES: dict[str, type[PerceptionMode]] = {}
+MODES: Registry[type[PerceptionMode]] = Registry("perception mode")
 """Perception modes by name; the CLI and the System choose from these keys."""
 
 
 def register_mode(name: str) -> Callable[[ModeT], ModeT]:
     """Register a perception mode class under a name (once)."""
     def deco(cls: ModeT) -> ModeT:
-        if name in MODES:
-            raise ValueError(f"perception mode {name!r} is already registered")
+        MODES.add(name, cls)
         cls.name = name
-        MODES[name] = cls
         return cls
     return deco
 
 
 def create_mode(name: str, *args: Any, **kwargs: Any) -> PerceptionMode:
     """Build the perception mode registered under name (e.g. create_mode("rgbd", world))."""
-    try:
-        cls = MODES[name]
-    except KeyError:
-        known = ", ".join(sorted(MODES))
-        raise KeyError(f"unknown perception mode {name!r} (known: {known})") from None
-    return cls(*args, **kwargs)
+    return MODES.get(name)(*args, **kwargs)

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from marcer.registry import Registry
 from marcer.scene.graph import SceneGraph
 from marcer.speech.audio import SAMPLE_RATE, Samples, add_noise
 from marcer.speech.grammar import accepts, build_jsgf, matcher, prompt_text, to_text
@@ -70,26 +71,22 @@ class Recognizer:
         raise NotImplementedError
 
 
-BACKENDS: dict[str, type[Recognizer]] = {}
+BACKENDS: Registry[type[Recognizer]] = Registry("speech backend")
 
 
 def register(name: str) -> Callable[[type[Recognizer]], type[Recognizer]]:
     """Register a backend class under a name (once)."""
     def deco(cls: type[Recognizer]) -> type[Recognizer]:
-        if name in BACKENDS:
-            raise ValueError(f"speech backend {name!r} is already registered")
+        BACKENDS.add(name, cls)
         cls.name = name
-        BACKENDS[name] = cls
         return cls
     return deco
 
 
 def create(name: str, graph: SceneGraph, wake_word: str = "hey fetch",
            **options: Any) -> Recognizer:
-    """A backend by name."""
-    if name not in BACKENDS:
-        raise KeyError(f"no speech backend {name!r} (known: {', '.join(sorted(BACKENDS))})")
-    return BACKENDS[name](graph, wake_word=wake_word, **options)
+    """A backend by name (a KeyError names the known ones)."""
+    return BACKENDS.get(name)(graph, wake_word=wake_word, **options)
 
 
 # -- pronunciations for words the dictionary lacks (from espeak-ng's phonemes) -------------
@@ -268,4 +265,4 @@ class BackendInfo:
 
 def backends() -> list[BackendInfo]:
     """Every registered backend with its one-line description."""
-    return [BackendInfo(n, (c.__doc__ or "").strip()) for n, c in sorted(BACKENDS.items())]
+    return [BackendInfo(n, (BACKENDS[n].__doc__ or "").strip()) for n in BACKENDS.names()]

@@ -17,6 +17,7 @@ from marcer.manipulation.motion import Motion
 from marcer.manipulation.scene import PlanningScene
 from marcer.manipulation.solution import SceneInfo, Solution
 from marcer.manipulation.stages import PlanBuilder, Reason
+from marcer.registry import Registry
 from marcer.scene.layout import Layout
 from marcer.scene.state import ObjectState, WorldState
 
@@ -126,29 +127,23 @@ T = TypeVar("T", bound=type[TaskBase])
 class TaskFactory:
     """Registry of task types; refuses duplicates; creates fresh task objects."""
 
-    _tasks: ClassVar[dict[str, type[TaskBase]]] = {}
+    _tasks: ClassVar[Registry[type[TaskBase]]] = Registry("task type")
 
     @classmethod
     def register(cls, name: str) -> Callable[[T], T]:
         """Class decorator: register a task class under a type name (once)."""
         def deco(task_cls: T) -> T:
-            if name in cls._tasks:
-                raise ValueError(f"task type {name!r} is already registered")
+            cls._tasks.add(name, task_cls)
             task_cls.type = name
-            cls._tasks[name] = task_cls
             return task_cls
         return deco
 
     @classmethod
     def create(cls, name: str) -> TaskBase:
         """A new task of a registered type, or a KeyError naming the known ones."""
-        try:
-            return cls._tasks[name]()
-        except KeyError:
-            known = ", ".join(sorted(cls._tasks))
-            raise KeyError(f"unknown task type {name!r} (known: {known})") from None
+        return cls._tasks.get(name)()
 
     @classmethod
     def types(cls) -> list[str]:
         """Registered task types (for the CLI and the UI)."""
-        return sorted(cls._tasks)
+        return cls._tasks.names()
