@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import json
 import signal
 import subprocess
-import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -13,7 +11,7 @@ from typing import Any
 import pytest
 
 from marcer.ros import names
-from marcer.ros.launch import CORE_NODES, RosLauncher, wait_until
+from marcer.ros.launch import CORE_NODES, ClientProcess, RosLauncher, wait_until
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = ROOT / "examples" / "scenes" / "blocks.yaml"
@@ -29,7 +27,7 @@ class RosGraph:
         self.port = self.launch.port
         self.env = self.launch.env
         self.procs = self.launch.procs
-        self.client: subprocess.Popen[str] | None = None
+        self.client: ClientProcess | None = None
 
     # -- processes ----------------------------------------------------------------------
     def spawn(self, name: str, argv: list[str], env: dict[str, str] | None = None,
@@ -60,26 +58,14 @@ class RosGraph:
     def close(self) -> None:
         """Stop the client, the nodes, then the master."""
         if self.client is not None:
-            self.client.stdin.close()  # type: ignore[union-attr]
-            self.client.kill()
-            self.client.wait()
+            self.client.close()
         self.launch.stop(sig=signal.SIGKILL)
 
     # -- talking ------------------------------------------------------------------------
-    def _client(self) -> subprocess.Popen[str]:
-        if self.client is None:
-            self.client = subprocess.Popen(
-                [sys.executable, str(Path(__file__).with_name("rosclient.py"))], env=self.env,
-                stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, cwd=ROOT)
-            assert json.loads(self.client.stdout.readline())["ready"]  # type: ignore[union-attr]
-        return self.client
-
     def _ask(self, cmd: dict[str, Any]) -> dict[str, Any]:
-        client = self._client()
-        client.stdin.write(json.dumps(cmd) + "\n")  # type: ignore[union-attr]
-        client.stdin.flush()  # type: ignore[union-attr]
-        out: dict[str, Any] = json.loads(client.stdout.readline())  # type: ignore[union-attr]
-        return out
+        if self.client is None:
+            self.client = self.launch.client("tests.ros.rosclient", "test_client")
+        return self.client.ask(cmd, timeout_s=float(cmd.get("timeout_s", 30.0)) + 30.0)
 
     def call(self, service: str, data: dict[str, Any] | None = None,
              timeout_s: float = 30.0) -> dict[str, Any]:

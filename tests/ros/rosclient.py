@@ -6,13 +6,12 @@ module can have its own master and network settings.
 
 from __future__ import annotations
 
-import json
-import sys
 import time
 from typing import Any
 
-ANSWERS = sys.stdout
-sys.stdout = sys.stderr  # rospy logs to stdout; answers alone go to the real one
+from marcer.ros import client
+
+client.answers()  # before rospy comes in: its log lines must not reach stdout
 
 from marcer.ros.env import rospy, std_msgs  # noqa: E402
 from marcer.ros.wire import CallError, call  # noqa: E402
@@ -71,14 +70,7 @@ def handle(cmd: dict[str, Any]) -> dict[str, Any]:
 
 def main() -> None:
     """Serve commands until stdin closes."""
-    rospy.init_node("marcer_test_client", anonymous=True, disable_signals=True)
-    print(json.dumps({"ok": True, "ready": True}), file=ANSWERS, flush=True)
-    for line in sys.stdin:
-        try:
-            out = handle(json.loads(line))
-        except Exception as exc:  # report, keep serving
-            out = {"ok": False, "error": f"{type(exc).__name__}: {exc}"}
-        print(json.dumps(out), file=ANSWERS, flush=True)
+    client.serve("marcer_test_client", lambda: handle)
 
 
 if __name__ == "__main__":

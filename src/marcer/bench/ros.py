@@ -18,22 +18,17 @@ process, and `marcer bench` may run other suites in this one.
 
 from __future__ import annotations
 
-import json
-import queue
 import shutil
 import statistics
-import subprocess
-import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.paths import examples_dir
 from marcer.ros import names
-from marcer.ros.launch import CORE_NODES, RosLauncher
+from marcer.ros.launch import CORE_NODES, ClientProcess, RosLauncher
 from marcer.scene.spec import SceneSpec, load_scene
 
 TEXT = "stack the red block on the blue block"
@@ -69,54 +64,22 @@ def inprocess_goal_to_first_motion_s(spec: SceneSpec, text: str, runs: int) -> l
     return out
 
 
-class _Client:
-    """The ROS client process (marcer.bench.ros_client): one JSON request, one answer."""
+class _BenchClient:
+    """The bench's client process: ops with their own timeout; an error reply raises."""
 
-    def __init__(self, env: dict[str, str], log: Path):
-        with open(log, "ab") as err:
-            self.proc = subprocess.Popen(
-                [sys.executable, "-m", "marcer.bench.ros_client"], env=env, text=True,
-                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err,
-                start_new_session=True)
-        self.log = log
-        self._lines: queue.Queue[str] = queue.Queue()
-        threading.Thread(target=self._read, args=(self.proc.stdout,), daemon=True).start()
-        self._answer(60.0)
-
-    def _read(self, stream: IO[str]) -> None:
-        for line in stream:
-            self._lines.put(line)
-        self._lines.put("")
-
-    def _answer(self, timeout_s: float) -> dict[str, Any]:
-        try:
-            line = self._lines.get(timeout=timeout_s)
-        except queue.Empty:
-            raise TimeoutError(f"the ROS bench client did not answer in {timeout_s:.0f} s "
-                               f"(log: {self.log})") from None
-        if not line:
-            raise RuntimeError(f"the ROS bench client exited (log: {self.log})")
-        out: dict[str, Any] = json.loads(line)
-        if not out.get("ok"):
-            raise RuntimeError(f"ROS bench client: {out.get('error')} (log: {self.log})")
-        return out
+    def __init__(self, proc: ClientProcess):
+        self.proc = proc
 
     def ask(self, op: str, timeout_s: float = 60.0, **args: Any) -> dict[str, Any]:
         """Send one op; wait for its answer (its own timeout plus a margin)."""
-        assert self.proc.stdin is not None
-        self.proc.stdin.write(json.dumps({"op": op, "timeout_s": timeout_s, **args}) + "\n")
-        self.proc.stdin.flush()
-        return self._answer(timeout_s + 30.0)
+        out = self.proc.ask({"op": op, "timeout_s": timeout_s, **args}, timeout_s + 30.0)
+        if not out.get("ok"):
+            raise RuntimeError(f"ROS bench client: {out.get('error')} (log: {self.proc.log})")
+        return out
 
     def close(self) -> None:
-        """End the client (closing stdin ends its loop; kill if it lingers)."""
-        assert self.proc.stdin is not None
-        self.proc.stdin.close()
-        try:
-            self.proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
+        """End the client process."""
+        self.proc.close()
 
 
 def _median(xs: list[float], digits: int = 4) -> float:
@@ -129,7 +92,7 @@ def _ros_metrics(scene: Path, runs: int, window_s: float, work: Path,
     with RosLauncher(work / "logs", scene=scene,
                      env={"MARCER_DATA_DIR": str(work / "data")}) as ros:
         ros.start_master()
-        client = _Client(ros.env, ros.log_path("bench_client"))
+        client = _BenchClient(ros.client("marcer.bench.ros_client", "bench_client"))
         try:
             t0 = time.perf_counter()
             for node in CORE_NODES:

@@ -16,14 +16,13 @@ process of its own keeps that out of `marcer bench`, which may run other suites 
 
 from __future__ import annotations
 
-import json
-import sys
 import threading
 import time
 from typing import Any
 
-ANSWERS = sys.stdout
-sys.stdout = sys.stderr  # rospy logs to stdout; answers alone go to the real one
+from marcer.ros import client
+
+client.answers()  # before rospy comes in: its log lines must not reach stdout
 
 from marcer.ros import names  # noqa: E402
 from marcer.ros.env import rospy  # noqa: E402
@@ -211,15 +210,10 @@ def handle(watch: Watch, cmd: dict[str, Any]) -> dict[str, Any]:
 
 def main() -> None:
     """Serve commands until stdin closes."""
-    rospy.init_node("marcer_bench_client", anonymous=True, disable_signals=True)
-    watch = Watch()
-    print(json.dumps({"ok": True, "ready": True}), file=ANSWERS, flush=True)
-    for line in sys.stdin:
-        try:
-            out = {"ok": True, **handle(watch, json.loads(line))}
-        except Exception as exc:  # report, keep serving
-            out = {"ok": False, "error": f"{type(exc).__name__}: {exc}"}
-        print(json.dumps(out), file=ANSWERS, flush=True)
+    def setup() -> client.Handler:
+        watch = Watch()
+        return lambda cmd: {"ok": True, **handle(watch, cmd)}
+    client.serve("marcer_bench_client", setup)
 
 
 if __name__ == "__main__":

@@ -14,18 +14,21 @@ output goes to one log file per process, and ROS_HOME lives in the log folder.
 from __future__ import annotations
 
 import contextlib
+import json
 import os
+import queue
 import shutil
 import signal
 import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from types import TracebackType
-from typing import TypeVar
+from typing import IO, Any, TypeVar
 
 from marcer.ros.commands import NEEDS_SCENE
 
@@ -170,12 +173,69 @@ class RosLauncher:
         if MASTER in self.procs:
             self.kill(MASTER, signal.SIGINT, timeout_s=grace_s)
 
+    def client(self, module: str, name: str) -> ClientProcess:
+        """Start a client process (`python -m module`, see marcer.ros.client) on this master."""
+        return ClientProcess([sys.executable, "-m", module], self.env, self.log_path(name),
+                             cwd=self.cwd)
+
     def __enter__(self) -> RosLauncher:
         return self
 
     def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
         self.stop()
+
+
+class ClientProcess:
+    """A client process (marcer.ros.client.serve): one JSON command, one JSON answer.
+
+    Its stderr (rospy's log) goes to `log`; a client that does not answer in time or exits
+    raises, naming the log.
+    """
+
+    def __init__(self, argv: list[str], env: Mapping[str, str], log: Path,
+                 cwd: Path | None = None, ready_timeout_s: float = 60.0):
+        with open(log, "ab") as err:
+            self.proc = subprocess.Popen(argv, env=dict(env), text=True, cwd=cwd,
+                                         stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                         stderr=err, start_new_session=True)
+        self.log = log
+        self._lines: queue.Queue[str] = queue.Queue()
+        threading.Thread(target=self._read, args=(self.proc.stdout,), daemon=True).start()
+        self._answer(ready_timeout_s)
+
+    def _read(self, stream: IO[str]) -> None:
+        for line in stream:
+            self._lines.put(line)
+        self._lines.put("")
+
+    def _answer(self, timeout_s: float) -> dict[str, Any]:
+        try:
+            line = self._lines.get(timeout=timeout_s)
+        except queue.Empty:
+            raise TimeoutError(f"the ROS client did not answer in {timeout_s:.0f} s "
+                               f"(log: {self.log})") from None
+        if not line:
+            raise RuntimeError(f"the ROS client exited (log: {self.log})")
+        out: dict[str, Any] = json.loads(line)
+        return out
+
+    def ask(self, cmd: dict[str, Any], timeout_s: float = 60.0) -> dict[str, Any]:
+        """Send one command; its answer, {"ok": ...} as the client wrote it."""
+        assert self.proc.stdin is not None
+        self.proc.stdin.write(json.dumps(cmd) + "\n")
+        self.proc.stdin.flush()
+        return self._answer(timeout_s)
+
+    def close(self) -> None:
+        """End the client (closing stdin ends its loop; kill if it lingers)."""
+        assert self.proc.stdin is not None
+        self.proc.stdin.close()
+        try:
+            self.proc.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
 
 
 def _signal_group(proc: subprocess.Popen[bytes], sig: int) -> None:
