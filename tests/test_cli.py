@@ -22,7 +22,7 @@ def _marcer(*args: str) -> subprocess.CompletedProcess[str]:
 def test_scene_check_examples_and_a_bad_file(write_yaml: Any) -> None:
     ok = _marcer("scene", "check", *map(str, sorted(SCENES.glob("*.yaml"))))
     assert ok.returncode == 0, ok.stderr
-    assert ok.stdout.count("ok ") == 3
+    assert ok.stdout.count("ok ") == len(list(SCENES.glob("*.yaml")))
     bad = write_yaml("bad.yaml", {"surfaces": [{"name": "t", "kind": "table", "center": [0.5, 0],
                                                 "size": [0.5, 0.5]}],
                                   "objects": [{"name": "x", "kind": "block", "color": "mauve",
