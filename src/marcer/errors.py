@@ -70,6 +70,11 @@ _DEFAULT_WHAT: dict[ErrorCode, str] = {
 }
 
 
+def default_what(code: ErrorCode) -> str:
+    """The words a sentence uses when nothing more specific can be said."""
+    return _DEFAULT_WHAT[code]
+
+
 def sentence(code: ErrorCode, what: str | None = None) -> str:
     """The spoken sentence for an error code, naming the object or place involved."""
     text = _SENTENCES[code].format(what=what if what else _DEFAULT_WHAT[code])

@@ -11,14 +11,14 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from marcer.errors import ErrorCode, Failure, sentence
+from marcer.errors import ErrorCode, Failure, default_what, sentence
+from marcer.language.admin import parse_admin
 from marcer.language.intents import (
     ApprovalIntent,
     ClarifyIntent,
     GoalIntent,
     Intent,
     Interpretation,
-    RuleAdminIntent,
     RuleDraftIntent,
 )
 from marcer.language.lexicon import normalize, strip_wake_word
@@ -32,21 +32,12 @@ _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|appr
                   r"perfect|great|exactly|good)(?: .*)?$")
 _NO = re.compile(r"^(?:no|nope|nah|reject|cancel|never mind|nevermind|forget it|don't|do not|"
                  r"discard)(?: (?:thanks|thank you|forget it|cancel it|never mind))?$")
-_ADMIN = re.compile(r"^(?P<op>enable|disable|turn on|turn off|activate|deactivate|pause|resume|"
-                    r"delete|remove|forget|drop) (?:the )?(?:rule (?P<num>\w+)|(?P<words>.+?) "
-                    r"rule)$")
-_MOVE_RULE = re.compile(r"^(?:move|put) (?:the )?(?:rule (?P<num>\w+)|(?P<words>.+?) rule) "
-                        r"(?:to )?(?:the )?(?:position )?(?P<to>top|bottom|first|last|front|"
-                        r"end|\w+)$")
-_RENAME = re.compile(r"^rename (?:the )?(?:rule (?P<num>\w+)|(?P<words>.+?) rule) (?:to|as) "
-                     r"(?P<to>.+)$")
 _COMMAND_START = re.compile(r"^(?:put|stack|move|pick|place|take|bring|build|make|pour|wipe|"
                             r"unstack|clear|when|whenever|if|every|in \w+|after|at|what|where|"
-                            r"stop|wave|go|open|close|i want|disable|enable|delete|remove)\b")
-_ADMIN_OPS = {"enable": "enable", "turn on": "enable", "activate": "enable", "resume": "enable",
-              "disable": "disable", "turn off": "disable", "deactivate": "disable",
-              "pause": "disable", "delete": "remove", "remove": "remove", "forget": "remove",
-              "drop": "remove"}
+                            r"stop|wave|go|open|close|i want|disable|enable|delete|remove|grab|"
+                            r"set|drop|lift|get|shift|pop|move)\b")
+_CHOICE_LEAD = re.compile(r"^(?:i mean |i meant |i said |no |sorry |oh |um |the one |it is |"
+                          r"that is |on |in |onto |to |put it on |put it in )+")
 
 RuleParser = Callable[[str, str, SceneGraph, Resolver], RuleDraftIntent | None]
 """(normalised text, original text, graph, resolver) → a rule draft, or None if not a rule."""
@@ -80,12 +71,15 @@ class Interpreter:
         raw, woke = strip_wake_word(utterance, self.wake_word)
         text = normalize(raw)
         out = Interpretation(utterance, woke=woke)
+        if not text and self.draft_pending and raw.strip(" ,.!?"):
+            out.intent = self._approval(_plain(raw), raw)
+            return out
         if not text:
             return self._error(out, ParseError(ErrorCode.NOT_UNDERSTOOD, "that"))
         try:
             out.intent = self._intent(text, raw)
         except ParseError as exc:
-            return self._error(out, exc, text)
+            return self._error(out, exc, text, raw)
         if isinstance(out.intent, GoalIntent):
             self._remember_goal(out.intent)
         return out
@@ -94,7 +88,7 @@ class Interpreter:
         """Read an utterance as the answer to the pending draft: yes, no, or feedback."""
         raw, woke = strip_wake_word(utterance, self.wake_word)
         out = Interpretation(utterance, woke=woke)
-        out.intent = self._approval(normalize(raw), raw)
+        out.intent = self._approval(_plain(raw), raw)
         return out
 
     def _intent(self, text: str, raw: str) -> Intent:
@@ -104,10 +98,10 @@ class Interpreter:
                 return answered
             self.pending = None
         if self.draft_pending:
-            approval = self._approval(text, raw)
+            approval = self._approval(_plain(raw), raw)
             if approval is not None:
                 return approval
-        admin = _admin(text)
+        admin = parse_admin(text)
         if admin is not None:
             return admin
         resolver = Resolver(self.graph, self.context)
@@ -118,6 +112,7 @@ class Interpreter:
         return CommandParser(resolver).parse(text)
 
     def _approval(self, text: str, raw: str) -> ApprovalIntent:
+        text = re.sub(r"^(?:oh |well |um |uh |hmm |okay so |so )+", "", text)
         if _YES.match(text) and not re.search(r"\b(?:but|instead|change|make it|use)\b", text):
             return ApprovalIntent("yes", raw)
         if _NO.match(text):
@@ -140,9 +135,12 @@ class Interpreter:
     def _choose(self, text: str, candidates: list[str]) -> str | None:
         if len(text.split()) > 7 or _COMMAND_START.match(text):
             return None  # a new command, not an answer
-        t = re.sub(r"^(?:i mean |i meant |the one |it's |it is )", "", text)
+        t = _CHOICE_LEAD.sub("", text).removeprefix("the ").strip()
+        t = re.sub(r" (?:one|please|thanks|instead)$", "", t)
         if t in candidates:
             return t
+        if not any(c in self.graph.objects() for c in candidates):
+            return _choose_place(t, candidates)
         resolver = Resolver(self.graph, self.context)
         descriptions = resolver.describe_choice(candidates)
         for name, desc in zip(candidates, descriptions, strict=True):
@@ -158,10 +156,13 @@ class Interpreter:
         return pool[0] if len(pool) == 1 and (phrase.extremes or phrase.colors) else None
 
     # -- replies ------------------------------------------------------------------------------
-    def _error(self, out: Interpretation, exc: ParseError, text: str = "") -> Interpretation:
+    def _error(self, out: Interpretation, exc: ParseError, text: str = "",
+               raw: str = "") -> Interpretation:
         if exc.code is ErrorCode.AMBIGUOUS_REFERENCE and exc.candidates:
             resolver = Resolver(self.graph, self.context)
-            options = resolver.describe_choice(exc.candidates)
+            places = not any(c in self.graph.objects() for c in exc.candidates)
+            options = [f"the {c}" if not c.startswith("zone") else c for c in exc.candidates] \
+                if places else resolver.describe_choice(exc.candidates)
             question = f"Which {exc.what}: {_or_list(options)}?"
             self.pending = _Pending(text, exc.words or exc.what, list(exc.candidates))
             self.context.last_set = list(exc.candidates)
@@ -169,9 +170,12 @@ class Interpreter:
             out.reply = question
             out.error = Failure(exc.code, exc.what)
             return out
-        what = exc.what
+        what = _said(exc.what, raw or out.text, self.graph)
         if exc.code is ErrorCode.NOT_UNDERSTOOD:
-            what = f"'{exc.what}'" if exc.what != "that" else "that"
+            quoted = " ".join(raw.split()).strip(" ,.!?")
+            what = f"'{quoted}'" if quoted else "that"
+        elif what is None:
+            what = default_what(exc.code)
         out.error = Failure(exc.code, what)
         out.reply = sentence(exc.code, what)
         return out
@@ -182,16 +186,32 @@ class Interpreter:
             Resolver(self.graph, self.context).remember(objects[0])
 
 
-def _admin(text: str) -> RuleAdminIntent | None:
-    m = _ADMIN.match(text)
-    if m:
-        return RuleAdminIntent(_ADMIN_OPS[m.group("op")], m.group("num") or m.group("words"))
-    m = _MOVE_RULE.match(text)
-    if m:
-        return RuleAdminIntent("move", m.group("num") or m.group("words"), m.group("to"))
-    m = _RENAME.match(text)
-    if m:
-        return RuleAdminIntent("rename", m.group("num") or m.group("words"), m.group("to"))
+def _plain(raw: str) -> str:
+    """Lower case, punctuation dropped, nothing else changed (for yes / no answers)."""
+    return " ".join(re.sub(r"[^a-z0-9' ]+", " ", raw.lower().replace("’", "'")).split())
+
+
+def _words(text: str) -> set[str]:
+    return set(re.sub(r"[^a-z0-9 ]+", " ", text.lower().replace("'", " ")).split())
+
+
+def _said(what: str, raw: str, graph: SceneGraph) -> str | None:
+    """The error's words if the person said them (or they name a thing in the scene); None
+    when they are the parser's own leftovers, which a reply must never echo."""
+    names = {w for n in [*graph.objects(), *graph.regions, *graph.zones] for w in n.split()}
+    extra = _words(what) - _words(raw) - names - {"the", "a", "an"}
+    return None if extra else what
+
+
+def _choose_place(text: str, candidates: list[str]) -> str | None:
+    """ "the right one", "top", "zone 2" among place candidates, by the words of their names."""
+    words = set(text.split()) - {"the", "one", "a"}
+    words = {{"upper": "top", "lower": "bottom"}.get(w, w) for w in words}
+    hits = [c for c in candidates if words and words <= set(c.split())]
+    if len(hits) == 1:
+        return hits[0]
+    if "middle" in words and len(candidates) == 3:
+        return sorted(candidates)[1]
     return None
 
 

@@ -3,34 +3,48 @@
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from marcer.scene.spec import NAMED_COLORS
 
 WAKE_WORDS = ("hey fetch", "hello baxter", "hi fetch", "okay fetch", "ok fetch", "hey baxter")
-
-# Whole phrases rewritten before parsing: the longest first.
-SYNONYMS: list[tuple[str, str]] = [
-    (r"\bon top of\b", "on"), (r"\bonto\b", "on"), (r"\bupon\b", "on"), (r"\bon to\b", "on"),
-    (r"\binside of\b", "in"), (r"\binside\b", "in"), (r"\binto\b", "in"), (r"\bwithin\b", "in"),
-    (r"\bunderneath\b", "under"), (r"\bbeneath\b", "under"), (r"\bbelow\b", "under"),
-    (r"\bto the left of\b", "left of"), (r"\bto the right of\b", "right of"),
-    (r"\bon the left of\b", "left of"), (r"\bon the right of\b", "right of"),
-    (r"\bgrab\b", "pick up"), (r"\blift\b", "pick up"), (r"\bpick (.+?) up\b", r"pick up \1"),
-    (r"\bplace\b", "put"), (r"\bset\b", "put"), (r"\blay\b", "put"), (r"\bdrop\b", "put down"),
-    (r"\bcube\b", "block"), (r"\bcubes\b", "blocks"),
-    (r"\bcolou?red\b", ""), (r"\bcolou?r\b", ""),
-    (r"\bgrey\b", "gray"),
-]
-
-FILLERS = ("please", "could you", "can you", "would you", "will you", "i would like you to",
-           "i'd like you to", "i want you to", "go ahead and", "kindly", "um", "uh", "okay",
-           "ok", "alright", "now", "then", "just", "robot", "for me", "thanks", "thank you")
 
 NUMBER_WORDS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6,
                 "seven": 7, "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12,
                 "thirteen": 13, "fourteen": 14, "fifteen": 15, "sixteen": 16, "seventeen": 17,
                 "eighteen": 18, "nineteen": 19, "twenty": 20, "thirty": 30, "forty": 40,
                 "fifty": 50, "sixty": 60, "ninety": 90, "a": 1, "an": 1}
+
+# Whole phrases rewritten before parsing: the longest first.
+SYNONYMS: list[tuple[str, Any]] = [
+    (r"\bon top of\b", "on"), (r"\bonto\b", "on"), (r"\bupon\b", "on"), (r"\bon to\b", "on"),
+    (r"\binside of\b", "in"), (r"\binside\b", "in"), (r"\binto\b", "in"), (r"\bwithin\b", "in"),
+    (r"\bunderneath\b", "under"), (r"\bbeneath\b", "under"), (r"\bbelow\b", "under"),
+    (r"\bto the left of\b", "left of"), (r"\bto the right of\b", "right of"),
+    (r"\bon the left of\b", "left of"), (r"\bon the right of\b", "right of"),
+    (r"\bpick (.+?) up\b", r"pick up \1"),
+    (r"\bcolou?red\b", ""), (r"\bcolou?r\b", ""),
+    (r"\bgrey\b", "gray"),
+    (r"\b(zone|rule|block|number|position) (one|two|three|four|five|six|seven|eight|nine|ten)\b",
+     lambda m: f"{m.group(1)} {NUMBER_WORDS[m.group(2)]}"),
+    (r"\b(?:zone|rule) number (\d)", lambda m: m.group(0).replace(" number", "")),
+]
+
+# Politeness and hedges, dropped wherever they stand.
+FILLERS = ("please", "kindly", "um", "uh", "er", "erm", "hmm", "okay", "ok", "alright",
+           "all right", "right now", "just", "robot", "for me", "thanks", "thank you", "cheers",
+           "if you could", "if you can", "if possible", "if you would", "quickly", "carefully",
+           "gently", "real quick", "when you get a chance", "right away", "straight away",
+           "at once", "actually", "yo", "oh", "for us")
+# Requests wrapped around a command, dropped where a clause starts ("could you", "i want you
+# to"): elsewhere the same words mean something ("what can you see").
+LEAD_FILLERS = ("could you", "can you", "would you", "will you", "would you mind",
+                "do you mind", "you can", "you could", "i would like you to", "i want you to",
+                "i need you to", "i would love it if you could", "i would love you to",
+                "go ahead and", "be a dear and", "so", "well", "hey", "also", "try to",
+                "i would like it if you could", "i would appreciate it if you could",
+                "do me a favour and", "do me a favor and", "make sure to", "remember to",
+                "i am asking you to", "your task is to", "the task is to", "now")
 
 COLORS = frozenset(NAMED_COLORS)
 KIND_WORDS: dict[str, str] = {
@@ -39,6 +53,7 @@ KIND_WORDS: dict[str, str] = {
     "can": "cylinder", "cans": "cylinder", "tube": "cylinder",
     "cup": "cup", "cups": "cup", "mug": "cup", "mugs": "cup",
     "bottle": "bottle", "bottles": "bottle", "sponge": "sponge", "sponges": "sponge",
+    "cube": "block", "cubes": "block", "glasses": "cup", "tin": "cylinder", "tins": "cylinder",
 }
 GENERIC_NOUNS = frozenset({"one", "ones", "object", "objects", "thing", "things", "item",
                            "items"})
@@ -56,6 +71,10 @@ EXTREMES = {"left": "leftmost", "leftmost": "leftmost", "right": "rightmost",
 RELATIONS = {"left of": "left_of", "right of": "right_of", "on": "on", "in": "in", "under": "under",
              "behind": "farther", "in front of": "closer", "above": "higher",
              "next to": "near", "beside": "near", "near": "near", "by": "near"}
+COUNT_WORDS = {"two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "2": 2, "3": 3, "4": 4,
+               "5": 5, "6": 6}
+ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "sixth": 6,
+            "1st": 1, "2nd": 2, "3rd": 3, "4th": 4, "5th": 5}
 DETERMINERS = frozenset({"the", "a", "an", "this", "that", "these", "those", "my", "your"})
 ALL_WORDS = frozenset({"all", "every", "each", "both", "everything", "all of"})
 ANYTHING = frozenset({"anything", "something", "an object", "any object", "everything",
@@ -89,16 +108,49 @@ def strip_wake_word(text: str, wake_word: str | None = None) -> tuple[str, bool]
     return text, False
 
 
+# Contractions people type and speech recognisers write, expanded before anything else.
+CONTRACTIONS: dict[str, str] = {
+    "i'd": "i would", "i'm": "i am", "i've": "i have", "i'll": "i will", "we'd": "we would",
+    "there's": "there is", "there're": "there are", "it's": "it is", "what's": "what is",
+    "where's": "where is", "that's": "that is", "who's": "who is", "here's": "here is",
+    "don't": "do not", "doesn't": "does not", "can't": "cannot", "won't": "will not",
+    "isn't": "is not", "aren't": "are not", "hasn't": "has not", "haven't": "have not",
+    "you're": "you are", "they're": "they are", "it'll": "it will", "we're": "we are",
+    "you've": "you have", "whats": "what is", "wheres": "where is",
+    "theres": "there is", "thats": "that is", "dont": "do not", "id": "i would",
+    "im": "i am", "ive": "i have", "it'd": "it would", "that'd": "that would",
+    "you'd": "you would", "let's": "let us",
+}
+
+
+# "... can you put it on the shelf": a request wrapped round a verb in mid-sentence.
+_REQUEST = re.compile(r" (?:could you|can you|would you|will you|i want you to|i would like you "
+                      r"to|i need you to|you can|you could|i would like you to go and) (?=\w)")
+
+
 def normalize(text: str) -> str:
-    """Lower case, no punctuation, fillers dropped, synonyms applied."""
-    t = text.lower().replace("’", "'")
+    """Lower case, no punctuation, contractions expanded, fillers dropped, synonyms applied.
+
+    Sentence breaks (". ", ";", "!") become commas: they separate clauses.
+    """
+    t = text.lower().replace("’", "'").replace("-", " ")
+    t = re.sub(r"[a-z']+", lambda m: CONTRACTIONS.get(m.group(0), m.group(0)), t)
     t = re.sub(r"(\d)\.(\d)", r"\1<dot>\2", t)
     t = re.sub(r"(\d):(\d)", r"\1<colon>\2", t)
+    t = re.sub(r"[.;!?]+(\s|$)", r" , ", t)
     t = re.sub(r"\s*,\s*", " , ", t)
     t = re.sub(r"[^a-z0-9' <>,]+", " ", t).replace("<dot>", ".").replace("<colon>", ":")
+    t = re.sub(r"(?<=[a-z])'s\b", " 's", t)  # possessive kept apart from the noun
+    t = re.sub(r"(?<=s)'(?=\s|$)", "", t)  # "two minutes' time"
     t = " " + " ".join(t.split()) + " "
     for f in sorted(FILLERS, key=len, reverse=True):
         t = t.replace(f" {f} ", " ")
+    leads = "|".join(re.escape(f) for f in sorted(LEAD_FILLERS, key=len, reverse=True))
+    lead = re.compile(rf"(^ | , | and | then )(?:{leads}) ")
+    while (m := lead.search(t)) is not None:
+        t = t[:m.start()] + m.group(1) + t[m.end():]
+    t = _REQUEST.sub(" ", t)
     for pattern, repl in SYNONYMS:
         t = re.sub(pattern, repl, t)
-    return " ".join(t.split()).replace(" ,", ",").strip(", ")
+    t = " ".join(t.split()).replace(" ,", ",").strip(", ")
+    return re.sub(r"(?:, )+", ", ", re.sub(r",(?:\s*,)+", ",", t))

@@ -1,50 +1,82 @@
 """The grammar backend's command parser: normalised text → goals, actions, queries, stop.
 
-Deterministic and offline. Noun phrases are resolved by `reference.Resolver` against the
-scene graph; ambiguity raises a clarification that the next utterance can answer.
+Compositional rather than whole-sentence templates: a command is split into clauses
+("..., then ...", "and after that", "and <verb> ..."), each clause gets one verb frame from
+the verb lexicon (`verbs.py`: object noun phrase, destination and source phrases), and noun
+phrases are resolved by `reference.Resolver`. Declaratives ("I'd like the box on the top
+shelf") are read as the relations they state. Deterministic and offline.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
 from dataclasses import dataclass
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode
-from marcer.language.intents import ActionsIntent, GoalIntent, Intent, QueryIntent, StopIntent
+from marcer.language.intents import ActionsIntent, GoalIntent, Intent, StopIntent
 from marcer.language.lexicon import COLORS
+from marcer.language.queries import parse_query
 from marcer.language.reference import Phrase, ReferenceError_, Resolver, parse_phrase
+from marcer.language.verbs import PARTICLES, Frame, starts_command, verb_at
 from marcer.planning.goals import Goal, Literal
 
-_STOP = re.compile(r"^(?:stop|halt|freeze|stop moving|stop it|stop that|cancel|abort|"
-                   r"emergency stop|wait stop)$")
-_READY = re.compile(r"^(?:go (?:back )?(?:home|to (?:the )?(?:home|ready|start)(?: pose| "
-                    r"position)?)|get ready|ready(?: pose)?|home(?: position)?|reset)$")
-_WAVE = re.compile(r"^(?:wave(?: hi| hello| goodbye| bye| at me| your hand)?|say (?:hi|hello)|"
-                   r"greet me|hello|hi)$")
-_HAND = re.compile(r"^(?P<op>open|close|shut) (?:your |the )?(?:hand|gripper|fingers)$")
-_POUR = re.compile(r"^pour (?:out )?(?:some |the |a little )?(?:(?:water|liquid|juice|milk|"
-                   r"coffee|tea) )?(?:from |out of )?(?P<src>.*?)\s*\b(?:in|on) (?P<dst>.+)$")
-_WIPE = re.compile(r"^(?:wipe|clean|scrub)(?: down)? (?P<surface>.+?)(?: with (?P<tool>.+))?$")
-_PICK = re.compile(r"^(?:pick up|get|hold|fetch) (?P<a>.+)$")
-_PUT_DOWN = re.compile(r"^put down(?: (?P<a>.+))?$|^put (?P<b>.+) down$")
-_UNSTACK = re.compile(r"^(?:unstack|take off|remove|take|get|lift) (?P<a>.+?)(?: (?:from|off)"
-                      r"(?: of)? (?P<b>(?:(?!\bto\b).)+))?$")
-_CLEAR = re.compile(r"^(?:clear(?: off)?|free up|uncover) (?P<a>.+)$")
-_TOWER = re.compile(r"^(?:build|make|stack) (?:a |me a )?(?:tower|stack|pile)(?: of| with| from)? "
-                    r"(?P<list>.+)$")
-_MOVE_VERB = re.compile(r"^(?:put|stack|move|bring|carry|take|transfer|get|i want|i'd like|"
-                        r"make sure|make|have|let|place|i need)\s+(?P<rest>.+)$")
-_DECLARE = re.compile(r"^(?P<rest>.+?) (?:should|must|needs to|has to|ought to) (?:be|end up|go|"
-                      r"stay|sit)\s+(?P<tail>.+)$")
-_QUERY_ON = re.compile(r"^what(?:'s| is| are|s)? (?:on|in) (?P<p>.+)$")
-_QUERY_WHERE = re.compile(r"^where(?:'s| is| are|s) (?P<a>.+)$")
-_QUERY_HOLD = re.compile(r"^what (?:are you|do you have in your hand|are you holding|do you hold)"
-                         r"(?: holding| carrying)?$|^what(?:'s| is) in your hand$")
-_QUERY_SEE = re.compile(r"^what (?:do you see|can you see|is there|objects are there)$")
-_QUERY_RULES = re.compile(r"^(?:what (?:rules|are my rules|rules do i have)|list (?:my |the |all )?"
-                          r"rules|show (?:me )?(?:my |the )?rules|which rules do i have)(?: .*)?$")
+_SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after which|next|"
+                       r"once that is done|once you are done|when you are done(?: with that)?|"
+                       r"and when you are done(?: with that)?|once done|and finally|finally|"
+                       r"followed by|and also|and last|lastly)(?:,\s*|\s)")
+_OPENERS = re.compile(r"^(?:and |then |first |firstly |next |finally |lastly |also |start by |"
+                      r"to start |begin by |after that |afterwards )+")
+_DECLARE_LEAD = re.compile(
+    r"^(?:(?:i|we) (?:would like|would love|want|need|wish|would prefer|prefer|expect)"
+    r"(?: to (?:have|see|get|find))?|(?:my|our|the) (?:goal|aim|plan|wish|idea|task|job) is "
+    r"(?:to (?:have|get|see|put|make|place|move)|that|for|having|getting)|make sure(?: that)?|"
+    r"ensure(?: that)?|see to it that|check that|it would be (?:nice|great|good|lovely|"
+    r"ideal|cool) (?:if|to have|to see)|i would be happy if|let us have|have|let|"
+    r"can we have|can we get|could we have|could we get|i would like it if)\s+(?P<rest>.+)$")
+_DECLARE_MODAL = re.compile(
+    r"^(?P<a>.+?) (?:should|must|needs to|need to|has to|have to|ought to|is to|are to|"
+    r"is supposed to|are supposed to|can|could|will|would|goes|go|belongs|belong|lives|live)"
+    r"\s+(?P<b>.+)$")
+_COPULA = re.compile(r"\b(?:to be|be|is|are|were|was|sitting|standing|resting|lying|placed|"
+                     r"put|set|located|positioned|ending up|end up|ends up|ended up|to go|go|"
+                     r"goes|to sit|sit|sits|to stay|stay|stays|to rest|rest|rests|stand|"
+                     r"stands|to end up|to end|moved|both|all)\s+(?=(?:on|in|at|to)\b)")
+_GERUNDS = {"putting": "put", "moving": "move", "placing": "place", "stacking": "stack",
+            "taking": "take", "getting": "get", "picking": "pick", "grabbing": "grab",
+            "setting": "set", "bringing": "bring", "wiping": "wipe", "pouring": "pour",
+            "clearing": "clear", "building": "build", "waving": "wave", "shifting": "shift"}
+_PICK_TOO = frozenset({"take", "get", "bring", "fetch", "lift", "carry", "grab"})
+"""Placement verbs that mean a pick when no destination fits ("take the one on top")."""
+_PLACE_PREPS = ("on", "in", "to", "at", "towards", "toward")
+_SOURCE_PREPS = ("off", "from", "out of", "off of")
+_TOWER_HEAD = re.compile(r"^(?:me |us )?(?:one |a |an )?(?:tall |big |little |small |single )?"
+                         r"(?:tower|stack|pile|column)(?: out)?(?: of| with| from| using)?"
+                         r"(?: the)?\s*(?P<list>.*)$")
+_POUR = re.compile(r"^(?:out )?(?:some |the |a little |a bit of |a drop of |all the |all )?"
+                   r"(?:(?:water|liquid|juice|milk|coffee|tea|drink)s? )?(?:(?:from|out of) "
+                   r"(?P<src>.+?) )?(?:in|on) (?P<dst>.+?)(?: (?:from|out of|using|with) "
+                   r"(?P<src2>.+))?$")
+_POUR_OBJECT = re.compile(r"^(?:out )?(?P<src>.+?) (?:in|on) (?P<dst>.+)$")
+_FILL = re.compile(r"^(?:up )?(?P<dst>.+?)(?: (?:with|using) (?:some )?(?:water|liquid|juice|"
+                   r"milk|coffee|tea|drink))?(?: (?:from|out of|using|with) (?P<src>.+))?$")
+_WIPE = re.compile(r"^(?:down |off |up )?(?P<surface>.+?)(?: (?:with|using) (?P<tool>.+))?$")
+_GIVE_WIPE = re.compile(r"^give (?P<surface>.+?) a (?:quick |good |little |proper )?"
+                        r"(?:wipe|clean|scrub|wipe down|once over)(?: (?:with|using) "
+                        r"(?P<tool>.+))?$")
+_USE_SPONGE = re.compile(r"^(?:use|take|grab) (?P<tool>(?:the |a )?sponge) (?:to|and) "
+                         r"(?P<rest>.+)$")
+_READY = re.compile(r"^(?:go|head|move|return|get|come|drive)(?: back| home)?(?: to)? (?:your |"
+                    r"the |its )?(?:home|ready|start|starting|initial|rest|resting|neutral|"
+                    r"default|original)(?: pose| position| configuration| spot| point| place)?"
+                    r"$|^(?:go|head|come|get) back to where you (?:started|began|were)$")
+_WAVE = re.compile(r"^(?:wave|say (?:hi|hello|goodbye|bye)|greet|dance|"
+                   r"give (?:me |us |them |everyone )?a (?:little |quick |friendly |big )?wave|"
+                   r"do (?:a |the )?(?:little |quick |happy |small )?(?:dance|wave|jig))\b")
+_STOP = re.compile(r"^(?:(?:whoa|wait|hold on|no|hey)\s*,?\s*)*(?:stop|halt|freeze|abort|"
+                   r"cancel that|cancel|hold it|stop stop)\b(?:\s*(?:it|that|now|moving|"
+                   r"right there|right now|what you are doing|everything|immediately|"
+                   r"the robot|,))*$")
 
 
 class ParseError(ValueError):
@@ -70,69 +102,276 @@ class CommandParser:
     def __init__(self, resolver: Resolver):
         self.r = resolver
         self.g = resolver.graph
+        self._top: str | None = None
+        self._it: str | None = None
+        """What "it" meant before the clause's own objects were resolved."""
+        """The object the last clause put on top of something ("... then X on top")."""
 
     def parse(self, text: str) -> Intent:
         """The intent of a normalised command, or ParseError."""
-        tower = self._tower(text)
-        if tower is not None:
-            return tower
-        t = " ".join(text.replace(",", " ").split())
+        t = " ".join(text.split()).strip(" ,")
+        if not t:
+            raise ParseError(ErrorCode.NOT_UNDERSTOOD, text)
         if _STOP.match(t):
             return StopIntent()
-        for handler in self._handlers():
-            intent = handler(t)
-            if intent is not None:
-                return intent
-        raise ParseError(ErrorCode.NOT_UNDERSTOOD, t)
+        query = parse_query(t, self)
+        if query is not None:
+            return query
+        tower = self._tower_sentence(t)
+        if tower is not None:
+            return tower
+        steps = [self._clause(c) for c in split_clauses(t)]
+        return _combine(steps)
 
-    def _handlers(self) -> list[Callable[[str], Intent | None]]:
-        return [self._query, self._simple_actions, self._pour, self._wipe, self._put_down,
-                self._pick, self._unstack, self._clear, self._declarative, self._move]
-
-    # -- queries --------------------------------------------------------------------------
-    def _query(self, t: str) -> Intent | None:
-        if _QUERY_HOLD.match(t):
-            return QueryIntent("holding")
-        if _QUERY_SEE.match(t):
-            return QueryIntent("see")
-        if _QUERY_RULES.match(t):
-            return QueryIntent("rules")
-        m = _QUERY_ON.match(t)
-        if m:
-            place = self.r.place(m.group("p"))
-            if place is None:
-                obj = self._one(m.group("p"))
-                return QueryIntent("on", obj)
-            return QueryIntent("on", place)
-        m = _QUERY_WHERE.match(t)
-        if m:
-            return QueryIntent("where", self._one(m.group("a")))
-        return None
-
-    # -- primitive actions ----------------------------------------------------------------
-    def _simple_actions(self, t: str) -> Intent | None:
-        if _READY.match(t):
+    # -- clauses ------------------------------------------------------------------------------
+    def _clause(self, clause: str) -> GoalIntent | ActionsIntent:
+        c = _OPENERS.sub("", clause.strip(" ,")).strip(" ,")
+        c = re.sub(r" (?:instead|too|as well|again|please|for now|right now|now)$", "", c)
+        words = c.split()
+        if words and words[0] in _GERUNDS:
+            words[0] = _GERUNDS[words[0]]
+            c = " ".join(words)
+        if not words:
+            raise ParseError(ErrorCode.NOT_UNDERSTOOD, clause)
+        if _READY.match(c):
             return ActionsIntent((Action("ready"),))
-        if _WAVE.match(t):
+        if _WAVE.match(c):
             return ActionsIntent((Action("wave"),))
-        m = _HAND.match(t)
-        if m:
-            op = "open_hand" if m.group("op") == "open" else "close_hand"
-            return ActionsIntent((Action(op),))
-        return None
+        m = _GIVE_WIPE.match(c) or _USE_SPONGE.match(c)
+        if m is not None:
+            if "rest" in m.groupdict():
+                return self._frame(f"{m.group('rest')} with {m.group('tool')}")
+            return self._wipe(m.group("surface"), m.group("tool"))
+        found = verb_at(words)
+        if found is not None and not (found[0].words in ("have", "let", "get")
+                                      and self._declarative(c) is not None):
+            return self._frame(c)
+        declared = self._declarative(c)
+        if declared is not None:
+            return declared
+        relations = self._relations(c)
+        if relations is not None:
+            return relations
+        raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
 
-    def _pour(self, t: str) -> Intent | None:
-        m = _POUR.match(t)
-        if not m:
+    def _frame(self, c: str) -> GoalIntent | ActionsIntent:
+        words = c.split()
+        found = verb_at(words)
+        assert found is not None
+        verb, n = found
+        rest = " ".join(w for w in words[n:])
+        frame = verb.frame
+        if verb.bare:
+            if frame is Frame.WAVE or frame is Frame.READY:
+                return ActionsIntent((Action(frame.value),))
+            if rest and frame in (Frame.OPEN_HAND, Frame.CLOSE_HAND):
+                raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
+            if frame is Frame.STOP:
+                raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
+            return ActionsIntent((Action(frame.value),))
+        if frame is Frame.TOWER or (verb.words == "stack" and _TOWER_HEAD.match(rest)
+                                    and re.match(r"^(?:me |us )?(?:one |a |an )?\w* ?(?:tower|"
+                                                 r"stack|pile)", rest)):
+            m = _TOWER_HEAD.match(rest)
+            if m is None or not m.group("list"):
+                raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
+            return self._tower(m.group("list"))
+        if frame is Frame.POUR:
+            return self._pour(rest, fill=verb.words.startswith(("fill", "top")))
+        if frame is Frame.WIPE:
+            m = _WIPE.match(rest)
+            if m is None:
+                raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
+            return self._wipe(m.group("surface"), m.group("tool"))
+        if frame is Frame.CLEAR:
+            return self._clear(rest)
+        if frame is Frame.UNSTACK:
+            return self._unstack(rest)
+        return self._move(verb.words, frame, rest, c)
+
+    def _move(self, verb: str, frame: Frame, rest: str, c: str) -> GoalIntent:
+        """Placement, pick and put-down frames: where the object goes decides which."""
+        if not rest:
+            raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
+        if frame is Frame.PUT_DOWN or (frame is Frame.PLACE and re.search(r" down$", rest)):
+            return self._put_down(rest)
+        if _split_source(rest) is not None and re.search(r" off(?: of)? ", f" {rest} ") and \
+                frame in (Frame.PICK, Frame.PLACE):
+            return self._unstack(rest)
+        if frame is Frame.PICK:
+            return self._pick(rest, prefer_whole=True)
+        if verb == "stack" and self._list_of_objects(rest):
+            return self._tower(rest)
+        try:
+            return self._pick(rest, prefer_whole=False)
+        except ParseError:
+            if verb not in _PICK_TOO:
+                raise
+            try:
+                return self._holding(rest)
+            except ParseError:
+                pass
+            raise
+
+    # -- frames ---------------------------------------------------------------------------------
+    def _pick(self, rest: str, prefer_whole: bool) -> GoalIntent:
+        """ "grab A" (holding), "take A to B" / "put A on B" (placement), "take A off B"."""
+        rest = re.sub(r" (?:up|back|again|away)$", "", rest)
+        if re.fullmatch(r"(?:it|that|this|them|that one|this one) (?:down|up)", rest):
+            rest = rest.split()[0]
+        if prefer_whole:
+            try:
+                return self._holding(rest)
+            except ParseError as exc:
+                first: ParseError | None = exc
+        else:
+            first = None
+        placed = self._relations(rest)
+        if placed is not None:
+            return placed
+        src = _split_source(rest)
+        if src is not None and not prefer_whole:
+            return self._unstack(rest)
+        if first is not None:
+            raise first
+        return self._holding(rest)
+
+    def _holding(self, rest: str) -> GoalIntent:
+        words = _source_as_relation(rest, self.r)
+        return GoalIntent(Goal((Literal("holding", (self.one(words),)),)))
+
+    def _put_down(self, rest: str) -> GoalIntent:
+        placed = self._relations(rest)
+        if placed is not None:
+            return placed
+        words = re.sub(r" (?:down|there|here)$", "", rest)
+        held = self.g.held()
+        obj = held if words in ("it", "that", "this", "that one", "this one") and held else \
+            self.one(words)
+        return GoalIntent(Goal((Literal("on", (obj, self._main_table())),)))
+
+    def _unstack(self, rest: str) -> GoalIntent:
+        split = _split_source(rest)
+        if split is None:
+            obj = self.one(rest)
+            support = self.g.support_of(obj)
+            if support in self.g.objects():
+                return GoalIntent(Goal((Literal("on", (obj, support), negated=True),)))
+            return GoalIntent(Goal((Literal("clear", (obj,)),)))
+        what, src = split
+        place = self.place(src)
+        if place is not None:
+            objs = self._many(_with_relation(what, "on", src)) if what not in (
+                "everything", "all", "anything", "it all") else self.g.supported_by(place)
+            return GoalIntent(Goal(tuple(Literal(self._pred(place, "on"), (o, place),
+                                                 negated=True) for o in objs)))
+        below = self.one(src)
+        obj = self.one(_with_relation(what, "on", src)) if what not in ("it", "that") \
+            else self.one(what)
+        return GoalIntent(Goal((Literal("on", (obj, below), negated=True),)))
+
+    def _clear(self, rest: str) -> GoalIntent:
+        rest = re.sub(r"^(?:off |out |away |up )", "", rest)
+        split = _split_source(rest)
+        if split is not None:
+            return self._unstack(rest)
+        place = self.place(rest)
+        if place is not None:
+            inside = place in self.g.zones or self.g.regions.get(place) is not None and \
+                self.g.regions[place].kind == "area"
+            objs = self.g.objects_in(place) if inside else self.g.supported_by(place)
+            lits = [Literal(self._pred(place, "on"), (o, place), negated=True) for o in objs]
+            return GoalIntent(Goal(tuple(lits) or (Literal("handempty"),)))
+        return GoalIntent(Goal((Literal("clear", (self.one(rest),)),)))
+
+    def _tower_sentence(self, t: str) -> GoalIntent | None:
+        """A whole sentence that builds a tower ("build a tower of red, green and blue")."""
+        m = re.match(r"^(?:(?:i )?(?:want|would like|need) |(?:build|make|stack|construct|"
+                     r"create|assemble|put together|stack up|pile up) )(?:me |us )?(?:one |a |"
+                     r"an )?(?:tall |big |little |small |single )?(?:tower|stack|pile|column)"
+                     r"\b(?P<rest>.*)$", t)
+        if m is None:
             return None
-        src_text = m.group("src").strip()
-        source = self._one(src_text, kinds=("bottle", "cup")) if src_text else self._liquid()
-        target = self._one(m.group("dst"), kinds=("cup", "bottle"))
+        rest = re.sub(r"^\s*(?:out of|of|with|from|using|:)\s*", "", m.group("rest").strip(" ,:"))
+        return self._tower(rest)
+
+    def _tower(self, listing: str) -> GoalIntent:
+        """Objects listed bottom first, with "X at the bottom", "X on top", "in the middle"."""
+        text = listing.strip(" ,:")
+        text = re.sub(r",? (?:in that order|from the bottom up|from bottom to top|bottom up|"
+                      r"in this order)\b", "", text)
+        reverse = bool(re.search(r"\bfrom (?:the )?top (?:to (?:the )?bottom|down)\b", text))
+        text = re.sub(r",? from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
+        slots: dict[str, str] = {}
+        item = r"(?P<x>(?:the )?(?:(?!\b(?:and|with|then)\b)[\w]+ ?){1,4}?)"
+        for role, rx in (("bottom", rf"{item} (?:at the bottom|as the base|as the bottom|"
+                                    rf"on the bottom|at the base)"),
+                         ("top", rf"{item} (?:on top|at the top|as the top)"),
+                         ("middle", rf"{item} in the middle")):
+            m = re.search(rx, text)
+            if m is not None:
+                slots[role] = m.group("x").strip()
+                text = (text[:m.start()] + "," + text[m.end():])
+        parts = [p.strip() for p in re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b",
+                                              text) if p.strip() and p.strip() not in ("the",)]
+        parts = [re.sub(r"^(?:the |then |and )", "", p) for p in parts]
+        kind = None
+        names: list[str] = []
+        fixed = {k: self.one(v, inherit="block") for k, v in slots.items()}
+        for p in parts:
+            if re.fullmatch(r"(?:all |the )*(?:four |three |two )?(?:blocks|of them)", p):
+                continue
+            name = self.one(p, inherit=kind or "block")
+            kind = self.g.object(name).kind
+            if name not in fixed.values():
+                names.append(name)
+        names = [fixed[k] for k in ("bottom",) if k in fixed] + names + \
+            [fixed[k] for k in ("middle", "top") if k in fixed]
+        if reverse:
+            names.reverse()
+        if len(names) < 2:
+            raise ParseError(ErrorCode.NOT_UNDERSTOOD, listing)
+        if len(set(names)) < len(names):
+            raise ParseError(ErrorCode.SAME_OBJECT, names[0])
+        lits = [Literal("on", (top, below)) for below, top in zip(names, names[1:], strict=False)]
+        return GoalIntent(Goal(tuple(lits)))
+
+    def _pour(self, rest: str, fill: bool) -> ActionsIntent:
+        if fill:
+            m = _FILL.match(rest)
+            src_text, dst = (m.group("src") or "" if m else ""), (m.group("dst") if m else rest)
+        else:
+            mo = _POUR_OBJECT.match(rest)
+            m = None if mo is not None and self._names_object(
+                re.sub(r"^(?:some of |some |a little of |a bit of )", "", mo.group("src"))) \
+                else _POUR.match(rest)
+            if m is not None:
+                src_text, dst = (m.group("src") or m.group("src2") or ""), m.group("dst")
+                if not src_text and self.r.places(dst) == [] and not self._names_object(dst):
+                    m = None
+            if m is None:
+                m = _POUR_OBJECT.match(rest)
+                if m is None:
+                    raise ParseError(ErrorCode.NOT_UNDERSTOOD, rest)
+                src_text, dst = m.group("src"), m.group("dst")
+                src_text = re.sub(r"^(?:some of |some |a little of |a bit of )", "", src_text)
+        src_text = re.sub(r"^(?:the )?(?:water|liquid|juice|milk) (?:from|in|out of) ", "",
+                          src_text.strip())
+        source = self.one(src_text, kinds=("bottle", "cup", "box")) if src_text \
+            else self._liquid()
+        target = self.one(dst, kinds=("cup", "bottle"))
         if source == target:
             raise ParseError(ErrorCode.SAME_OBJECT, source)
         home = self.g.support_of(source) or self._main_table()
         return ActionsIntent((Action("pick", source), Action("pour", target),
                               Action("place", home)))
+
+    def _names_object(self, text: str) -> bool:
+        try:
+            self.one(text)
+        except ParseError as exc:
+            return exc.code is ErrorCode.AMBIGUOUS_REFERENCE
+        return True
 
     def _liquid(self) -> str:
         full = [o.name for o in self.g.spec.objects if o.contains and o.name in self.g.objects()]
@@ -141,139 +380,106 @@ class CommandParser:
                              "container", full)
         return full[0]
 
-    def _wipe(self, t: str) -> Intent | None:
-        m = _WIPE.match(t)
-        if not m:
-            return None
-        surface = self.r.place(m.group("surface"))
+    def _wipe(self, surface_text: str, tool_text: str | None) -> ActionsIntent:
+        surface_text = re.sub(r" (?:down|off|up|clean)$", "", surface_text.strip())
+        if tool_text and tool_text.strip() in ("it", "that"):
+            tool_text = None
+        surface = self.place(surface_text)
         if surface is None:
-            raise ParseError(ErrorCode.UNKNOWN_PLACE, m.group("surface"))
-        tool = self._one(m.group("tool") or "the sponge", kinds=("sponge",))
+            raise ParseError(ErrorCode.UNKNOWN_PLACE, surface_text)
+        tool = self.one(tool_text or "the sponge", kinds=("sponge",))
         actions = [] if self.g.held() == tool else [Action("pick", tool)]
         return ActionsIntent((*actions, Action("wipe", surface)))
 
-    # -- goals ----------------------------------------------------------------------------
-    def _pick(self, t: str) -> Intent | None:
-        m = _PICK.match(t)
-        if not m or " on " in f" {m.group('a')} " and self._split_ok(m.group("a")):
-            return None
-        return GoalIntent(Goal((Literal("holding", (self._one(m.group("a")),)),)))
-
-    def _put_down(self, t: str) -> Intent | None:
-        m = _PUT_DOWN.match(t)
-        if not m:
-            return None
-        words = m.group("a") or m.group("b") or "it"
-        held = self.g.held()
-        obj = held if words in ("it", "that", "this") and held else self._one(words)
-        return GoalIntent(Goal((Literal("on", (obj, self._main_table())),)))
-
-    def _unstack(self, t: str) -> Intent | None:
-        m = _UNSTACK.match(t)
-        if not m or (not m.group("b") and t.split()[0] in ("take", "get", "lift")):
-            return None
-        obj = self._one(m.group("a"))
-        support = self.g.support_of(obj)
-        if support in self.g.objects():
-            return GoalIntent(Goal((Literal("on", (obj, support), negated=True),)))
-        return GoalIntent(Goal((Literal("clear", (obj,)),)))
-
-    def _clear(self, t: str) -> Intent | None:
-        m = _CLEAR.match(t)
-        if not m:
-            return None
-        place = self.r.place(m.group("a"))
-        if place is not None:
-            lits = [Literal("on", (o, place), negated=True) for o in self.g.supported_by(place)]
-            return GoalIntent(Goal(tuple(lits) or (Literal("handempty"),)))
-        return GoalIntent(Goal((Literal("clear", (self._one(m.group("a")),)),)))
-
-    def _tower(self, t: str) -> Intent | None:
-        m = _TOWER.match(t)
-        if not m:
-            return None
-        parts = [p.strip() for p in re.split(r",|\s+and\s+|\s+then\s+", m.group("list"))
-                 if p.strip()]
-        if len(parts) < 2:
-            return None
-        kind = None
-        names: list[str] = []
-        for p in parts:
-            name = self._one(p, inherit=kind or "block")
-            kind = self.g.object(name).kind
-            names.append(name)
-        if len(set(names)) < len(names):
-            raise ParseError(ErrorCode.SAME_OBJECT, names[0])
-        lits = [Literal("on", (top, below)) for below, top in zip(names, names[1:], strict=False)]
-        return GoalIntent(Goal(tuple(lits)))
-
-    def _declarative(self, t: str) -> Intent | None:
-        m = _DECLARE.match(t)
-        if not m:
-            return None
-        return self._relations(f"{m.group('rest')} {m.group('tail')}")
-
-    def _move(self, t: str) -> Intent | None:
-        m = _MOVE_VERB.match(t)
-        rest = m.group("rest") if m else t
+    # -- relations ------------------------------------------------------------------------------
+    def _declarative(self, c: str) -> GoalIntent | None:
+        m = _DECLARE_LEAD.match(c)
+        rest = m.group("rest") if m else None
+        if rest is None:
+            m2 = _DECLARE_MODAL.match(c)
+            if m2 is None or verb_at(c.split()) is not None:
+                return None
+            rest = f"{m2.group('a')} {m2.group('b')}"
         rest = re.sub(r"^(?:it so that|so that|that) ", "", rest)
-        return self._relations(rest, verb=bool(m))
+        m3 = re.match(r"^nothing (?:is |sits |stays )?(?:sitting |lying |left |resting )?on "
+                      r"(?P<x>.+)$", rest)
+        if m3 is not None:
+            return self._clear(m3.group("x"))
+        rest = re.sub(r"\b(?:ended|ends|end|ending) up\b", "", _COPULA.sub("", rest))
+        rest = " ".join(rest.split())
+        return self._relations(rest)
 
-    def _relations(self, rest: str, verb: bool = True) -> Intent | None:
+    def _relations(self, rest: str) -> GoalIntent | None:
         """ "A on B and C on D", "all the red blocks in zone 1", "A to B"."""
-        clauses = re.split(r"\s+and\s+(?=(?:the |a |all |it\b|every ))", rest)
-        if len(clauses) == 1 or not all(_has_relation(c) for c in clauses):
+        rest = re.sub(r"^(?:the )?(?:both|all) of ", "", rest)
+        clauses = re.split(r",? and (?=(?:then )?(?:the |a |all |it\b|every |both ))", rest)
+        if len(clauses) == 1 or not all(_has_relation(x) for x in clauses):
             clauses = [rest]
         literals: list[Literal] = []
         for clause in clauses:
-            found = self._clause(clause)
+            found = self._placement(clause)
             if found is None:
                 return None
             literals += found
         return GoalIntent(Goal(tuple(literals))) if literals else None
 
-    def _clause(self, clause: str) -> list[Literal] | None:
+    def _placement(self, clause: str) -> list[Literal] | None:
         """ "A on B": every split point is tried (A or B may hold "on" themselves); the
-        first that resolves wins, else the first split's error is reported."""
+        first that resolves wins, else the most telling error is reported."""
+        clause = _source_as_relation(clause, self.r, keep_destination=True)
+        self._it = self.r.context.last
         errors: list[tuple[bool, ParseError]] = []
-        for m in re.finditer(r"\s(on|in|to|at|onto|over to|over)\s", f" {clause} "):
-            a_text, b_text = clause[:m.start()].strip(), clause[m.end() - 1:].strip()
-            if not a_text or not b_text:
+        words = clause.split()
+        for i, w in enumerate(words):
+            if w not in _PLACE_PREPS or i == 0 or i == len(words) - 1:
+                continue
+            a_words = words[:i]
+            while len(a_words) > 1 and a_words[-1] in PARTICLES and a_words[-2] != "the":
+                a_words = a_words[:-1]
+            a_text, b_text = " ".join(a_words), " ".join(words[i + 1:])
+            if not a_text:
                 continue
             try:
                 objs = self._many(a_text)
                 target = self._target(b_text, inherit=self.g.object(objs[0]).kind)
-                return self._place_literals(objs, target, m.group(1))
+                out = self._place_literals(objs, target)
+                self._top = objs[-1]
+                return out
             except ParseError as exc:
-                errors.append((self.r.place(b_text) is not None, exc))
+                errors.append((self.place(b_text, ask=False) is not None, exc))
         if errors:
-            # Report the reading whose destination is a real place, if there is one.
-            raise next((e for placed, e in errors if placed), errors[0][1])
+            ambiguous = [e for _, e in errors if e.code is ErrorCode.AMBIGUOUS_REFERENCE]
+            raise next((e for placed, e in errors if placed), ambiguous[0] if ambiguous
+                       else errors[0][1])
         return None
 
-    def _split_ok(self, text: str) -> bool:
-        try:
-            return bool(self._clause(text))
-        except ParseError:
-            return False
-
-    def _place_literals(self, objs: list[str], target: Target, word: str) -> list[Literal]:
+    def _place_literals(self, objs: list[str], target: Target) -> list[Literal]:
         out = []
         for o in objs:
             if o == target.name:
                 raise ParseError(ErrorCode.SAME_OBJECT, o)
-            zone_like = target.name in self.g.zones or (
-                target.name in self.g.regions and self.g.regions[target.name].kind == "area")
-            pred = "in" if target.is_place and (zone_like and word in ("in", "to", "at")
-                                                 or word == "in") else "on"
-            out.append(Literal(pred, (o, target.name)))
+            out.append(Literal(self._pred(target.name, "on") if target.is_place else "on",
+                               (o, target.name)))
         return out
 
-    # -- phrases --------------------------------------------------------------------------
+    def _pred(self, place: str, default: str) -> str:
+        """ "in" for zones and areas, "on" for tables, boards and trays."""
+        zone_like = place in self.g.zones or (
+            place in self.g.regions and self.g.regions[place].kind == "area")
+        return "in" if zone_like else default
+
+    # -- phrases ----------------------------------------------------------------------------------
     def _phrase(self, text: str) -> Phrase:
         return parse_phrase(text, self.g)
 
-    def _one(self, text: str, kinds: tuple[str, ...] = (), inherit: str | None = None) -> str:
+    def place(self, text: str, ask: bool = True) -> str | None:
+        """The place the words name; several fitting places raise a question."""
+        found = self.r.places(text)
+        if len(found) > 1 and ask:
+            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, _head(text), found, words=text)
+        return found[0] if len(found) == 1 else None
+
+    def one(self, text: str, kinds: tuple[str, ...] = (), inherit: str | None = None) -> str:
         phrase = self._phrase(text)
         try:
             name = self.r.one(phrase, inherit_kind=inherit or self.r.context.last_kind)
@@ -281,28 +487,61 @@ class CommandParser:
             raise ParseError(exc.code, exc.what, exc.candidates, words=text) from None
         if kinds and self.g.object(name).kind not in kinds:
             raise ParseError(ErrorCode.NOT_GRASPABLE if kinds == ("sponge",) else
-                             ErrorCode.UNKNOWN_OBJECT, f"{name} (a {self.g.object(name).kind})")
+                             ErrorCode.UNKNOWN_OBJECT, f"the {name}")
         return name
 
     def _many(self, text: str) -> list[str]:
-        phrase = self._phrase(text)
+        text = re.sub(r"^(?:both|all|each) of ", "all ", text.strip())
+        parts = [p for p in re.split(r",? and |, ", text) if p.strip()]
+        if len(parts) > 1:
+            names: list[str] = []
+            kind = None
+            for p in reversed(parts):  # "the red and the green block": the kind comes last
+                phrase = self._phrase(re.sub(r"^both ", "", p))
+                found = self._many_one(phrase, p, kind)
+                kind = kind or (self.g.object(found[0]).kind if phrase.kind else None)
+                names = found + names
+            self.r.context.last_set = names
+            self.r.remember(names[-1])
+            return names
+        return self._many_one(self._phrase(text), text, None)
+
+    def _many_one(self, phrase: Phrase, text: str, kind: str | None) -> list[str]:
         if phrase.quantifier == "the" and not _plural(text):
-            return [self._one(text)]
-        found = self.r.candidates(phrase)
+            return [self.one(text, inherit=kind)]
+        found = self.r.candidates(phrase, kind)
         if not found:
-            raise ParseError(ErrorCode.UNKNOWN_OBJECT, text)
+            raise ParseError(ErrorCode.UNKNOWN_OBJECT, f"the {_plain(text)}", words=text)
+        if phrase.count and phrase.count != len(found):
+            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, _plain(text), sorted(found),
+                             words=text)
         self.r.context.last_set = found
+        if found:
+            self.r.remember(sorted(found)[-1])
         return sorted(found)
 
+    def _list_of_objects(self, rest: str) -> bool:
+        if any(f" {p} " in f" {rest} " for p in _PLACE_PREPS):
+            return False
+        return len([p for p in re.split(r",? and |, ", rest) if p.strip()]) >= 2
+
     def _target(self, text: str, inherit: str | None) -> Target:
-        place = self.r.place(text)
+        text = re.sub(r" (?:instead|too|as well|again|please|for now)$", "", text.strip())
+        if text in ("top", "the top", "top of it", "the top of it", "the top of the stack",
+                    "top of the stack", "the top of the tower", "top of the tower"):
+            if self._top is None:
+                raise ParseError(ErrorCode.UNKNOWN_PLACE, "top")
+            return Target(self._top, False)
+        place = self.place(text)
         if place is not None:
             return Target(place, True)
+        if text in ("it", "that", "that one", "this one") and self._it in self.g.objects():
+            return Target(self._it, False)
         if text in ("itself", "it self", "the same one", "the same block"):
             raise ParseError(ErrorCode.SAME_OBJECT, self.r.context.last or "it")
         phrase = self._phrase(text)
         if not (phrase.name or phrase.colors or phrase.kind or phrase.generic or phrase.pronoun
-                or phrase.category or phrase.extremes):
+                or phrase.category or phrase.extremes or phrase.ordinal):
             raise ParseError(ErrorCode.UNKNOWN_PLACE, text)
         try:
             return Target(self.r.one(phrase, inherit_kind=inherit), False)
@@ -313,20 +552,113 @@ class CommandParser:
             raise ParseError(exc.code, exc.what, exc.candidates, words=text) from None
 
     def _main_table(self) -> str:
-        tables = sorted((r for r in self.g.regions.values() if r.kind in ("table", "tray")),
+        tables = sorted((r for r in self.g.regions.values() if r.kind == "table"),
                         key=lambda r: -r.size[0] * r.size[1])
         if not tables:
             raise ParseError(ErrorCode.UNKNOWN_PLACE, "table")
         return tables[0].name
 
 
+def split_clauses(text: str) -> list[str]:
+    """Sequence clauses: "..., then ...", "and after that", "and <verb> ...", ", <verb> ..."."""
+    parts = [p for p in _SEQUENCE.split(f" {text} ") if p and p.strip(" ,")]
+    out: list[str] = []
+    for part in parts:
+        words = part.strip(" ,").split()
+        start = 0
+        for i in range(1, len(words)):
+            prev = words[i - 1]
+            if (prev in ("and", ",") or prev.endswith(",")) and starts_command(words[i:]) \
+                    and _complete(words[start:i - 1] if prev in ("and", ",") else words[start:i]):
+                out.append(" ".join(words[start:i]).rstrip(" ,").removesuffix(" and"))
+                start = i
+        out.append(" ".join(words[start:]))
+    return [o.strip(" ,") for o in out if o.strip(" ,")]
+
+
+def _complete(words: list[str]) -> bool:
+    """Whether a clause has said enough to stand alone (a verb and something after it)."""
+    return len(words) >= 2
+
+
+def _combine(steps: list[GoalIntent | ActionsIntent]) -> Intent:
+    """One goal when every clause is a placement; otherwise actions, each goal an `achieve`."""
+    if len(steps) == 1:
+        return steps[0]
+    if all(isinstance(s, GoalIntent) for s in steps):
+        lits: list[Literal] = []
+        for s in steps:
+            assert isinstance(s, GoalIntent)
+            lits += [lit for lit in s.goal.literals if lit not in lits]
+        placed = {lit.args[0] for lit in lits if lit.predicate in ("on", "in") and lit.args}
+        # "grab the glass and put it on the shelf": holding it is a step, not the goal
+        lits = [lit for lit in lits if not (lit.predicate == "holding" and lit.args[0] in placed)]
+        return GoalIntent(Goal(tuple(lits)))
+    actions: list[Action] = []
+    for i, s in enumerate(steps):
+        if isinstance(s, GoalIntent):
+            nxt = steps[i + 1] if i + 1 < len(steps) else None
+            held = [lit.args[0] for lit in s.goal.literals if lit.predicate == "holding"]
+            if held and isinstance(nxt, ActionsIntent) and nxt.actions and \
+                    nxt.actions[0] == Action("pick", held[0]):
+                continue  # "grab the sponge and wipe the table": the wipe picks it
+            actions.append(Action("achieve", goal=s.goal))
+        else:
+            actions += s.actions
+    return ActionsIntent(tuple(actions))
+
+
+def _split_source(rest: str) -> tuple[str, str] | None:
+    """ "A off B" / "A from B" → (A, B)."""
+    m = re.match(r"^(?P<a>.+?) (?:off of|off|from|out of|away from)(?: the top of)? (?P<b>.+)$",
+                 rest)
+    if m is None:
+        if re.match(r"^.+ off$", rest):
+            return None
+        return None
+    return m.group("a"), m.group("b")
+
+
+def _source_as_relation(text: str, resolver: Resolver, keep_destination: bool = False) -> str:
+    """ "the block from the yellow one to the table" → "the block on the yellow one to ...":
+    a source phrase identifies the object, as a support relation."""
+    m = re.match(r"^(?P<a>.+?) (?:from|off of|off|out of) (?P<b>.+?)(?P<dest> (?:on|in|to|at) "
+                 r".+)?$", text)
+    if m is None or (keep_destination and not m.group("dest")):
+        return text
+    b = m.group("b")
+    if b in ("me", "you", "us", "the robot", "yourself", "here", "there"):
+        return text
+    places = resolver.places(b)
+    rel = "in" if places and (places[0] in resolver.graph.zones) else "on"
+    return f"{m.group('a')} {rel} {b}{m.group('dest') or ''}"
+
+
+def _with_relation(what: str, rel: str, other: str) -> str:
+    if what in ("it", "that", "this", "them"):
+        return what
+    return f"{what} {rel} {other}"
+
+
 def _has_relation(clause: str) -> bool:
     return re.search(r"\s(on|in|to)\s", f" {clause} ") is not None
 
 
+def _head(text: str) -> str:
+    words = [w for w in text.split() if w not in ("the", "a", "an", "this", "that", "my")]
+    return " ".join(words) or "place"
+
+
+def _plain(text: str) -> str:
+    words = [w for w in text.lower().split() if w not in ("the", "a", "an", "all", "every",
+                                                           "each", "both", "of")]
+    return " ".join(words) or "object"
+
+
 def _plural(text: str) -> bool:
     words = text.lower().split()
-    return any(w in ("all", "every", "both", "each") for w in words) or any(
-        w.endswith("s") and w[:-1] in ("block", "box", "cup", "bottle", "sponge", "cylinder",
-                                       "object", "thing", "item", "can", "one")
-        for w in words)
+    return any(w in ("all", "every", "both", "each", "everything", "anything") for w in words) \
+        or any(w.endswith("s") and w[:-1] in ("block", "box", "cup", "bottle", "sponge",
+                                              "cylinder", "object", "thing", "item", "can",
+                                              "one", "brick", "cube", "mug", "snack")
+               for w in words) or any(w.endswith("es") and w[:-2] in ("box",) for w in words)

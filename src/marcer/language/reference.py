@@ -16,21 +16,35 @@ from marcer.language.lexicon import (
     ALL_WORDS,
     ANYTHING,
     COLORS,
+    COUNT_WORDS,
     DETERMINERS,
     EXTREMES,
     GENERIC_NOUNS,
     KIND_WORDS,
+    ORDINALS,
     RELATIONS,
     SIZE_WORDS,
 )
 from marcer.scene.graph import SceneGraph
 
 NEAR_M = 0.15
+TIE_M = 0.02
+"""Objects this close along a spatial word's axis are equally "left", "top", ..."""
+_PLACE_SYNONYMS = {"upper": "top", "lower": "bottom", "higher": "top", "bench": "counter",
+                   "worktop": "counter", "desk": "table", "surface": "table"}
 # "on the far left", "in the middle", "at the back": absolute phrases, never a relation.
-_ABSOLUTE = re.compile(r"\b(?:on|in|at|to) the (?:(far|very) )?(left|right|back|front|middle|top|"
-                       r"bottom)(?: side)?\b")
-_RELATIVE = re.compile(r"\s(?:(?:that|which|who) (?:is|are|sits|sit|stands) |that's |sitting |"
-                       r"lying |standing )?(" + "|".join(sorted(RELATIONS, key=len, reverse=True))
+_ABSOLUTE = re.compile(r"\b(?:on|in|at|to|from) (?:the )?(?:(far|very) )?(left|right|back|front|"
+                       r"middle|top|bottom)(?: hand)?(?: side| stack| end| edge)?\b(?! of\b)")
+# Superlatives measured from the robot or from another object, not from the person.
+_FROM_ROBOT = re.compile(r"\b(?P<sup>nearest|closest|farthest|furthest)(?: to| from)? (?:you|the "
+                         r"robot|yourself|your base|your arm|the arm)\b")
+_FROM_PERSON = re.compile(r"\b(?P<sup>nearest|closest|farthest|furthest)(?: to| from)? (?:me|us|"
+                          r"the person|the user)\b")
+_NEAREST_TO = re.compile(r"\s(?:that is |which is |that's )?(?P<sup>nearest|closest|next|right "
+                         r"next|farthest|furthest)(?: to| from)\s(?P<rest>.+)$")
+_RELATIVE = re.compile(r"\s(?:(?:that|which|who) (?:is |are )?(?:sitting |lying |standing |"
+                       r"resting |sits |sit |stands |rests )?|that's |sitting |lying |standing |"
+                       r"resting )?(" + "|".join(sorted(RELATIONS, key=len, reverse=True))
                        + r")\s")
 
 
@@ -67,6 +81,10 @@ class Phrase:
     pronoun: str | None = None
     relation: tuple[str, Phrase] | None = None
     generic: bool = False
+    count: int | None = None
+    """A number said with the phrase ("the two red blocks", "all three")."""
+    ordinal: int | None = None
+    """ "the second block" (from the left), "the third one"."""
 
     def describe(self) -> str:
         """The phrase's words, for messages ("purple block")."""
@@ -78,6 +96,10 @@ def _words_for(graph: SceneGraph) -> tuple[dict[str, str], set[str]]:
     for n in graph.objects():
         for a in graph.object(n).aliases:
             names[a] = n
+    for word, n in list(names.items()):
+        names.setdefault(word.replace(" ", ""), n)  # "cheez it" → cheezit
+        if word.endswith("s"):
+            names.setdefault(word[:-1], n)  # "the pringle"
     categories = {c for n in graph.objects() for c in graph.object(n).categories}
     return names, categories
 
@@ -92,7 +114,21 @@ def parse_phrase(text: str, graph: SceneGraph) -> Phrase:
     """Read a noun phrase into its parts (no resolution yet)."""
     t = " " + " ".join(text.lower().split()) + " "
     phrase = Phrase(text.strip())
-    m = _RELATIVE.search(t)
+    for rx, robot in ((_FROM_ROBOT, True), (_FROM_PERSON, False)):
+        fm = rx.search(t)
+        if fm is not None:
+            far = fm.group("sup") in ("farthest", "furthest")
+            phrase.extremes.append(("robot_" if robot else "") + ("farthest" if far
+                                                                  else "closest"))
+            t = t[:fm.start()] + " " + t[fm.end():]
+    nm = _NEAREST_TO.search(t)
+    if nm is not None and not _ABSOLUTE.match(t, nm.start() + 1):
+        sup = nm.group("sup")
+        rel = "near" if sup.endswith("next") else "farthest_from" if sup in (
+            "farthest", "furthest") else "nearest_to"
+        phrase.relation = (rel, parse_phrase(nm.group("rest"), graph))
+        t = t[:nm.start()] + " "
+    m = _RELATIVE.search(t) if phrase.relation is None else None
     if m and not _ABSOLUTE.match(t, m.start() + 1):
         head, rel, rest = t[:m.start()], RELATIONS[m.group(1)], t[m.end():]
         phrase.relation = (rel, parse_phrase(rest, graph))
@@ -100,6 +136,7 @@ def parse_phrase(text: str, graph: SceneGraph) -> Phrase:
     for am in _ABSOLUTE.finditer(t):
         word = am.group(2)
         phrase.extremes.append("middle" if word == "middle" else EXTREMES[word])
+    t = re.sub(r"\bon top\b", " top ", t)
     t = _ABSOLUTE.sub(" ", t)
     _read_words(phrase, t.split(), graph)
     return phrase
@@ -108,9 +145,27 @@ def parse_phrase(text: str, graph: SceneGraph) -> Phrase:
 def _read_words(phrase: Phrase, words: list[str], graph: SceneGraph) -> None:
     names, categories = _words_for(graph)
     words = [w for w in words if w not in DETERMINERS or w in ("this", "that")]
+    words = [w for w in words if w not in ("of", "'s", "sitting", "standing", "lying", "there",
+                                           "here", "over", "which", "one's", "is", "are",
+                                           "that's", "resting", "currently", "now")
+             or len(words) == 1]
+    if words[-1:] == ["that"] and len(words) > 1:
+        words = words[:-1]
     if words and words[0] in ALL_WORDS or (len(words) > 1 and " ".join(words[:2]) == "all of"):
         phrase.quantifier = "all"
+        if words[0] == "both":
+            phrase.count = 2
         words = [w for w in words if w not in ALL_WORDS and w != "of"]
+    if words and words[0] in COUNT_WORDS and len(words) > 1:
+        phrase.count = COUNT_WORDS[words[0]]
+        phrase.quantifier = "all"
+        words = words[1:]
+    if words and words[0] in ORDINALS and len(words) > 1 or (
+            len(words) == 1 and words[0] in ORDINALS):
+        phrase.ordinal = ORDINALS[words[0]]
+        words = words[1:] or ["one"]
+        if words[-2:] in (["from", "left"], ["from", "right"]):
+            words = words[:-2]
     if _whole(phrase, words, names):
         return
     if words and words[0] == "other":
@@ -151,13 +206,15 @@ def _features(phrase: Phrase, words: list[str], names: dict[str, str],
             phrase.generic = False
         elif w in GENERIC_NOUNS:
             phrase.generic = True
-        elif w in categories or sw in categories:
-            phrase.category = w if w in categories else sw
+        elif w in categories or sw in categories or f"{w}s" in categories:
+            phrase.category = w if w in categories else sw if sw in categories else f"{w}s"
             if phrase.quantifier == "the":
                 phrase.quantifier = "all"  # "the food", "snacks": every one of them
         elif w in names:
             phrase.name = names[w]
-        elif w not in ("of", "and"):
+        elif w == "top":
+            phrase.extremes.append("highest")
+        elif w not in ("of", "and", "from"):
             phrase.colors.append(w)  # an unknown word: kept so that nothing matches it
 
 
@@ -170,6 +227,17 @@ class Resolver:
 
     def candidates(self, phrase: Phrase, inherit_kind: str | None = None) -> list[str]:
         """Every object the phrase could mean (absolute filters, then relative ones)."""
+        found = self._candidates(phrase, inherit_kind)
+        if not found and inherit_kind and not phrase.kind:
+            found = self._candidates(phrase, None)  # "the orange one" need not be a block
+        if phrase.ordinal and len(found) >= phrase.ordinal:
+            order = sorted(found, key=lambda n: -self.graph.person_frame(n)[0])
+            if " right" in f" {phrase.text}":
+                order.reverse()
+            found = [order[phrase.ordinal - 1]]
+        return found
+
+    def _candidates(self, phrase: Phrase, inherit_kind: str | None) -> list[str]:
         g = self.graph
         if phrase.name:
             return [phrase.name] if phrase.name in g.objects() else []
@@ -196,20 +264,33 @@ class Resolver:
         if phrase.size and found:
             found = [n for n in g.objects(kind=kind, category=phrase.category, size=phrase.size)
                      if n in found] if len(phrase.colors) <= 1 else found
-        for ext in phrase.extremes:
-            found = self._extreme(found, ext)
         if phrase.relation is not None:
             found = self._related(found, *phrase.relation)
+        for ext in phrase.extremes:
+            found = self._extreme(found, ext)
         return found
 
     def _extreme(self, names: list[str], ext: str) -> list[str]:
         if len(names) <= 1:
             return names
+        if ext.startswith("robot_"):
+            order = sorted(names, key=lambda n: math.hypot(*self.graph.object(n).position[:2]))
+            return [order[0] if ext == "robot_closest" else order[-1]]
         if ext == "middle":
             order = sorted(names, key=lambda n: self.graph.person_frame(n)[0])
             return [order[len(order) // 2]]
         pick = getattr(self.graph, ext)(names)
-        return [pick] if pick else []
+        if pick is None:
+            return []
+        if ext in ("highest", "lowest"):
+            key = self.graph.object(pick).position[2]
+            return [n for n in names if abs(self.graph.object(n).position[2] - key) < TIE_M]
+        if ext not in ("leftmost", "rightmost"):
+            return [pick]
+        axis = 0
+        key = self.graph.person_frame(pick)[axis]
+        # Two stacks side by side: "the left stack" keeps both blocks of the left one.
+        return [n for n in names if abs(self.graph.person_frame(n)[axis] - key) < TIE_M]
 
     def _related(self, names: list[str], relation: str, other: Phrase) -> list[str]:
         g = self.graph
@@ -223,6 +304,12 @@ class Resolver:
             return [n for n in names if any(r in g.supported_by(n) for r in refs)]
         if relation == "near":
             return [n for n in names if any(self._dist(n, r) < NEAR_M for r in refs if r != n)]
+        if relation in ("nearest_to", "farthest_from"):
+            pool = [n for n in names if n not in refs]
+            if not pool or not refs:
+                return []
+            order = sorted(pool, key=lambda n: min(self._dist(n, r) for r in refs))
+            return [order[0] if relation == "nearest_to" else order[-1]]
         test = getattr(g, relation)
         return [n for n in names if any(r != n and test(n, r) for r in refs)]
 
@@ -237,6 +324,28 @@ class Resolver:
         place = self.place(phrase.text)
         return [place] if place else self.candidates(phrase)
 
+    def places(self, text: str) -> list[str]:
+        """Every place a phrase could name: one for "the top shelf", two for "the table"
+        when there is a left and a right one, none for an object."""
+        exact = self.place(text)
+        g = self.graph
+        words = [_PLACE_SYNONYMS.get(w, w) for w in text.lower().split()
+                 if w not in DETERMINERS and w not in ("hand", "side", "one", "of", "on", "the")]
+        if exact is not None:
+            if exact in g.layout.shelves and set(words) == {"shelf"}:
+                return sorted(b for b in g.regions if b.endswith("shelf") and b != exact)
+            return [exact]
+        if not words or any(w in COLORS or w in KIND_WORDS for w in words) and \
+                not any(w in ("table", "shelf", "zone", "tray", "area", "counter") for w in words):
+            return []
+        names = [*g.regions, *g.zones]
+        hits = sorted(n for n in names if set(words) <= set(n.split()))
+        if not hits and set(words) == {"table"}:
+            hits = sorted(r.name for r in g.regions.values() if r.kind == "table")
+        if not hits and set(words) <= {"zone"}:
+            hits = sorted(g.zones)
+        return hits
+
     def place(self, text: str) -> str | None:
         """The surface, board, shelf, area or zone a phrase names, or None."""
         words = text.lower().split()
@@ -247,7 +356,7 @@ class Resolver:
         hit = g.resolve(t)
         if hit is not None and hit not in g.objects() and hit != "gripper":
             return hit
-        tables = [r.name for r in g.regions.values() if r.kind in ("table", "tray")]
+        tables = [r.name for r in g.regions.values() if r.kind == "table"]
         if t in ("table", "surface") and len(tables) == 1:
             return tables[0]
         if t == "shelf" and len(g.layout.shelves) == 1:

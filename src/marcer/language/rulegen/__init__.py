@@ -7,8 +7,6 @@ the rules sandbox before it is shown.
 
 from __future__ import annotations
 
-import re
-
 from marcer.errors import ErrorCode
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.parser import ParseError
@@ -20,12 +18,8 @@ from marcer.language.rulegen.program import (
     loop_source,
     parse_actions,
 )
-from marcer.language.rulegen.trigger import (
-    TriggerClassifier,
-    TriggerParse,
-    clock_time,
-    seconds_of,
-)
+from marcer.language.rulegen.trigger import TriggerClassifier, TriggerParse, time_trigger
+from marcer.language.timeexpr import scan
 from marcer.rules import Rule, UnsafeRuleError, run, validate
 from marcer.rules.model import TimeTrigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.scene.graph import SceneGraph
@@ -36,6 +30,8 @@ __all__ = ["draft_rule", "finish_draft", "revise_draft"]
 def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
                  resolver: Resolver, loop: LoopSource | None = None) -> RuleDraftIntent:
     """Stages (b) and (c) from a classified trigger; the sandbox checks the program."""
+    if parse.subject_is_pronoun and isinstance(parse.trigger, ZoneTrigger):
+        parse = _subject_from_action(parse, graph, resolver)
     looped = loop_source(parse.action_text, graph, resolver)
     words = looped[1] if looped else parse.action_text
     loop = looped[0] if looped else loop
@@ -64,6 +60,22 @@ def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
                            program.name, utterance, rule)
 
 
+def _subject_from_action(parse: TriggerParse, graph: SceneGraph,
+                         resolver: Resolver) -> TriggerParse:
+    """ "move the cheezit to the top shelf whenever it shows up in zone 1": "it" in the
+    trigger is the object the action moves."""
+    actions, _ = parse_actions(parse.action_text, graph, Resolver(graph), None)
+    named = next((a.target for a in actions if a.op == "pick" and a.target in graph.objects()),
+                 None)
+    if named is None:
+        return parse
+    t = parse.trigger
+    assert isinstance(t, ZoneTrigger)
+    trigger = ZoneTimeTrigger(where=t.where, what=named, seconds=t.seconds) \
+        if isinstance(t, ZoneTimeTrigger) else ZoneTrigger(where=t.where, what=named)
+    return TriggerParse(trigger, parse.action_text, named)
+
+
 def _loop_words(loop: LoopSource, graph: SceneGraph) -> str:
     prep = "in" if loop.place in graph.zones or (
         loop.place in graph.regions and graph.regions[loop.place].kind == "area") else "on"
@@ -79,10 +91,6 @@ def draft_rule(text: str, raw: str, graph: SceneGraph,
     if parse is None:
         return None
     return finish_draft(parse, raw, graph, resolver)
-
-
-_TIME_WORDS = re.compile(r"\b(?:every|in|after|at)\b.*\b(?:seconds?|minutes?|hours?|am|pm|"
-                         r"noon|o'clock|day)\b")
 
 
 def revise_draft(draft: RuleDraftIntent, feedback: str, graph: SceneGraph,
@@ -122,22 +130,14 @@ def revise_draft(draft: RuleDraftIntent, feedback: str, graph: SceneGraph,
 
 
 def _revised_time(trigger: object, feedback: str) -> TimeTrigger | ZoneTimeTrigger | None:
-    m = re.search(r"\bfor (?P<d>[a-z0-9. ]+?(?:seconds?|minutes?|hours?))\b", feedback)
-    if m and isinstance(trigger, ZoneTrigger) and (s := seconds_of(m.group("d"))) is not None:
-        return ZoneTimeTrigger(where=trigger.where, what=trigger.what,
-                               category=trigger.category, seconds=s)
-    if not _TIME_WORDS.search(feedback):
-        return None
-    m = re.search(r"\bevery (?P<n>[a-z0-9. ]+?)? ?(?P<u>seconds?|minutes?|hours?)\b", feedback)
-    if m and (s := seconds_of(f"{m.group('n') or 'one'} {m.group('u')}")):
-        return TimeTrigger(every_s=s)
-    m = re.search(r"\b(?:in|after) (?P<n>[a-z0-9. ]+?) (?P<u>seconds?|minutes?|hours?)\b",
-                  feedback)
-    if m and (s := seconds_of(f"{m.group('n')} {m.group('u')}")) is not None:
-        return TimeTrigger(after_s=s)
-    m = re.search(r"\bat (?P<t>[0-9:.]+(?: ?(?:am|pm))?|noon|midnight)\b", feedback)
-    if m and (at := clock_time(m.group("t"))) is not None:
-        return TimeTrigger(at=at)
+    """The time the feedback names ("make it every five minutes", "for 30 seconds")."""
+    for span in scan(feedback.replace(",", " , ").split()):
+        if span.kind == "duration" and isinstance(trigger, ZoneTrigger) and span.seconds:
+            return ZoneTimeTrigger(where=trigger.where, what=trigger.what,
+                                   category=trigger.category, seconds=span.seconds)
+        found = time_trigger(span)
+        if found is not None:
+            return found
     return None
 
 

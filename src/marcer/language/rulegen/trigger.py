@@ -1,8 +1,10 @@
 """Stage (a) of rule generation, grammar backend: which of MARCER's four trigger classes.
 
-Splits an utterance into its trigger (none / time / zone / zone_time, with parameters) and
-the action words that follow, e.g. "when the cheezit is in zone 1, move it to the top
-shelf" → ZoneTrigger(where="zone 1", what="cheezit") + "move it to the top shelf".
+Finds the trigger wherever it stands in the sentence (before, after or inside the action)
+and splits it from the action words: "when the cheezit is in zone 1, move it to the top
+shelf", "move it to the top shelf whenever the cheezit shows up in zone 1", "in a quarter of
+an hour wipe the table", "if the cup remains in zone 1 for 30 seconds, ...". Times and
+durations come from `language.timeexpr`, places and objects from the resolver.
 """
 
 from __future__ import annotations
@@ -10,45 +12,43 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from marcer.language.lexicon import number
 from marcer.language.reference import Resolver, parse_phrase
+from marcer.language.timeexpr import TimeSpan, scan
+from marcer.language.verbs import starts_command
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.scene.graph import SceneGraph
 
-UNITS = {"second": 1, "sec": 1, "minute": 60, "min": 60, "hour": 3600, "day": 86400}
-_UNIT = r"(?P<unit>seconds?|secs?|minutes?|mins?|hours?|days?)"
-_AMOUNT = r"(?P<n>(?:\d+(?:\.\d+)?|[a-z]+(?: [a-z]+)?(?: and a half)?|half an?|an?))"
-_DURATION = re.compile(rf"^(?:{_AMOUNT} )?{_UNIT}$|^(?P<half>half an? (?:minute|hour))$")
-_WHEN = r"(?:when|whenever|if|once|each time|every time|as soon as)"
-_ZONE_TIME = re.compile(rf"^{_WHEN} (?P<what>.+?) (?:has|have) (?:been|stayed|sat|stood) "
-                        rf"(?:in|on|at) (?P<rest>.+)$")
-_ZONE_TIME_FOR = re.compile(r"^(?P<where>.+?) for (?P<dur>(?:more than |over |at least )?"
-                            r"[a-z0-9. ]+?(?:seconds?|secs?|minutes?|mins?|hours?))(?:,| then|)"
-                            r" (?P<act>.+)$")
-_ZONE = re.compile(rf"^{_WHEN} (?:i put |you see |someone puts |somebody puts |there is |"
-                   rf"there's |you find |i place |i leave )?(?P<what>.+?) (?:is |are |gets |"
-                   rf"goes |lands |appears |enters |shows up )?(?:put |placed |left |moved )?"
-                   rf"(?:in|on|at|into) (?P<rest>.+)$")
-_AFTER = re.compile(rf"^(?:in|after|wait) {_AMOUNT} {_UNIT}(?: from now)?(?:,| then|)"
-                    rf" (?P<act>.+)$")
-_AFTER_END = re.compile(rf"^(?P<act>.+?) (?:in|after) {_AMOUNT} {_UNIT}(?: from now)?$")
-_EVERY = re.compile(rf"^every (?:(?P<n>\d+(?:\.\d+)?|[a-z]+(?: [a-z]+)?) )?{_UNIT}(?:,| then|)"
-                    rf" (?P<act>.+)$")
-_EVERY_END = re.compile(rf"^(?P<act>.+?) every (?:(?P<n>\d+(?:\.\d+)?|[a-z]+) )?{_UNIT}$")
-_DAY_WORDS = r"(?:monday|tuesday|wednesday|thursday|friday|saturday|sunday|weekday|weekend)s?"
-_DAYS = rf"(?P<days>{_DAY_WORDS})"
-_AT = re.compile(rf"^(?:(?:every|each|on) (?:{_DAYS}|day|morning|evening) |daily )?at "
-                 rf"(?P<time>[0-9:.]+(?: (?:am|pm|o'clock))?|noon|midnight)(?: (?:every|each) "
-                 rf"(?:day|{_DAY_WORDS}))?(?:,| then|)? (?P<act>.+)$")
-_AT_END = re.compile(rf"^(?P<act>.+?) (?:(?:every|each|on) (?:{_DAYS}|day|morning) |daily )?at "
-                     rf"(?P<time>[0-9:.]+(?: (?:am|pm|o'clock))?|noon|midnight)"
-                     rf"(?: (?:every|each) (?:day|{_DAY_WORDS})| daily)?$")
-_NOW = re.compile(r"^(?:right now|now|immediately|once now|just once)(?:,|) (?P<act>.+)$")
-_WEEKDAYS = {"monday": (0,), "tuesday": (1,), "wednesday": (2,), "thursday": (3,),
-             "friday": (4,), "saturday": (5,), "sunday": (6,), "weekday": (0, 1, 2, 3, 4),
-             "weekend": (5, 6)}
+_MARKERS = ("as soon as", "each time", "every time", "any time", "the moment", "the minute",
+            "the second", "whenever", "anytime", "when", "if", "once", "in case", "after")
+_WHO = (r"(?:i|you|someone|somebody|anyone|anybody|a person|people|we|they|he|she|the user|"
+        r"a user)")
+_PUT = (r"(?:put|puts|place|places|drop|drops|leave|leaves|set|sets|move|moves|bring|brings|"
+        r"stick|sticks|pop|pops|have put|has put|am putting|is putting|put down|set down|"
+        r"slide|slides|carry|carries|lay|lays|dump|dumps|return|returns|throw|throws|toss|"
+        r"tosses)")
+_SUBJECT_LEAD = re.compile(rf"^(?:there (?:is|are|has been|have been|is still|are still)|"
+                           rf"{_WHO} (?:ever )?{_PUT}|{_WHO} (?:see|sees|find|finds|notice|"
+                           rf"notices|spot|spots|detect|detects)|you (?:can )?(?:see|find|"
+                           rf"notice|spot|detect))\s+")
+_VERBISH = frozenset({"is", "are", "gets", "get", "goes", "go", "lands", "land", "appears",
+                      "appear", "enters", "enter", "shows", "show", "up", "ends", "end",
+                      "turns", "turn", "arrives", "arrive", "put", "placed", "left", "moved",
+                      "dropped", "set", "been", "has", "have", "had", "sits", "sit", "sat",
+                      "stays", "stay", "stayed", "remains", "remain", "remained", "still",
+                      "sitting", "standing", "stands", "stood", "rests", "resting", "rested",
+                      "lying", "lies", "comes", "come", "was", "were", "being", "getting",
+                      "ever", "back", "found", "seen", "detected", "spotted", "kept",
+                      "down", "again", "there", "anywhere", "somewhere", "inside", "winds",
+                      "wound", "pops", "popped", "turned"})
 _ANY_WORDS = frozenset({"something", "anything", "an object", "any object", "a thing",
-                        "anything at all", "stuff", "things", "objects", "it"})
+                        "anything at all", "stuff", "things", "objects", "any thing",
+                        "some object", "an item", "any item", "something new", "whatever",
+                        "any objects", "items", "any of the objects", "an object at all",
+                        "anything else", "any"})
+_PRONOUNS = frozenset({"it", "they", "them", "that", "this", "he", "she"})
+_NOW = re.compile(r"^(?:right now|now|immediately|once now|just once)(?:,|) (?P<act>.+)$")
+_JOINERS = re.compile(r"^(?:,\s*|then\s+|and\s+|so\s+|please\s+|robot\s+)+|(?:\s*,|\s+and|"
+                      r"\s+then|\s+please)+$")
 
 
 @dataclass(frozen=True)
@@ -59,44 +59,28 @@ class TriggerParse:
     action_text: str
     subject: str | None = None
     """The object the trigger is about, for "it" in the actions."""
+    subject_is_pronoun: bool = False
+    """The trigger said "it" ("... whenever it shows up in zone 1"): the subject is the
+    object the action names."""
 
 
-def seconds_of(text: str) -> float | None:
-    """ "15 seconds", "five minutes", "half a minute", "an hour" → seconds."""
-    t = re.sub(r"^(?:more than|over|at least|about|around) ", "", text.strip())
-    m = _DURATION.match(t)
-    if not m:
-        return None
-    if m.group("half"):
-        return 30.0 if "minute" in m.group("half") else 1800.0
-    unit = (m.group("unit") or "").rstrip("s") or "second"
-    unit = {"sec": "second", "min": "minute"}.get(unit, unit)
-    amount_text = m.group("n") or "one"
-    half = amount_text.endswith(" and a half")
-    amount = number(amount_text.removesuffix(" and a half"))
-    if amount is None:
-        return None
-    return (amount + (0.5 if half else 0.0)) * UNITS[unit]
+def _tokens(text: str) -> list[str]:
+    return text.replace(",", " , ").split()
 
 
-def clock_time(text: str) -> str | None:
-    """ "9 am", "9:30 pm", "noon", "21:15" → "HH:MM"."""
-    t = text.strip().replace(".", ":")
-    if t == "noon":
-        return "12:00"
-    if t == "midnight":
-        return "00:00"
-    m = re.fullmatch(r"(\d{1,2})(?::(\d{2}))?(?: ?(am|pm|o'clock))?", t)
-    if not m:
-        return None
-    hour, minute = int(m.group(1)), int(m.group(2) or 0)
-    if m.group(3) == "pm" and hour < 12:
-        hour += 12
-    if m.group(3) == "am" and hour == 12:
-        hour = 0
-    if hour > 23 or minute > 59:
-        return None
-    return f"{hour:02d}:{minute:02d}"
+def _join(tokens: list[str]) -> str:
+    return _JOINERS.sub("", " ".join(tokens).replace(" ,", ",")).strip(" ,")
+
+
+def time_trigger(span: TimeSpan) -> TimeTrigger | None:
+    """The TimeTrigger a delay, period or clock span means (None for a bare duration)."""
+    if span.kind == "delay" and span.seconds is not None:
+        return TimeTrigger(after_s=span.seconds)
+    if span.kind == "period" and span.seconds:
+        return TimeTrigger(every_s=span.seconds)
+    if span.kind == "clock" and span.at is not None:
+        return TimeTrigger(at=span.at, weekdays=span.weekdays)
+    return None
 
 
 class TriggerClassifier:
@@ -107,80 +91,126 @@ class TriggerClassifier:
 
     def classify(self, text: str) -> TriggerParse | None:
         """The trigger and action words, or None when the utterance is not a rule."""
-        for method in (self._zone_time, self._zone, self._time):
-            found = method(text)
-            if found is not None:
-                return found
+        toks = _tokens(text)
+        spans = scan(toks)
+        found = self._zone(toks, spans)
+        if found is not None:
+            return found
+        for span in spans:
+            trigger = time_trigger(span)
+            if trigger is None:
+                continue
+            action = _join(toks[:span.start] + [","] + toks[span.end:])
+            if action:
+                return TriggerParse(trigger, action)
         m = _NOW.match(text)
         return TriggerParse(NoTrigger(), m.group("act")) if m else None
 
-    def _time(self, text: str) -> TriggerParse | None:
-        for rx in (_AFTER, _AFTER_END):
-            m = rx.match(text)
-            if m and (s := seconds_of(f"{m.group('n')} {m.group('unit')}")) is not None:
-                return TriggerParse(TimeTrigger(after_s=s), m.group("act"))
-        for rx in (_AT, _AT_END):  # before "every": "every day at 9 am" is a time of day
-            m = rx.match(text)
-            if m and (at := clock_time(m.group("time"))) is not None:
-                days = _WEEKDAYS.get((m.group("days") or "").rstrip("s"), ())
-                return TriggerParse(TimeTrigger(at=at, weekdays=days), m.group("act"))
-        for rx in (_EVERY, _EVERY_END):
-            m = rx.match(text)
-            if m and (s := seconds_of(f"{m.group('n') or 'one'} {m.group('unit')}")):
-                return TriggerParse(TimeTrigger(every_s=s), m.group("act"))
+    # -- zone and dwell -------------------------------------------------------------------------
+    def _zone(self, toks: list[str], spans: list[TimeSpan]) -> TriggerParse | None:
+        starts = {s.start for s in spans if s.kind != "duration"}
+        for i in range(len(toks)):
+            if i in starts:
+                continue
+            marker = next((m for m in _MARKERS if toks[i:i + len(m.split())] == m.split()),
+                          None)
+            if marker is None:
+                continue
+            body = i + len(marker.split())
+            if marker == "after" and not re.match(rf"^{_WHO} ", " ".join(toks[body:])):
+                continue  # "after 2 minutes" is a delay; "after I put ..." a zone trigger
+            found = self._split(toks, i, body)
+            if found is not None:
+                return found
         return None
 
-    def _zone_time(self, text: str) -> TriggerParse | None:
-        m = _ZONE_TIME.match(text)
-        if not m:
-            return None
-        tail = _ZONE_TIME_FOR.match(m.group("rest"))
-        if not tail:
-            return None
-        where = self.resolver.place(tail.group("where"))
-        seconds = seconds_of(tail.group("dur"))
-        if where is None or seconds is None:
-            return None
-        what, category = self._subject(m.group("what"))
-        return TriggerParse(ZoneTimeTrigger(where=where, what=what, category=category,
-                                            seconds=seconds), tail.group("act"), what)
+    def _split(self, toks: list[str], i: int, body: int) -> TriggerParse | None:
+        """The trigger clause from `body` and the action around it."""
+        before = toks[:i]
+        ends = [k for k in range(body + 1, len(toks) + 1)
+                if k == len(toks) or toks[k] == "," or toks[k] == "then"
+                or starts_command(toks[k:])]
+        for k in ends:
+            clause = [t for t in toks[body:k] if t != ","]
+            after = toks[k:]
+            action_toks = before + [","] + after if before and after else before or after
+            parsed = self._clause(clause)
+            if parsed is None:
+                continue
+            where, subject, seconds = parsed
+            action = _join(action_toks)
+            wait = _leading_wait(action)
+            if wait is not None:
+                seconds, action = wait
+            if not action:
+                continue
+            what, category, pronoun = self._subject(subject)
+            trigger: ZoneTrigger = ZoneTimeTrigger(where=where, what=what, category=category,
+                                                   seconds=seconds) if seconds is not None \
+                else ZoneTrigger(where=where, what=what, category=category)
+            return TriggerParse(trigger, action, what, pronoun)
+        return None
 
-    def _zone(self, text: str) -> TriggerParse | None:
-        m = _ZONE.match(text)
-        if not m:
-            return None
-        where, act = self._place_prefix(m.group("rest"))
-        if where is None or not act:
-            return None
-        what, category = self._subject(m.group("what"))
-        return TriggerParse(ZoneTrigger(where=where, what=what, category=category), act, what)
+    def _clause(self, words: list[str]) -> tuple[str, str, float | None] | None:
+        """(place, subject words, dwell seconds) of "the mug is in zone 2 for 10 seconds"."""
+        seconds = None
+        for span in scan(words):
+            if span.kind in ("duration", "delay") and span.seconds is not None:
+                seconds = span.seconds
+                words = words[:span.start] + words[span.end:]
+                break
+        while words and words[-1] in ("again", "now", "anymore", "please", "still", "or",
+                                      "longer", "more", "so"):
+            words = words[:-1]
+        for j in range(len(words) - 1, -1, -1):
+            if words[j] not in ("in", "on", "at", "into", "onto", "inside", "to", "within"):
+                continue
+            where = self._place(" ".join(words[j + 1:]))
+            if where is None:
+                continue
+            subject = words[:j]
+            text = _SUBJECT_LEAD.sub("", " ".join(subject) + " ").strip()
+            subject = text.split()
+            while subject and subject[-1] in _VERBISH:
+                subject = subject[:-1]
+            return where, " ".join(subject), seconds
+        return None
 
-    def _place_prefix(self, rest: str) -> tuple[str | None, str]:
-        """The longest leading words that name a place, and the words after them."""
-        words = rest.replace(",", " , ").split()
-        for k in range(len(words), 0, -1):
-            place = self.resolver.place(" ".join(words[:k]))
-            if place is not None:
-                act = " ".join(words[k:]).lstrip(", ").removeprefix("then ").strip()
-                return place, act
-        return None, ""
+    def _place(self, text: str) -> str | None:
+        found = self.resolver.places(text)
+        return found[0] if len(found) == 1 else None
 
-    def _subject(self, words: str) -> tuple[str | None, str | None]:
-        """(object name, category) of the trigger's subject; (None, None) for anything."""
-        w = re.sub(r"^(?:the|a|an|any|some) ", "", words.strip())
-        if words.strip() in _ANY_WORDS or w in _ANY_WORDS:
-            return None, None
+    def _subject(self, words: str) -> tuple[str | None, str | None, bool]:
+        """(object name, category, pronoun?) of the trigger's subject; (None, None) for
+        anything."""
+        w = re.sub(r"^(?:the|a|an|any|some|my|your|one of the|any of the) ", "", words.strip())
+        if not w or words.strip() in _ANY_WORDS or w in _ANY_WORDS:
+            return None, None, False
+        if w in _PRONOUNS:
+            return None, None, True
         name = self.graph.resolve(w)
         if name is not None and name in self.graph.objects():
-            return name, None
+            return name, None, False
         phrase = parse_phrase(words, self.graph)
+        if phrase.name:
+            return phrase.name, None, False
         if phrase.category:
-            return None, phrase.category
+            return None, phrase.category, False
         if phrase.kind and not phrase.colors:
-            return None, phrase.kind
+            return None, phrase.kind, False
         found = self.resolver.candidates(phrase)
         if len(found) == 1:
-            return found[0], None
+            return found[0], None, False
         if phrase.colors and len(phrase.colors) == 1:
-            return None, phrase.colors[0]
-        return None, (phrase.kind or None)
+            return None, phrase.colors[0], False
+        return None, (phrase.kind or None), False
+
+
+def _leading_wait(action: str) -> tuple[float, str] | None:
+    """ "wait 10 seconds and then put it ..." at the start of the action: a dwell."""
+    toks = _tokens(action)
+    for span in scan(toks):
+        if span.start == 0 and span.kind == "delay" and span.seconds is not None and \
+                toks[0] == "wait":
+            return span.seconds, _join(toks[span.end:])
+    return None
