@@ -15,5 +15,6 @@ objects:
   - {name: bowl, aliases: [cereal bowl], kind: cup, color: blue, size: [0.075, 0.05], on: counter, at: [0.38, 0.05]}
   - {name: apple, kind: cylinder, color: red, size: [0.07, 0.07], on: counter, at: [0.66, 0.12], categories: [fruit, food]}
   - {name: lemon, kind: cylinder, color: yellow, size: [0.06, 0.06], on: tray, at: [0.45, 0.30], categories: [fruit, food]}
-  - {name: juice box, aliases: [juice], kind: box, color: orange, size: [0.05, 0.04, 0.10], on: counter, at: [0.32, -0.08], categories: [drinks]}
+  # A carton of juice, modelled as a bottle so that it can be poured from.
+  - {name: juice box, aliases: [juice, juice carton], kind: bottle, color: orange, size: [0.055, 0.12], on: counter, at: [0.32, -0.08], categories: [drinks], contains: juice}
   - {name: sponge, kind: sponge, color: green, size: [0.07, 0.05, 0.03], on: counter, at: [0.30, 0.20]}

@@ -36,6 +36,15 @@ def administer(monitor: RuleBook, intent: RuleAdminIntent) -> tuple[str, ErrorCo
     """Carry out a rule-admin intent; the reply, and an error code if it could not be done."""
     if intent.op == "list":
         return list_rules(monitor), None
+    if intent.rule == "all" and intent.op in ("enable", "disable", "remove"):
+        rules = monitor.rules()
+        if not rules:
+            return "You have no rules.", None
+        for r in rules:
+            {"enable": monitor.enable, "remove": monitor.remove}.get(
+                intent.op, lambda n: monitor.disable(n, "by request"))(r.name)
+        done = {"enable": "are on", "disable": "are off", "remove": "are removed"}[intent.op]
+        return f"All {len(rules)} rule{'s' if len(rules) != 1 else ''} {done}.", None
     name = find_rule(monitor, intent.rule)
     if name is None:
         return (f"I do not know which rule you mean by {intent.rule!r}. Say 'list my rules' "

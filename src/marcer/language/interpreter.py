@@ -31,7 +31,8 @@ _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|appr
                   r"sounds good|that's right|that is right|go ahead|confirm|affirmative|"
                   r"perfect|great|exactly|good)(?: .*)?$")
 _NO = re.compile(r"^(?:no|nope|nah|reject|cancel|never mind|nevermind|forget it|don't|do not|"
-                 r"discard)(?: (?:thanks|thank you|forget it|cancel it|never mind))?$")
+                 r"discard)(?: (?:thanks|thank you|forget it|cancel it|never mind|no|"
+                 r"please|do not|don't))*$")
 _COMMAND_START = re.compile(r"^(?:put|stack|move|pick|place|take|bring|build|make|pour|wipe|"
                             r"unstack|clear|when|whenever|if|every|in \w+|after|at|what|where|"
                             r"stop|wave|go|open|close|i want|disable|enable|delete|remove|grab|"
@@ -141,6 +142,12 @@ class Interpreter:
             return t
         if not any(c in self.graph.objects() for c in candidates):
             return _choose_place(t, candidates)
+        phrase = parse_phrase(t, self.graph)
+        resolver = Resolver(self.graph, Context())
+        fits = [c for c in resolver.candidates(phrase, self.graph.object(candidates[0]).kind)
+                if c in candidates]
+        if len(fits) == 1 and (phrase.size or phrase.colors or phrase.extremes or phrase.name):
+            return fits[0]
         resolver = Resolver(self.graph, self.context)
         descriptions = resolver.describe_choice(candidates)
         for name, desc in zip(candidates, descriptions, strict=True):

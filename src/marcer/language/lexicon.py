@@ -119,13 +119,15 @@ CONTRACTIONS: dict[str, str] = {
     "you've": "you have", "whats": "what is", "wheres": "where is",
     "theres": "there is", "thats": "that is", "dont": "do not", "id": "i would",
     "im": "i am", "ive": "i have", "it'd": "it would", "that'd": "that would",
-    "you'd": "you would", "let's": "let us",
+    "you'd": "you would", "let's": "let us", "nothing's": "nothing is",
+    "something's": "something is", "anything's": "anything is", "everything's": "everything is",
+    "whatever's": "whatever is", "who's": "who is", "how's": "how is", "one's": "one is",
 }
 
 
 # "... can you put it on the shelf": a request wrapped round a verb in mid-sentence.
 _REQUEST = re.compile(r" (?:could you|can you|would you|will you|i want you to|i would like you "
-                      r"to|i need you to|you can|you could|i would like you to go and) (?=\w)")
+                      r"to|i need you to|i would like you to go and) (?=\w)")
 
 
 def normalize(text: str) -> str:
@@ -137,7 +139,7 @@ def normalize(text: str) -> str:
     t = re.sub(r"[a-z']+", lambda m: CONTRACTIONS.get(m.group(0), m.group(0)), t)
     t = re.sub(r"(\d)\.(\d)", r"\1<dot>\2", t)
     t = re.sub(r"(\d):(\d)", r"\1<colon>\2", t)
-    t = re.sub(r"[.;!?]+(\s|$)", r" , ", t)
+    t = re.sub(r"[.;:!?]+(\s|$)", r" , ", t)
     t = re.sub(r"\s*,\s*", " , ", t)
     t = re.sub(r"[^a-z0-9' <>,]+", " ", t).replace("<dot>", ".").replace("<colon>", ":")
     t = re.sub(r"(?<=[a-z])'s\b", " 's", t)  # possessive kept apart from the noun

@@ -21,10 +21,10 @@ from marcer.language.reference import Phrase, ReferenceError_, Resolver, parse_p
 from marcer.language.verbs import PARTICLES, Frame, starts_command, verb_at
 from marcer.planning.goals import Goal, Literal
 
-_SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after which|next|"
+_SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after which|"
                        r"once that is done|once you are done|when you are done(?: with that)?|"
                        r"and when you are done(?: with that)?|once done|and finally|finally|"
-                       r"followed by|and also|and last|lastly)(?:,\s*|\s)")
+                       r"followed by|and also|and last|lastly|, next)(?:,\s*|\s)")
 _OPENERS = re.compile(r"^(?:and |then |first |firstly |next |finally |lastly |also |start by |"
                       r"to start |begin by |after that |afterwards )+")
 _DECLARE_LEAD = re.compile(
@@ -120,6 +120,12 @@ class CommandParser:
         tower = self._tower_sentence(t)
         if tower is not None:
             return tower
+        m = re.match(r"^(?P<np>[^,]+), (?P<rest>.+)$", t)
+        if m is not None and not starts_command(m.group("np").split()) and \
+                starts_command(m.group("rest").split()) and \
+                re.search(r"\b(?:it|that|this|them)\b", m.group("rest")):
+            self.one(m.group("np"))  # "the juice box, pop that on the tray": "that" is it
+            t = m.group("rest")
         steps = [self._clause(c) for c in split_clauses(t)]
         return _combine(steps)
 
@@ -143,7 +149,7 @@ class CommandParser:
                 return self._frame(f"{m.group('rest')} with {m.group('tool')}")
             return self._wipe(m.group("surface"), m.group("tool"))
         found = verb_at(words)
-        if found is not None and not (found[0].words in ("have", "let", "get")
+        if found is not None and not (found[0].words in ("have", "let", "get", "make")
                                       and self._declarative(c) is not None):
             return self._frame(c)
         declared = self._declarative(c)
@@ -196,7 +202,8 @@ class CommandParser:
         if frame is Frame.PUT_DOWN or (frame is Frame.PLACE and re.search(r" down$", rest)):
             return self._put_down(rest)
         if _split_source(rest) is not None and re.search(r" off(?: of)? ", f" {rest} ") and \
-                frame in (Frame.PICK, Frame.PLACE):
+                frame in (Frame.PICK, Frame.PLACE) and \
+                _source_as_relation(rest, self.r, keep_destination=True) == rest:
             return self._unstack(rest)
         if frame is Frame.PICK:
             return self._pick(rest, prefer_whole=True)
@@ -303,18 +310,20 @@ class CommandParser:
         reverse = bool(re.search(r"\bfrom (?:the )?top (?:to (?:the )?bottom|down)\b", text))
         text = re.sub(r",? from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
         slots: dict[str, str] = {}
-        item = r"(?P<x>(?:the )?(?:(?!\b(?:and|with|then)\b)[\w]+ ?){1,4}?)"
-        for role, rx in (("bottom", rf"{item} (?:at the bottom|as the base|as the bottom|"
-                                    rf"on the bottom|at the base)"),
-                         ("top", rf"{item} (?:on top|at the top|as the top)"),
-                         ("middle", rf"{item} in the middle")):
-            m = re.search(rx, text)
-            if m is not None:
-                slots[role] = m.group("x").strip()
-                text = (text[:m.start()] + "," + text[m.end():])
-        parts = [p.strip() for p in re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b",
-                                              text) if p.strip() and p.strip() not in ("the",)]
-        parts = [re.sub(r"^(?:the |then |and )", "", p) for p in parts]
+        parts: list[str] = []
+        for part in re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text):
+            p = re.sub(r"^(?:the |then |and )", "", part.strip())
+            if not p or p == "the":
+                continue
+            m = re.fullmatch(r"(?P<x>.+?) (?P<role>at the bottom|as the base|as the bottom|"
+                             r"on the bottom|at the base|on top|at the top|as the top|"
+                             r"in the middle)", p)
+            if m is None:
+                parts.append(p)
+                continue
+            role = m.group("role")
+            slots["top" if "top" in role else "middle" if "middle" in role else "bottom"] = \
+                m.group("x")
         kind = None
         names: list[str] = []
         fixed = {k: self.one(v, inherit="block") for k, v in slots.items()}
@@ -357,9 +366,9 @@ class CommandParser:
                 src_text = re.sub(r"^(?:some of |some |a little of |a bit of )", "", src_text)
         src_text = re.sub(r"^(?:the )?(?:water|liquid|juice|milk) (?:from|in|out of) ", "",
                           src_text.strip())
-        source = self.one(src_text, kinds=("bottle", "cup", "box")) if src_text \
+        target = self.one(dst, kinds=("cup", "bottle"))  # first: "pour the juice into it"
+        source = self.one(src_text, kinds=("bottle", "cup")) if src_text \
             else self._liquid()
-        target = self.one(dst, kinds=("cup", "bottle"))
         if source == target:
             raise ParseError(ErrorCode.SAME_OBJECT, source)
         home = self.g.support_of(source) or self._main_table()
@@ -367,11 +376,11 @@ class CommandParser:
                               Action("place", home)))
 
     def _names_object(self, text: str) -> bool:
+        """Whether the words name an object (asked without changing what "it" means)."""
         try:
-            self.one(text)
-        except ParseError as exc:
-            return exc.code is ErrorCode.AMBIGUOUS_REFERENCE
-        return True
+            return bool(self.r.candidates(self._phrase(text)))
+        except ReferenceError_:
+            return False
 
     def _liquid(self) -> str:
         full = [o.name for o in self.g.spec.objects if o.contains and o.name in self.g.objects()]
@@ -622,8 +631,8 @@ def _split_source(rest: str) -> tuple[str, str] | None:
 def _source_as_relation(text: str, resolver: Resolver, keep_destination: bool = False) -> str:
     """ "the block from the yellow one to the table" → "the block on the yellow one to ...":
     a source phrase identifies the object, as a support relation."""
-    m = re.match(r"^(?P<a>.+?) (?:from|off of|off|out of) (?P<b>.+?)(?P<dest> (?:on|in|to|at) "
-                 r".+)?$", text)
+    m = re.match(r"^(?P<a>.+?) (?:from|off of|off|out of) (?P<b>.+?)(?: and)?(?P<dest> (?:on|in|"
+                 r"to|at) .+)?$", text)
     if m is None or (keep_destination and not m.group("dest")):
         return text
     b = m.group("b")

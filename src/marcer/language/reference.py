@@ -34,7 +34,8 @@ _PLACE_SYNONYMS = {"upper": "top", "lower": "bottom", "higher": "top", "bench": 
                    "worktop": "counter", "desk": "table", "surface": "table"}
 # "on the far left", "in the middle", "at the back": absolute phrases, never a relation.
 _ABSOLUTE = re.compile(r"\b(?:on|in|at|to|from) (?:the )?(?:(far|very) )?(left|right|back|front|"
-                       r"middle|top|bottom)(?: hand)?(?: side| stack| end| edge)?\b(?! of\b)")
+                       r"middle|top|bottom)(?: hand)?(?: side| stack| end| edge)?\b(?! of\b)"
+                       r"(?! (?:table|shelf|tray|counter|area|board)s?\b)")
 # Superlatives measured from the robot or from another object, not from the person.
 _FROM_ROBOT = re.compile(r"\b(?P<sup>nearest|closest|farthest|furthest)(?: to| from)? (?:you|the "
                          r"robot|yourself|your base|your arm|the arm)\b")

@@ -16,16 +16,18 @@ from marcer.errors import ErrorCode
 from marcer.language.intents import ActionsIntent, GoalIntent
 from marcer.language.parser import CommandParser, ParseError
 from marcer.language.reference import Resolver
+from marcer.planning.goals import Goal
 from marcer.rules.model import Trigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.scene.graph import SceneGraph
 
 LOOP_VAR = "obj"
 
 
-_MOVE_ALL = re.compile(r"^(?:put|move|bring|take|stack|carry) (?P<what>anything|everything|"
-                       r"something|whatever|all(?: of)?(?: the)?(?: [a-z]+)?|any [a-z]+|"
-                       r"every [a-z]+|the [a-z]+s)(?: that is| that's| which is|)? (?:in|on|"
-                       r"from) (?P<src>.+?) (?:on|in|to) (?P<dst>.+)$")
+_MOVE_ALL = re.compile(r"^(?:put|move|bring|take|stack|carry|clear out|clear|shift|get|"
+                       r"transfer|set) (?P<what>anything|everything|something|whatever|"
+                       r"all(?: of)?(?: the)?(?: [a-z]+)?|any [a-z]+|every [a-z]+|the [a-z]+s)"
+                       r"(?: that is| that's| which is| is| are| that are|)? (?:in|on|from|off) "
+                       r"(?P<src>.+?) (?:on|in|to) (?P<dst>.+)$")
 
 
 @dataclass(frozen=True)
@@ -76,17 +78,24 @@ def parse_actions(text: str, graph: SceneGraph, resolver: Resolver,
         resolver.remember(stand_in)
     intent = CommandParser(resolver).parse(text)
     if isinstance(intent, ActionsIntent):
-        return list(intent.actions), stand_in
+        actions = [a for step in intent.actions for a in (
+            _moves(step.goal) if step.op == "achieve" and step.goal is not None else [step])]
+        return actions, stand_in
     if not isinstance(intent, GoalIntent):
         raise ParseError(ErrorCode.NOT_UNDERSTOOD, text)
+    return _moves(intent.goal), stand_in
+
+
+def _moves(goal: Goal) -> list[Action]:
+    """A placement goal as the rule program's pick / place calls."""
     actions: list[Action] = []
-    for lit in intent.goal.literals:
+    for lit in goal.literals:
         if lit.negated or lit.predicate not in ("on", "in", "holding"):
             raise ParseError(ErrorCode.NOT_UNDERSTOOD, f"a rule that makes {lit} true")
         actions.append(Action("pick", lit.args[0]))
         if lit.predicate != "holding":
             actions.append(Action("place", lit.args[1]))
-    return actions, stand_in
+    return actions
 
 
 def _slug(text: str) -> str:

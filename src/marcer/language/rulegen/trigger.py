@@ -12,6 +12,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from marcer.language.lexicon import KIND_WORDS
 from marcer.language.reference import Resolver, parse_phrase
 from marcer.language.timeexpr import TimeSpan, scan
 from marcer.language.verbs import starts_command
@@ -91,6 +92,9 @@ class TriggerClassifier:
 
     def classify(self, text: str) -> TriggerParse | None:
         """The trigger and action words, or None when the utterance is not a rule."""
+        text = re.sub(r"\b(?:once|one time) (?:an?|per|each|every) (second|minute|hour|day)\b",
+                      r"every \1", text)
+        text = re.sub(r"\bevery (minute|hour) and a half\b", r"every one and a half \1s", text)
         toks = _tokens(text)
         spans = scan(toks)
         found = self._zone(toks, spans)
@@ -117,8 +121,12 @@ class TriggerClassifier:
             if marker is None:
                 continue
             body = i + len(marker.split())
-            if marker == "after" and not re.match(rf"^{_WHO} ", " ".join(toks[body:])):
+            rest = " ".join(toks[body:])
+            if marker == "after" and not re.match(rf"^{_WHO} ", rest):
                 continue  # "after 2 minutes" is a delay; "after I put ..." a zone trigger
+            if re.match(r"^(?:you are|you have|that is|it is|you|this is|i am) (?:done|"
+                        r"finished|through|ready)\b", rest):
+                continue  # "when you are done with that, ...": a sequence, not a trigger
             found = self._split(toks, i, body)
             if found is not None:
                 return found
@@ -188,6 +196,20 @@ class TriggerClassifier:
             return None, None, False
         if w in _PRONOUNS:
             return None, None, True
+        indefinite = re.match(r"^(?:a|an|any|some|one of the|any of the) ", words.strip())
+        if indefinite and w in KIND_WORDS:
+            return None, KIND_WORDS[w], False  # "a bottle": any bottle, not the one named so
+        name = self.graph.resolve(w)
+        if name is not None and name in self.graph.objects():
+            return name, None, False
+        kind = KIND_WORDS.get(w) or KIND_WORDS.get(w.split()[-1]) if len(w.split()) == 1 \
+            else None
+        if kind is not None:
+            # "a bottle" is any bottle; "the can" is the one can there is, else any can.
+            found = self.graph.objects(kind=kind)
+            if indefinite or len(found) != 1:
+                return None, kind, False
+            return found[0], None, False
         name = self.graph.resolve(w)
         if name is not None and name in self.graph.objects():
             return name, None, False
