@@ -32,19 +32,28 @@ def list_rules(monitor: RuleBook) -> str:
     return f"You have {len(rules)} rule{'s' if len(rules) != 1 else ''}. " + " ".join(lines)
 
 
+def _administer_all(monitor: RuleBook, op: str) -> str:
+    """ "Remove every rule", "switch all my rules off"."""
+    rules = monitor.rules()
+    if not rules:
+        return "You have no rules."
+    for r in rules:
+        if op == "enable":
+            monitor.enable(r.name)
+        elif op == "disable":
+            monitor.disable(r.name, "by request")
+        else:
+            monitor.remove(r.name)
+    done = {"enable": "are on", "disable": "are off", "remove": "are removed"}[op]
+    return f"All {len(rules)} rule{'s' if len(rules) != 1 else ''} {done}."
+
+
 def administer(monitor: RuleBook, intent: RuleAdminIntent) -> tuple[str, ErrorCode | None]:
     """Carry out a rule-admin intent; the reply, and an error code if it could not be done."""
     if intent.op == "list":
         return list_rules(monitor), None
     if intent.rule == "all" and intent.op in ("enable", "disable", "remove"):
-        rules = monitor.rules()
-        if not rules:
-            return "You have no rules.", None
-        for r in rules:
-            {"enable": monitor.enable, "remove": monitor.remove}.get(
-                intent.op, lambda n: monitor.disable(n, "by request"))(r.name)
-        done = {"enable": "are on", "disable": "are off", "remove": "are removed"}[intent.op]
-        return f"All {len(rules)} rule{'s' if len(rules) != 1 else ''} {done}.", None
+        return _administer_all(monitor, intent.op), None
     name = find_rule(monitor, intent.rule)
     if name is None:
         return (f"I do not know which rule you mean by {intent.rule!r}. Say 'list my rules' "

@@ -20,8 +20,8 @@ _OPS = {"enable": "enable", "turn on": "enable", "switch on": "enable", "activat
 _OP = "|".join(sorted(_OPS, key=len, reverse=True))
 _PARTICLE_OPS = {"on": "enable", "off": "disable", "back on": "enable"}
 # A reference to a rule: "rule 2", "the first rule", "all my rules", "the shelf rule".
-_RULE = (r"(?:the |my )?(?:rule (?:number )?(?P<num>\w+)|(?P<ord>\w+) rule|(?P<all>all|every|"
-         r"each)(?: of)?(?: the| my)? rules?|(?P<words>.+?) rule|rule about (?P<about>.+?))")
+_RULE = (r"(?:the |my )?(?:(?P<all>all|every|each)(?: of)?(?: the| my)? rules?|rule (?:number )?"
+         r"(?P<num>\w+)|(?P<ord>\w+) rule|(?P<words>.+?) rule|rule about (?P<about>.+?))")
 _TAIL = r"(?: (?:again|please|for now|for me|now|as well|too))*$"
 _ADMIN = re.compile(rf"^(?P<op>{_OP}) {_RULE}{_TAIL}")
 _ADMIN_AFTER = re.compile(rf"^(?P<verb>turn|switch|put|set) {_RULE} (?P<part>back on|on|off)"

@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import yaml
@@ -38,9 +39,23 @@ class Outcome:
     ms: float
 
 
-def load_corpus() -> list[Entry]:
-    """The corpus shipped with the package."""
-    text = resources.files("marcer.bench").joinpath("data/language_corpus.yaml").read_text()
+CORPORA = ("templates", "unseen")
+"""`templates`: generated from the parser's own templates (a regression floor); `unseen`:
+written from situations before the parser was built, frozen (tests/language/unseen.yaml)."""
+
+
+def corpus_path(name: str) -> Path:
+    """Where a corpus lives: the package's data, or the checkout's frozen test set."""
+    if name == "templates":
+        return Path(str(resources.files("marcer.bench").joinpath("data/language_corpus.yaml")))
+    if name == "unseen":
+        return examples_dir().parent / "tests" / "language" / "unseen.yaml"
+    raise ValueError(f"unknown language corpus {name!r} (known: {', '.join(CORPORA)})")
+
+
+def load_corpus(name: str = "templates") -> list[Entry]:
+    """A corpus's entries: `templates` (shipped with the package) or `unseen`."""
+    text = corpus_path(name).read_text()
     return [Entry(e["category"], e["scene"], e["text"], e["expect"], tuple(e.get("before", ())))
             for e in yaml.safe_load(text)]
 

@@ -121,7 +121,7 @@ CONTRACTIONS: dict[str, str] = {
     "im": "i am", "ive": "i have", "it'd": "it would", "that'd": "that would",
     "you'd": "you would", "let's": "let us", "nothing's": "nothing is",
     "something's": "something is", "anything's": "anything is", "everything's": "everything is",
-    "whatever's": "whatever is", "who's": "who is", "how's": "how is", "one's": "one is",
+    "whatever's": "whatever is", "how's": "how is", "one's": "one is",
 }
 
 

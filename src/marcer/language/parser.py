@@ -440,8 +440,9 @@ class CommandParser:
         errors: list[tuple[bool, ParseError]] = []
         words = clause.split()
         for i, w in enumerate(words):
-            if w not in _PLACE_PREPS or i == 0 or i == len(words) - 1:
-                continue
+            if w not in _PLACE_PREPS or i == 0 or i == len(words) - 1 or \
+                    words[i - 1] in ("closest", "nearest", "next", "close", "near"):
+                continue  # "the snack closest to the bottle": "to" belongs to the noun
             a_words = words[:i]
             while len(a_words) > 1 and a_words[-1] in PARTICLES and a_words[-2] != "the":
                 a_words = a_words[:-1]

@@ -241,7 +241,8 @@ class Resolver:
     def _candidates(self, phrase: Phrase, inherit_kind: str | None) -> list[str]:
         g = self.graph
         if phrase.name:
-            return [phrase.name] if phrase.name in g.objects() else []
+            named = [phrase.name] if phrase.name in g.objects() else []
+            return self._related(named, *phrase.relation) if phrase.relation and named else named
         if phrase.pronoun == "it":
             last = self.context.last
             return [last] if last in g.objects() else []

@@ -188,6 +188,23 @@ class TriggerClassifier:
         found = self.resolver.places(text)
         return found[0] if len(found) == 1 else None
 
+    def _kind_subject(self, words: str, w: str) -> tuple[str | None, str | None, bool] | None:
+        """ "a bottle" is any bottle (even where one object is named "bottle"); "the can" is
+        the one can there is, else any can; a name is that object."""
+        indefinite = re.match(r"^(?:a|an|any|some|one of the|any of the) ", words)
+        if indefinite and w in KIND_WORDS:
+            return None, KIND_WORDS[w], False
+        name = self.graph.resolve(w)
+        if name is not None and name in self.graph.objects():
+            return name, None, False
+        kind = KIND_WORDS.get(w)
+        if kind is None:
+            return None
+        found = self.graph.objects(kind=kind)
+        if indefinite or len(found) != 1:
+            return None, kind, False
+        return found[0], None, False
+
     def _subject(self, words: str) -> tuple[str | None, str | None, bool]:
         """(object name, category, pronoun?) of the trigger's subject; (None, None) for
         anything."""
@@ -196,23 +213,9 @@ class TriggerClassifier:
             return None, None, False
         if w in _PRONOUNS:
             return None, None, True
-        indefinite = re.match(r"^(?:a|an|any|some|one of the|any of the) ", words.strip())
-        if indefinite and w in KIND_WORDS:
-            return None, KIND_WORDS[w], False  # "a bottle": any bottle, not the one named so
-        name = self.graph.resolve(w)
-        if name is not None and name in self.graph.objects():
-            return name, None, False
-        kind = KIND_WORDS.get(w) or KIND_WORDS.get(w.split()[-1]) if len(w.split()) == 1 \
-            else None
-        if kind is not None:
-            # "a bottle" is any bottle; "the can" is the one can there is, else any can.
-            found = self.graph.objects(kind=kind)
-            if indefinite or len(found) != 1:
-                return None, kind, False
-            return found[0], None, False
-        name = self.graph.resolve(w)
-        if name is not None and name in self.graph.objects():
-            return name, None, False
+        by_kind = self._kind_subject(words.strip(), w)
+        if by_kind is not None:
+            return by_kind
         phrase = parse_phrase(words, self.graph)
         if phrase.name:
             return phrase.name, None, False
