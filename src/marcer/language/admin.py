@@ -58,12 +58,8 @@ def _ref(m: re.Match[str]) -> str | None:
         word = m.group(key)
         if word is None:
             continue
-        if word.isdigit():
-            return word
-        if word in ORDINALS:
-            return str(ORDINALS[word])
-        if word in NUMBER_WORDS and word not in ("a", "an"):
-            return str(NUMBER_WORDS[word])
+        if (n := _count(word)) is not None:
+            return n
         if key == "ord":
             return word if word not in ("the", "a", "this", "that", "my") else None
         return None
@@ -79,6 +75,11 @@ def _position(word: str) -> str | None:
         return "top"
     if word in ("bottom", "last", "end", "back"):
         return "bottom"
+    return _count(word)
+
+
+def _count(word: str) -> str | None:
+    """ "2", "two", "second" → "2"."""
     if word.isdigit():
         return word
     if word in ORDINALS:

@@ -24,6 +24,7 @@ from marcer.language.intents import (
 from marcer.language.lexicon import normalize, strip_wake_word
 from marcer.language.parser import CommandParser, ParseError
 from marcer.language.reference import Context, Resolver, parse_phrase
+from marcer.language.verbs import starts_command
 from marcer.language.rulegen import draft_rule
 from marcer.scene.graph import SceneGraph
 
@@ -33,10 +34,9 @@ _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|appr
 _NO = re.compile(r"^(?:no|nope|nah|reject|cancel|never mind|nevermind|forget it|don't|do not|"
                  r"discard)(?: (?:thanks|thank you|forget it|cancel it|never mind|no|"
                  r"please|do not|don't))*$")
-_COMMAND_START = re.compile(r"^(?:put|stack|move|pick|place|take|bring|build|make|pour|wipe|"
-                            r"unstack|clear|when|whenever|if|every|in \w+|after|at|what|where|"
-                            r"stop|wave|go|open|close|i want|disable|enable|delete|remove|grab|"
-                            r"set|drop|lift|get|shift|pop|move)\b")
+_NEW_SENTENCE = frozenset({"when", "whenever", "if", "every", "in", "after", "at", "what",
+                           "where", "which", "i", "disable", "enable", "delete", "rename"})
+"""First words that start a new command rather than answer "which one?"."""
 _CHOICE_LEAD = re.compile(r"^(?:i mean |i meant |i said |no |sorry |oh |um |the one |it is |"
                           r"that is |on |in |onto |to |put it on |put it in )+")
 
@@ -134,7 +134,8 @@ class Interpreter:
         return self._intent(completed, completed)
 
     def _choose(self, text: str, candidates: list[str]) -> str | None:
-        if len(text.split()) > 7 or _COMMAND_START.match(text):
+        words = text.split()
+        if len(words) > 7 or starts_command(words) or words[0] in _NEW_SENTENCE:
             return None  # a new command, not an answer
         t = _CHOICE_LEAD.sub("", text).removeprefix("the ").strip()
         t = re.sub(r" (?:one|please|thanks|instead)$", "", t)

@@ -103,9 +103,9 @@ class CommandParser:
         self.r = resolver
         self.g = resolver.graph
         self._top: str | None = None
+        """The object the last clause put on top of something ("... then X on top")."""
         self._it: str | None = None
         """What "it" meant before the clause's own objects were resolved."""
-        """The object the last clause put on top of something ("... then X on top")."""
 
     def parse(self, text: str) -> Intent:
         """The intent of a normalised command, or ParseError."""
@@ -149,12 +149,14 @@ class CommandParser:
                 return self._frame(f"{m.group('rest')} with {m.group('tool')}")
             return self._wipe(m.group("surface"), m.group("tool"))
         found = verb_at(words)
-        if found is not None and not (found[0].words in ("have", "let", "get", "make")
-                                      and self._declarative(c) is not None):
-            return self._frame(c)
-        declared = self._declarative(c)
+        # "make sure the box is on the shelf", "get the mug onto the tray": a verb that
+        # also starts a declarative
+        declared = self._declarative(c) if found is None or found[0].words in ("get", "make") \
+            else None
         if declared is not None:
             return declared
+        if found is not None:
+            return self._frame(c)
         relations = self._relations(c)
         if relations is not None:
             return relations
@@ -578,17 +580,13 @@ def split_clauses(text: str) -> list[str]:
         start = 0
         for i in range(1, len(words)):
             prev = words[i - 1]
+            said = words[start:i - 1] if prev in ("and", ",") else words[start:i]
             if (prev in ("and", ",") or prev.endswith(",")) and starts_command(words[i:]) \
-                    and _complete(words[start:i - 1] if prev in ("and", ",") else words[start:i]):
+                    and len(said) >= 2:  # a verb and something after it
                 out.append(" ".join(words[start:i]).rstrip(" ,").removesuffix(" and"))
                 start = i
         out.append(" ".join(words[start:]))
     return [o.strip(" ,") for o in out if o.strip(" ,")]
-
-
-def _complete(words: list[str]) -> bool:
-    """Whether a clause has said enough to stand alone (a verb and something after it)."""
-    return len(words) >= 2
 
 
 def _combine(steps: list[GoalIntent | ActionsIntent]) -> Intent:
@@ -622,11 +620,7 @@ def _split_source(rest: str) -> tuple[str, str] | None:
     """ "A off B" / "A from B" → (A, B)."""
     m = re.match(r"^(?P<a>.+?) (?:off of|off|from|out of|away from)(?: the top of)? (?P<b>.+)$",
                  rest)
-    if m is None:
-        if re.match(r"^.+ off$", rest):
-            return None
-        return None
-    return m.group("a"), m.group("b")
+    return None if m is None else (m.group("a"), m.group("b"))
 
 
 def _source_as_relation(text: str, resolver: Resolver, keep_destination: bool = False) -> str:
