@@ -24,8 +24,8 @@ from marcer.language.intents import (
 from marcer.language.lexicon import normalize, strip_wake_word
 from marcer.language.parser import CommandParser, ParseError
 from marcer.language.reference import Context, Resolver, parse_phrase
-from marcer.language.verbs import starts_command
 from marcer.language.rulegen import draft_rule
+from marcer.language.verbs import starts_command
 from marcer.scene.graph import SceneGraph
 
 _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|approved|do it|"
