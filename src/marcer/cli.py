@@ -7,13 +7,33 @@ import json
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from rich.console import Console
+# Each sub-command imports what it needs inside its own function: `marcer --help` and the
+# commands that do not simulate never load pybullet, viser, rospy or the audio libraries.
+if TYPE_CHECKING:
+    from rich.console import Console
 
-from marcer.config import Settings, load_settings
+    from marcer.config import Settings
 
-err = Console(stderr=True)
 EXIT_OK, EXIT_FAILED, EXIT_UNUSABLE = 0, 1, 2
+
+
+class _Stderr:
+    """Rich's console on stderr, made at its first message (importing rich takes ~30 ms)."""
+
+    _console: Console | None = None
+
+    def print(self, *objects: Any, **kwargs: Any) -> None:
+        """Print to stderr as `rich.console.Console.print` does."""
+        if self._console is None:
+            from rich.console import Console
+
+            self._console = Console(stderr=True)
+        self._console.print(*objects, **kwargs)
+
+
+err = _Stderr()
 
 
 def _print_json(obj: object) -> None:
@@ -79,6 +99,8 @@ def _overrides(args: argparse.Namespace) -> dict[str, object]:
 
 def _scenario_settings(args: argparse.Namespace) -> Settings:
     """Settings from the config file and environment, with the command line's overrides."""
+    from marcer.config import load_settings
+
     return load_settings().merged(**_overrides(args))
 
 
@@ -199,6 +221,7 @@ def _print_plan(out: dict[str, object], as_json: bool) -> None:
 
 def cmd_interpret(args: argparse.Namespace) -> int:
     """Print what utterances mean over a scene, without moving any robot."""
+    from marcer.config import load_settings
     from marcer.language.interpreter import Interpreter
     from marcer.scene.graph import SceneGraph
     from marcer.scene.spec import SceneError, load_scene
@@ -257,8 +280,13 @@ def cmd_say_test(args: argparse.Namespace) -> int:
     return say_test(args)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand."""
+# Importing the rule stack costs more than the rest of `marcer --help`: other commands list
+# `rules` by this help alone (kept equal to marcer.rules.commands' own, which a test checks).
+RULES_HELP = "manage stored rules, check rule programs"
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; given the chosen command, `rules` is only named unless it is chosen."""
     from marcer.bench import SUITES
 
     parser = argparse.ArgumentParser(prog="marcer", description=__doc__)
@@ -350,9 +378,12 @@ def build_parser() -> argparse.ArgumentParser:
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
     bench.set_defaults(func=cmd_bench)
 
-    from marcer.rules.commands import add_parser as add_rules_parser
+    if command in (None, "rules"):
+        from marcer.rules.commands import add_parser as add_rules_parser
 
-    add_rules_parser(sub, cmd_rules)  # list show enable disable remove move export import check
+        add_rules_parser(sub, cmd_rules)  # list show enable disable remove move export import check
+    else:
+        sub.add_parser("rules", help=RULES_HELP)
     from marcer.ros.commands import add_parser as add_ros_parser
     from marcer.ros.commands import cmd_ros
 
@@ -362,7 +393,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `marcer` command."""
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    # The top level has no options but --help, so the first other word is the command.
+    command = next((a for a in argv if not a.startswith("-")), "")
+    args = build_parser(command).parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import importlib
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -59,7 +60,40 @@ class BenchOptions:
 
 
 SuiteFn = Callable[[BenchOptions, Progress], list[Metric]]
-SUITES: Registry[SuiteFn] = Registry("benchmark suite")
+
+
+class LazySuites(Registry[SuiteFn]):
+    """Suites by name, each module imported at its first lookup: listing names imports nothing."""
+
+    def __init__(self, modules: Mapping[str, str]):
+        super().__init__("benchmark suite")
+        # Suites pull in pybullet, viser, rospy or audio; `marcer --help` must not pay for that.
+        self._modules = dict(modules)
+
+    def get(self, name: str) -> SuiteFn:
+        """The suite for a name, importing its module the first time; a KeyError names the rest."""
+        if name not in self:
+            raise KeyError(f"unknown {self.what} {name!r} (known: {', '.join(self.names())})")
+        if not super().__contains__(name):
+            importlib.import_module(self._modules[name])
+        return super().get(name)
+
+    def names(self) -> list[str]:
+        """Every suite name, imported or not, sorted."""
+        return sorted(set(self._modules) | set(super().__iter__()))
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._modules or super().__contains__(name)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names())
+
+    def __len__(self) -> int:
+        return len(self.names())
+
+
+SUITES = LazySuites({name: f"marcer.bench.{name}" for name in (
+    "language", "manipulation", "perception", "planning", "ros", "rules", "sim", "speech", "ui")})
 
 
 def suite(name: str) -> Callable[[SuiteFn], SuiteFn]:
