@@ -13,3 +13,14 @@ def test_rules_suite_quick() -> None:
     assert set(ticks) == {10, 100} and ticks[100] < 5.0
     latency = next(m for m in metrics if m.name == "trigger_to_dispatch_ticks")
     assert latency.value < 1
+
+
+def test_rules_suite_reports_tails_and_load_time_per_size() -> None:
+    metrics = SUITES["rules"](BenchOptions(quick=True), Progress())
+    for name in ("tick_ms_p99", "tick_cpu_ms_p99", "load_seconds"):
+        rows = {m.params["rules"]: m for m in metrics if m.name == name}
+        assert set(rows) == {10, 100}, name
+        assert all(m.value >= 0 for m in rows.values())
+    med = {m.params["rules"]: m.value for m in metrics if m.name == "tick_ms"}
+    p99 = {m.params["rules"]: m.value for m in metrics if m.name == "tick_ms_p99"}
+    assert all(p99[n] >= med[n] for n in med)

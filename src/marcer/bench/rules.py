@@ -1,6 +1,8 @@
-"""Benchmark suite `rules`: Rule Monitor tick cost for 10 / 100 / 1000 enabled rules of
-mixed triggers on a 30-object scene, sandbox validation time per program, and the latency
-from a trigger becoming true to its action list reaching the dispatcher."""
+"""Benchmark suite `rules`: Rule Monitor tick cost for 10 / 1000 / 10 000 enabled rules of
+mixed triggers (zone, zone_time, periodic, delay, time of day) on a 30-object scene where a
+person moves blocks, the time to load them from the store, sandbox validation time per
+program, and the latency from a trigger becoming true to its action list reaching the
+dispatcher. The runner adds the suite's peak RSS."""
 
 from __future__ import annotations
 
@@ -91,13 +93,16 @@ def _move(graph: SceneGraph, name: str, xy: tuple[float, float]) -> None:
     graph.update(dets)
 
 
-def _tick_costs(n: int, ticks: int, seed: int,
-                store: RuleStore | None) -> tuple[list[float], list[float]]:
+def _stored_monitor(store: RuleStore, rules: list[Rule]) -> RuleMonitor:
+    """A monitor started on a store that already holds the rules (as after a restart)."""
+    # One transaction for all: adding 10 000 rules one by one waits for 10 000 fsyncs.
+    store.write(rules=[r.with_(order=i) for i, r in enumerate(rules)])
+    return RuleMonitor(store)
+
+
+def _tick_costs(monitor: RuleMonitor, graph: SceneGraph, ticks: int,
+                seed: int) -> tuple[list[float], list[float]]:
     """Wall and CPU seconds of each monitor tick while objects move in and out of zones."""
-    graph = bench_scene(seed)
-    monitor = RuleMonitor(store)
-    for r in mixed_rules(n, graph, seed):
-        monitor.add(r)
     rng = random.Random(seed)
     objects = graph.objects()
     home = {o: graph.object(o).position[:2] for o in objects}
@@ -177,30 +182,45 @@ def _validate_ms(repeats: int) -> list[float]:
     return per
 
 
-def _p95(sorted_values: list[float]) -> float:
-    return sorted_values[min(len(sorted_values) - 1, int(0.95 * len(sorted_values)))]
+def _quantile(sorted_values: list[float], q: float) -> float:
+    return sorted_values[min(len(sorted_values) - 1, int(q * len(sorted_values)))]
+
+
+def _ms(seconds: float) -> float:
+    return round(seconds * 1000, 4)
+
+
+def _tick_metrics(n: int, ticks: int, seed: int, tmp: Path) -> list[Metric]:
+    """Load n rules from a store, then time each tick: median, p95, p99 (wall and CPU)."""
+    graph = bench_scene(seed)
+    rules = mixed_rules(n, graph, seed)
+    with RuleStore(tmp / f"bench-{n}.sqlite3") as store:
+        t0 = time.perf_counter()
+        monitor = _stored_monitor(store, rules)
+        load_s = time.perf_counter() - t0
+        wall, cpu = (sorted(x) for x in _tick_costs(monitor, graph, ticks, seed))
+    params = {"rules": n, "objects": 30, "ticks": ticks, "store": "sqlite"}
+    rows = [Metric("load_seconds", round(load_s, 3), "s", {"rules": n, "store": "sqlite"})]
+    # CPU time too: on a shared machine the wall-clock tail is mostly other processes.
+    for prefix, seconds in (("tick", wall), ("tick_cpu", cpu)):
+        rows += [Metric(f"{prefix}_ms", _ms(statistics.median(seconds)), "ms", params),
+                 Metric(f"{prefix}_ms_p95", _ms(_quantile(seconds, 0.95)), "ms", params),
+                 Metric(f"{prefix}_ms_p99", _ms(_quantile(seconds, 0.99)), "ms", params)]
+    rows.append(Metric("tick_us_per_rule", round(statistics.median(wall) * 1e6 / n, 3), "us",
+                       params))
+    return rows
 
 
 @suite("rules")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
-    """tick_ms per rule count, validate_ms_median, trigger_to_dispatch_ticks."""
-    sizes = [10, 100] if opts.quick else [10, 100, 1000]
+    """tick_ms / _p95 / _p99 and load_seconds per rule count, validate_ms, dispatch latency."""
+    sizes = [10, 100] if opts.quick else [10, 1000, 10_000]
     ticks = 240 if opts.quick else 2400
     progress.start("rules", len(sizes) + 2)
     metrics: list[Metric] = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
-            with RuleStore(Path(tmp) / f"bench-{n}.sqlite3") as store:
-                wall, cpu = (sorted(x) for x in _tick_costs(n, ticks, opts.seed, store))
-            params = {"rules": n, "objects": 30, "ticks": ticks, "store": "sqlite"}
-            med = statistics.median(wall) * 1000
-            # CPU time too: on a shared machine the wall-clock tail is mostly other processes.
-            metrics += [Metric("tick_ms", round(med, 4), "ms", params),
-                        Metric("tick_ms_p95", round(_p95(wall) * 1000, 4), "ms", params),
-                        Metric("tick_cpu_ms", round(statistics.median(cpu) * 1000, 4), "ms",
-                               params),
-                        Metric("tick_cpu_ms_p95", round(_p95(cpu) * 1000, 4), "ms", params),
-                        Metric("tick_us_per_rule", round(med * 1000 / n, 3), "us", params)]
+            metrics += _tick_metrics(n, ticks, opts.seed, Path(tmp))
             progress.advance()
     per = _validate_ms(20 if opts.quick else 200)
     metrics.append(Metric("validate_ms_median", round(statistics.median(per), 4), "ms",

@@ -1,34 +1,29 @@
 """The Rule Monitor: keeps the rules, watches triggers each tick, queues firings by priority.
 
-Per tick the System calls `tick(now_s, time_of_day, graph, busy)`; it evaluates the enabled
-rules in order (order 0 first), queues every rule whose trigger fired on its edge (a time
-reached, an object entering, a dwell reached), and while the robot is not busy runs the
-highest-priority queued rule's program and returns that firing for the dispatcher. The
-System reports the end of a firing's actions with `finished(firing_id, error)`; until then
-the rule cannot fire again. Every change, firing, result and error is an event.
+Per tick the System calls `tick(now_s, time_of_day, graph, busy)`; it evaluates, in order
+(order 0 first), the enabled rules that can fire now (the Watchlist names them: timers due,
+zone rules whose objects changed; the rest would do nothing), queues every rule whose
+trigger fired on its edge (a time reached, an object entering, a dwell reached), and while
+the robot is not busy runs the highest-priority queued rule's program and returns that
+firing for the dispatcher. The System reports the end of a firing's actions with
+`finished(firing_id, error)`; until then the rule cannot fire again. Every change, firing,
+result and error is an event.
 """
 
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from datetime import datetime
 from typing import TYPE_CHECKING
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode, Failure
-from marcer.rules.model import (
-    EventKind,
-    NoTrigger,
-    Repeat,
-    Rule,
-    RuleEvent,
-    TimeTrigger,
-)
+from marcer.rules.model import EventKind, Repeat, Rule, RuleEvent
 from marcer.rules.program import run
 from marcer.rules.sandbox import Program, UnsafeRuleError, validate
 from marcer.rules.store import RuleStore
-from marcer.rules.timers import RuleState, SceneView, day_seconds, due, resume
+from marcer.rules.timers import RuleState, SceneView, Watchlist, day_seconds, due, resume
 
 if TYPE_CHECKING:
     from marcer.scene.graph import SceneGraph
@@ -51,17 +46,18 @@ class Firing:
     """Filled when dispatched: what the rule program produced against the scene then."""
 
 
-@dataclass
+@dataclass(eq=False)  # hashed by identity: the Watchlist's key, and it survives a rename
 class _Entry:
     rule: Rule
     program: Program | None
     state: RuleState
 
-    timer: bool = field(init=False)
-    """A none or time trigger (no scene condition): checked on the fast path."""
+    pos: int = 0
+    """Index in priority order (set by `_ordered`): a tick evaluates rules by it."""
 
-    def __post_init__(self) -> None:
-        self.timer = isinstance(self.rule.trigger, NoTrigger | TimeTrigger)
+
+def _position(entry: _Entry) -> int:
+    return entry.pos
 
 
 class RuleMonitor:
@@ -72,6 +68,7 @@ class RuleMonitor:
         self._rules: dict[str, _Entry] = {}
         self._order: list[str] = []
         self._ordered_cache: list[_Entry] | None = None
+        self._watch: Watchlist[_Entry] = Watchlist()
         self._resumed = False
         self._queue: list[Firing] = []
         self._running: Firing | None = None
@@ -104,6 +101,8 @@ class RuleMonitor:
             state = RuleState.from_json(states[rule.name]) if rule.name in states else RuleState()
             self._rules[rule.name] = _Entry(rule, program, state)
             self._order.append(rule.name)
+            if rule.enabled:
+                self._watch.watch(self._rules[rule.name], rule.trigger)
         self._ordered_cache = None
 
     # -- managing rules -------------------------------------------------------------------
@@ -113,10 +112,12 @@ class RuleMonitor:
             raise ValueError(f"there is already a rule named {rule.name!r}")
         program = validate(rule.source) if rule.source else None
         when = self._now_s if now_s is None else now_s
-        self._rules[rule.name] = _Entry(rule.with_(created_s=when), program, RuleState())
+        entry = self._rules[rule.name] = _Entry(rule.with_(created_s=when), program, RuleState())
+        if rule.enabled:
+            self._watch.watch(entry, rule.trigger)
         pos = len(self._order) if position is None else max(0, min(position, len(self._order)))
         self._order.insert(pos, rule.name)
-        self._renumber()
+        self._renumber(pos)
         self._touch(rule.name, state=True)
         self._event(EventKind.ADDED, rule.name, detail=rule.describe())
         self._flush()
@@ -126,6 +127,7 @@ class RuleMonitor:
         """Delete a rule (its queued firing is dropped; a running one finishes)."""
         entry = self._entry(name)
         self._drop_queued(name, "rule removed")
+        self._watch.unwatch(entry)
         del self._rules[name]
         self._order.remove(name)
         self._deleted.add(name)
@@ -141,6 +143,7 @@ class RuleMonitor:
         if not entry.rule.enabled:
             entry.rule = entry.rule.with_(enabled=True)
             entry.state = RuleState()
+            self._watch.watch(entry, entry.rule.trigger)
             self._touch(name, state=True)
             self._event(EventKind.ENABLED, name)
             self._flush()
@@ -151,6 +154,7 @@ class RuleMonitor:
         entry = self._entry(name)
         if entry.rule.enabled:
             entry.rule = entry.rule.with_(enabled=False)
+            self._watch.unwatch(entry)
             self._drop_queued(name, "rule disabled")
             self._touch(name)
             self._event(EventKind.DISABLED, name, detail=reason)
@@ -226,13 +230,11 @@ class RuleMonitor:
             self._dirty_states.update(n for n, e in self._rules.items()
                                       if resume(e.rule.trigger, e.state, t))
         view = SceneView(graph)
-        for entry in self._ordered():
-            if not entry.rule.enabled:
-                continue
-            # Fast path for timers not yet due: most rules on most ticks.
-            if entry.timer and entry.state.waiting(t):
-                continue
+        self._ordered()  # positions up to date
+        # Only the rules that can fire now, in priority order: the rest would do nothing.
+        for entry in sorted(self._watch.candidates(t, view), key=_position):
             subjects, changed = due(entry.rule.trigger, entry.state, t, view)
+            self._watch.settle(entry, entry.rule.trigger, entry.state)
             if changed:
                 self._dirty_states.add(entry.rule.name)
             if subjects is not None:
@@ -259,6 +261,7 @@ class RuleMonitor:
         if entry.rule.repeat == Repeat.ONCE:
             # Disabled at once so a crash cannot fire it twice; the queued firing stays.
             entry.rule = entry.rule.with_(enabled=False)
+            self._watch.unwatch(entry)
             self._event(EventKind.DISABLED, name, detail="fired once")
 
     def _dispatch(self, graph: SceneGraph) -> list[Firing]:
@@ -357,11 +360,15 @@ class RuleMonitor:
         """The entries in priority order (cached until the order changes)."""
         if self._ordered_cache is None:
             self._ordered_cache = [self._rules[n] for n in self._order]
+            for i, e in enumerate(self._ordered_cache):
+                e.pos = i
         return self._ordered_cache
 
-    def _renumber(self) -> None:
+    def _renumber(self, start: int = 0) -> None:
+        """Set each rule's order to its position, from `start` on (those before it hold)."""
         self._ordered_cache = None
-        for i, n in enumerate(self._order):
+        for i in range(start, len(self._order)):
+            n = self._order[i]
             e = self._rules[n]
             if e.rule.order != i:
                 e.rule = e.rule.with_(order=i)

@@ -11,14 +11,20 @@ phase saved in the store still means the same moment after a restart.
 | time (of day)    | `next_due_t`                   | t reaches the next matching HH:MM      |
 | zone             | `present`                      | a matching object not there last tick  |
 | zone_time        | `dwell`, `dwelled`             | a matching object's stay reaches N s   |
+
+`Watchlist` names the rules that can fire at a moment, so that a tick with 10 000 rules
+looks at a handful of them and not at every one.
 """
 
 from __future__ import annotations
 
+import heapq
+import itertools
 import math
+from collections.abc import Hashable
 from dataclasses import dataclass, field
 from datetime import datetime, timedelta
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.rules.program import ANYTHING, is_category
@@ -53,10 +59,6 @@ class RuleState:
     """Zone-time triggers: objects whose stay has already fired."""
     wake_t: float | None = field(default=None, compare=False, repr=False)
     """Zone-time triggers: the earliest moment a stay can fire (derived, not saved)."""
-
-    def waiting(self, t: float) -> bool:
-        """A time trigger that certainly does not fire at t (the monitor's fast path)."""
-        return self.spent or (self.next_due_t is not None and t + EPS_S < self.next_due_t)
 
     def to_json(self) -> dict[str, Any]:
         """JSON for the store."""
@@ -164,7 +166,11 @@ def _due_dwell(trig: ZoneTimeTrigger, st: RuleState, t: float,
                now_in: frozenset[str]) -> tuple[tuple[str, ...] | None, bool]:
     changed = False
     if now_in != st.dwell.keys():
-        st.dwell = {o: st.dwell.get(o, t) for o in now_in}
+        # In place: a move changes one or two of the (maybe 30) objects on a table.
+        for gone in st.dwell.keys() - now_in:
+            del st.dwell[gone]
+        for came in now_in - st.dwell.keys():
+            st.dwell[came] = t
         st.dwelled &= now_in
         st.wake_t = None
         changed = True
@@ -205,3 +211,90 @@ def resume(trig: Trigger, st: RuleState, t: float) -> bool:
         st.wake_t = None
         changed = True
     return changed
+
+
+K = TypeVar("K", bound=Hashable)
+_Watched = tuple[str, str | None, str | None]
+"""What a zone trigger looks at: (place, object, category), as `SceneView.matching` keys it."""
+
+
+@dataclass
+class _Group(Generic[K]):
+    """The zone rules that look at the same (place, object, category)."""
+
+    trigger: ZoneTrigger
+    """Any member's trigger: `SceneView.matching` reads only what the members share."""
+    members: set[K] = field(default_factory=set)
+    last: frozenset[str] | None = None
+    """The matching objects when the group was last looked at (every member's phase holds
+    them: a member that joined since is a fresh candidate anyway)."""
+
+
+class Watchlist(Generic[K]):
+    """The enabled rules that can fire at t: a superset of those whose `due` would act.
+
+    Time triggers and dwell wake-ups wait in a heap by the moment they are due; zone rules
+    are grouped by what they look at, and a group's members are looked at only when its
+    matching objects change. A rule is named too often rather than too rarely: `watch`
+    (a new or re-enabled rule, a reset phase) makes it a candidate on the next tick.
+    """
+
+    def __init__(self) -> None:
+        self._fresh: set[K] = set()
+        self._heap: list[tuple[float, int, K]] = []
+        self._wake: dict[K, float] = {}
+        """Each waiting rule's current moment; heap rows that disagree are stale."""
+        self._seq = itertools.count()
+        self._groups: dict[_Watched, _Group[K]] = {}
+        self._group_of: dict[K, _Watched] = {}
+
+    def watch(self, key: K, trig: Trigger) -> None:
+        """Start (or restart) watching a rule: it is a candidate on the next tick."""
+        self.unwatch(key)
+        self._fresh.add(key)
+        if isinstance(trig, ZoneTrigger):
+            watched = (trig.where, trig.what, trig.category)
+            group = self._groups.setdefault(watched, _Group(trig))
+            group.members.add(key)
+            self._group_of[key] = watched
+
+    def unwatch(self, key: K) -> None:
+        """Stop watching a rule (disabled or removed); unknown keys are ignored."""
+        self._fresh.discard(key)
+        self._wake.pop(key, None)
+        watched = self._group_of.pop(key, None)
+        if watched is not None:
+            group = self._groups[watched]
+            group.members.discard(key)
+            if not group.members:
+                del self._groups[watched]
+
+    def candidates(self, t: float, view: SceneView) -> set[K]:
+        """The rules to look at with `due` at t; `settle` each one afterwards."""
+        out, self._fresh = self._fresh, set()
+        heap = self._heap
+        while heap and t + EPS_S >= heap[0][0]:  # the same test as `due` makes
+            when, _, key = heapq.heappop(heap)
+            if self._wake.get(key) == when:
+                del self._wake[key]
+                out.add(key)
+        for group in self._groups.values():
+            now = view.matching(group.trigger)
+            if now != group.last:
+                group.last = now
+                out |= group.members
+        return out
+
+    def settle(self, key: K, trig: Trigger, st: RuleState) -> None:
+        """After `due` looked at a rule: wait until its phase says it can fire again."""
+        if isinstance(trig, ZoneTimeTrigger):
+            when = st.wake_t
+        elif isinstance(trig, ZoneTrigger) or st.spent:
+            return  # a zone rule wakes with its group; a spent timer never again
+        else:
+            when = st.next_due_t
+        if when is None:  # not worked out yet (a stay just fired): look again next tick
+            self._fresh.add(key)
+        elif when != math.inf:
+            self._wake[key] = when
+            heapq.heappush(self._heap, (when, next(self._seq), key))
