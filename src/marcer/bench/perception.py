@@ -5,6 +5,8 @@ identical twins. Each scene is rendered once and the pipeline run on that frame 
 1 and 2 mm of depth noise; detections are matched to the true poses (Hungarian, 3 cm
 gate). Then a 200-frame sequence moves objects across the table (twins included) while
 the tracker follows them, and every change of the id matched to an object is a switch.
+At scale (not in --quick): scenes of 16 and 64 objects on a wide table, scored the same
+way without noise, and the tracker and the scene graph timed on their detections.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -36,12 +38,33 @@ TABLE: dict[str, Any] = {"name": "table", "kind": "table", "center": [0.55, 0.0]
                          "size": [0.6, 0.9]}
 WITHIN = (0.32, 0.78, -0.36, 0.36)
 """Where objects may stand: on the table and within the arm's reach."""
+WIDE_TABLE: dict[str, Any] = {"name": "table", "kind": "table", "center": [0.52, 0.0],
+                              "size": [0.64, 1.36]}
+"""The table of the scale scenes: wrapped around the robot, room for 64 objects."""
+WIDE_WITHIN = (0.22, 0.82, -0.66, 0.66)
+WIDE_REACH_M = 0.8
+"""How far from the robot's base an object on the wide table may stand (the Panda: 0.85 m)."""
+WIDE_CLEARANCE_M = 0.02
+"""Closer than on the small table, still far more than the 8 mm at which clusters merge."""
+WIDE_TRIES = 10
 MATCH_GATE_M = 0.03
+SCALE_SIZES = [16, 64]
+"""Objects in the scale scenes."""
+SCALE_SCENES = 5
+"""Scenes per size."""
+SCALE_FRAMES = 10
+"""Frames of tracking and scene-graph updates timed per scale scene."""
+SCALE_RATE_HZ = 5.0
+"""The rgbd mode's default rate: the frames' spacing in time."""
 CLEARANCE_M = 0.03
 
 
-def _random_xy(rng: np.random.Generator) -> tuple[float, float]:
-    return (float(rng.uniform(WITHIN[0], WITHIN[1])), float(rng.uniform(WITHIN[2], WITHIN[3])))
+def _random_xy(rng: np.random.Generator, within: tuple[float, float, float, float] = WITHIN,
+               reach_m: float = math.inf) -> tuple[float, float]:
+    while True:
+        x, y = float(rng.uniform(within[0], within[1])), float(rng.uniform(within[2], within[3]))
+        if math.hypot(x, y) <= reach_m:
+            return x, y
 
 
 def _dims(rng: np.random.Generator) -> tuple[str, list[float]]:
@@ -54,13 +77,32 @@ def _dims(rng: np.random.Generator) -> tuple[str, list[float]]:
             return "box", d
 
 
-def random_scene(seed: int, n_objects: int | None = None) -> SceneSpec:
-    """A seeded table of 3-10 objects with random yaw, stacks and one pair of identical twins."""
+def _ground_spot(rng: np.random.Generator, region: Region, dims: tuple[float, float, float],
+                 yaw: float, feet: list[Footprint], wide: bool) -> tuple[float, float] | None:
+    """A free spot near a random point of the table; on the wide one, a few tries for one
+    within reach (the free spot nearest a point in reach may lie beyond it)."""
+    if not wide:
+        return free_spot(region, dims, yaw, feet, near=_random_xy(rng), clearance_m=CLEARANCE_M,
+                         within=WITHIN)
+    for _ in range(WIDE_TRIES):
+        spot = free_spot(region, dims, yaw, feet, near=_random_xy(rng, WIDE_WITHIN, WIDE_REACH_M),
+                         clearance_m=WIDE_CLEARANCE_M, within=WIDE_WITHIN)
+        if spot is None or math.hypot(*spot) <= WIDE_REACH_M:
+            return spot
+    return None
+
+
+def random_scene(seed: int, n_objects: int | None = None, *, wide: bool = False) -> SceneSpec:
+    """A seeded table of 3-10 objects with random yaw, stacks and one pair of identical twins.
+
+    wide: the wide table, objects within the arm's reach (for scenes of many objects).
+    """
     rng = np.random.default_rng(seed)
     n = int(n_objects or rng.integers(3, 11))
     twin_color = str(rng.choice(COLORS))
     twin_edge = float(rng.choice([0.04, 0.05, 0.06]))
-    region = Region("table", "table", (0.55, 0.0), (0.6, 0.9), 0.0)
+    table = WIDE_TABLE if wide else TABLE
+    region = Region("table", "table", tuple(table["center"]), tuple(table["size"]), 0.0)
     objects: list[dict[str, Any]] = []
     feet: list[Footprint] = []
     tops: dict[str, tuple[str, list[float], int]] = {}  # tower top → colour, dims, height
@@ -80,15 +122,14 @@ def random_scene(seed: int, n_objects: int | None = None) -> SceneSpec:
             obj["on"] = base
             tops[name] = (color, dims, tops.pop(base)[2] + 1)
         else:
-            spot = free_spot(region, (dims[0], dims[1], dims[2]), yaw, feet, near=_random_xy(rng),
-                             clearance_m=CLEARANCE_M, within=WITHIN)
+            spot = _ground_spot(rng, region, (dims[0], dims[1], dims[2]), yaw, feet, wide)
             if spot is None:
                 continue
             feet.append(Footprint.of(spot, (dims[0], dims[1], dims[2]), yaw))
             obj.update(on="table", at=[round(spot[0], 4), round(spot[1], 4)])
             tops[name] = (color, dims, 1)
         objects.append(obj)
-    return parse_scene({"name": f"perception-{seed}", "surfaces": [TABLE], "objects": objects},
+    return parse_scene({"name": f"perception-{seed}", "surfaces": [table], "objects": objects},
                        file=f"perception-{seed}")
 
 
@@ -291,9 +332,50 @@ def id_switches(seed: int, frames: int, progress: Progress, *, dt_s: float = 0.2
     return switches
 
 
+def scale_metrics(sizes: list[int], seeds: list[int], progress: Progress, *,
+                  frames: int = SCALE_FRAMES) -> list[Metric]:
+    """Per size: the noiseless scores on wide-table scenes, and the milliseconds per frame of
+    the tracker and of the scene graph's update on those detections."""
+    out = []
+    for n in sizes:
+        scores = _Scores()
+        tracker_ms: list[float] = []
+        graph_ms: list[float] = []
+        for seed in seeds:
+            spec = random_scene(seed, n_objects=n, wide=True)
+            with World(spec) as world:
+                pipe = RgbdPipeline(world.layout, RgbdConfig(seed=seed))
+                image = world.render(pipe.camera, hide_zones=True)
+                t0, c0 = time.perf_counter(), time.process_time()
+                dets = pipe.run(image)
+                scores.pipeline_ms.append((time.perf_counter() - t0) * 1000)
+                scores.pipeline_cpu_ms.append((time.process_time() - c0) * 1000)
+                scores.render_ms.append(image.render_ms)
+                scores.add(world, world.state().objects, dets)
+                graph = SceneGraph(spec, world.layout)
+            tracker = Tracker()
+            tracker.seed(graph.detections())
+            for frame in range(frames):
+                time_s = frame / SCALE_RATE_HZ
+                t0 = time.perf_counter()
+                tracks = tracker.update(dets, time_s)
+                t1 = time.perf_counter()
+                graph.update(tracks, time_s)
+                tracker_ms.append((t1 - t0) * 1000)
+                graph_ms.append((time.perf_counter() - t1) * 1000)
+            progress.advance()
+        out += [replace(m, params={**m.params, "objects": n}) for m in scores.metrics(0.0)]
+        out += [Metric("tracker_ms_median", round(statistics.median(tracker_ms), 3), "ms",
+                       {"objects": n}),
+                Metric("scene_graph_ms_median", round(statistics.median(graph_ms), 3), "ms",
+                       {"objects": n})]
+    return out
+
+
 @suite("perception")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
-    """Recall, precision and pose errors of rgbd at 0, 1, 2 mm depth noise; tracker id switches."""
+    """Recall, precision and pose errors of rgbd at 0, 1, 2 mm depth noise; tracker id switches;
+    then the same at 16 and 64 objects, with the tracker's and the scene graph's frame times."""
     n_scenes = 4 if opts.quick else 50
     noises = [0.0, 2.0] if opts.quick else [0.0, 1.0, 2.0]
     frames = 20 if opts.quick else 200
@@ -302,4 +384,8 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     progress.start("tracking", frames)
     switches = id_switches(opts.seed + 1000, frames, progress)
     metrics.append(Metric("id_switches", float(switches), "count", {"frames": frames}))
+    if not opts.quick:
+        seeds = [opts.seed + 2000 + i for i in range(SCALE_SCENES)]
+        progress.start("scale", len(SCALE_SIZES) * len(seeds))
+        metrics += scale_metrics(SCALE_SIZES, seeds, progress)
     return metrics

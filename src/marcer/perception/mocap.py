@@ -48,16 +48,21 @@ class MocapPerception(PerceptionMode):
     def detect(self) -> list[Detection]:
         """True poses with noise; each object is missing with probability `dropout`."""
         state = self.world.state()
+        specs = self.world.layout.objects
         out = []
+        # Plain floats, no arrays, when there is no noise: this runs for every object at the
+        # perception rate, and numpy's per-call cost dominates for three numbers.
         for name, obj in state.objects.items():
             if self.dropout and self.rng.random() < self.dropout:
                 continue
-            spec = self.world.layout.objects[name]
-            noise = self.rng.normal(0.0, self.noise_m, 3) if self.noise_m else np.zeros(3)
+            spec = specs[name]
+            pos = tuple(obj.position)
+            if self.noise_m:
+                noise = self.rng.normal(0.0, self.noise_m, 3).tolist()
+                pos = (pos[0] + noise[0], pos[1] + noise[1], pos[2] + noise[2])
             yaw = _yaw_deg(obj.orientation)
             if self.yaw_noise_deg:
                 yaw += float(self.rng.normal(0.0, self.yaw_noise_deg))
-            pos = tuple(float(v) for v in np.asarray(obj.position) + noise)
             out.append(Detection(name, spec.kind, spec.color_name, pos,  # type: ignore[arg-type]
                                  yaw, obj.dims, 1.0, state.time_s))
         return out

@@ -11,29 +11,27 @@ boards, marked areas), zones, objects and the gripper; edges carry a `relation`:
 | `has_part`  | shelf → board, surface → area | static structure                         |
 
 Built from the scene spec at start, then changed only by `update()` with perceived
-detections (never from the simulator) and by zone edits; every relation is recomputed
-geometrically from the perceived poses, in each surface's, object's or zone's own frame.
+detections (never from the simulator) and by zone edits. Relations are derived
+geometrically from the perceived poses, in each surface's, object's or zone's own frame,
+by `scene.derived`: only for the objects that moved (past a fraction of a millimetre) and
+their neighbours, so a frame of a still scene costs little at any size.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import networkx as nx
 
 from marcer.perception.detection import BoxGeometry, Detection
+from marcer.scene.derived import MOVE_THRESHOLD_M, Change, DerivedRelations
 from marcer.scene.layout import Layout, Region, ZoneBox
-from marcer.scene.relations import AREA_HEIGHT_M
 from marcer.scene.spec import SceneSpec, Vec2, Vec3
 
 GRIPPER = "gripper"
-ON_TOLERANCE_M = 0.015
-"""How far an object's underside may be from a top face and still rest on it (perceived poses)."""
-OVER_MARGIN_M = 0.005
-"""How far past a top face's edge an object's centre may be and still rest on it."""
 SPATIAL_MARGIN_M = 0.01
 """How much farther left (right, ...) one object must be than another for the relation to hold."""
 BIG_WORDS = frozenset({"big", "large", "bigger", "larger", "biggest", "largest"})
@@ -58,11 +56,6 @@ class ObjectBelief(BoxGeometry):
     seen_s: float = 0.0
     """When perception last saw it (s)."""
 
-    def over(self, x: float, y: float, margin: float = OVER_MARGIN_M) -> bool:
-        """Whether a world point lies over this object's top face (in its own frame)."""
-        lx, ly = self.local_xy(x, y)
-        return abs(lx) <= self.size_m[0] / 2 + margin and abs(ly) <= self.size_m[1] / 2 + margin
-
 
 def _rounded(v: Iterable[float], nd: int = 4) -> list[float]:
     return [round(float(x), nd) for x in v]
@@ -71,7 +64,8 @@ def _rounded(v: Iterable[float], nd: int = 4) -> list[float]:
 class SceneGraph:
     """Surfaces, zones, objects and the gripper, with relations and queries over perceived poses."""
 
-    def __init__(self, spec: SceneSpec, layout: Layout | None = None):
+    def __init__(self, spec: SceneSpec, layout: Layout | None = None, *,
+                 move_threshold_m: float = MOVE_THRESHOLD_M):
         self.spec = spec
         self.layout = layout or Layout(spec)
         self.g: nx.DiGraph = nx.DiGraph()
@@ -88,16 +82,19 @@ class SceneGraph:
         self._build_static()
         for zone in self.layout.zones.values():
             self._add_zone_node(zone)
+        self._derived = DerivedRelations(self.regions, self.zones,
+                                         move_threshold_m=move_threshold_m)
         for obj in spec.objects:
             pl = self.layout.placements[obj.name]
-            self._objects[obj.name] = ObjectBelief(obj.name, obj.kind, obj.color_name,
-                                                   pl.position, pl.yaw_deg, pl.dims,
-                                                   tuple(obj.categories), tuple(obj.aliases))
+            belief = ObjectBelief(obj.name, obj.kind, obj.color_name, pl.position, pl.yaw_deg,
+                                  pl.dims, tuple(obj.categories), tuple(obj.aliases))
+            self._objects[obj.name] = belief
+            self._derived.put(obj.name, belief)
             self.g.add_node(obj.name, type="object", kind=obj.kind)
         # Who the scene's objects are, for when one is lost from view and comes back.
         self._known: dict[str, ObjectBelief] = dict(self._objects)
         self.g.add_node(GRIPPER, type="gripper", kind="gripper")
-        self._recompute()
+        self._settle()
 
     def _build_static(self) -> None:
         for shelf in self.layout.shelves.values():
@@ -115,7 +112,7 @@ class SceneGraph:
     # -- perception in ------------------------------------------------------------------
     def update(self, detections: Iterable[Detection], time_s: float | None = None, *,
                remove_missing: bool = True) -> None:
-        """Take perceived objects (tracked ids) as the new belief and recompute every relation.
+        """Take perceived objects (tracked ids) as the new belief and update the relations.
 
         Known objects keep their scene identity (kind, colour, categories) and take the
         perceived pose and size (the held one keeps its size); unknown ids become new
@@ -123,35 +120,46 @@ class SceneGraph:
         except the one held.
         """
         seen: set[str] = set()
+        objects, put = self._objects, self._derived.put
         for d in detections:
             seen.add(d.id)
-            old = self._objects.get(d.id) or self._known.get(d.id)
-            if d.id not in self._objects:
+            old = objects.get(d.id)
+            if old is None:
+                old = self._known.get(d.id)
                 self.g.add_node(d.id, type="object", kind=(old or d).kind)
             if old is None:
-                self._objects[d.id] = ObjectBelief(d.id, d.kind, d.color, d.position, d.yaw_deg,
-                                                   d.size_m, confidence=d.confidence,
-                                                   seen_s=d.timestamp_s)
+                belief = ObjectBelief(d.id, d.kind, d.color, d.position, d.yaw_deg, d.size_m,
+                                      confidence=d.confidence, seen_s=d.timestamp_s)
             else:
                 # The held object is off its support: its perceived height is not its size.
                 size = old.size_m if d.id == self._held else d.size_m
-                self._objects[d.id] = replace(old, position=d.position, yaw_deg=d.yaw_deg,
-                                              size_m=size, confidence=d.confidence,
-                                              seen_s=d.timestamp_s)
-        if remove_missing:
-            for name in [n for n in self._objects if n not in seen and n != self._held]:
+                # Built field by field: dataclasses.replace costs several times more, per object
+                # per frame.
+                belief = ObjectBelief(old.name, old.kind, old.color, d.position, d.yaw_deg, size,
+                                      old.categories, old.aliases, d.confidence, d.timestamp_s)
+            objects[d.id] = belief
+            put(d.id, belief)
+        # Every id seen is in the belief now: as many as seen means none is missing.
+        if remove_missing and len(objects) > len(seen):
+            for name in [n for n in objects if n not in seen and n != self._held]:
                 del self._objects[name]
+                self._derived.remove(name)
                 self.g.remove_node(name)
         if time_s is not None:
             self.time_s = time_s
-        self._recompute()
+        self._settle()
 
     def set_held(self, name: str | None) -> None:
         """Record what the gripper holds (from the robot's own grasp state), or None."""
         if name is not None and name not in self._objects:
             raise KeyError(f"no object named {name!r}")
+        if self._held is not None and self.g.has_edge(GRIPPER, self._held):
+            self.g.remove_edge(GRIPPER, self._held)
+        if name is not None:
+            self.g.add_edge(GRIPPER, name, relation="holds")
         self._held = name
-        self._recompute()
+        self._derived.set_held(name)
+        self._settle()
 
     # -- zones at run time ----------------------------------------------------------------
     def set_zone(self, name: str, center: Vec2, size: Vec3, on: str | None = None) -> ZoneBox:
@@ -162,7 +170,8 @@ class SceneGraph:
             raise KeyError(f"no surface named {on!r}")
         zone = self.layout.zone_box(name, center, size, on)
         self._add_zone_node(zone)
-        self._recompute()
+        self._derived.zones_changed()
+        self._settle()
         return zone
 
     def move_zone(self, name: str, center: Vec2) -> ZoneBox:
@@ -180,6 +189,8 @@ class SceneGraph:
         self._zone(name)
         del self.zones[name]
         self.g.remove_node(name)
+        self._derived.zones_changed()
+        self._settle()
 
     def _zone(self, name: str) -> ZoneBox:
         try:
@@ -188,50 +199,23 @@ class SceneGraph:
             raise KeyError(f"no zone named {name!r}") from None
 
     # -- relations ------------------------------------------------------------------------
-    def _recompute(self) -> None:
-        dynamic = [(u, v) for u, v, r in self.g.edges(data="relation") if r != "has_part"]
-        self.g.remove_edges_from(dynamic)
-        if self._held is not None:
-            self.g.add_edge(GRIPPER, self._held, relation="holds")
-        for name, obj in self._objects.items():
-            if name != self._held:
-                support = self._find_support(obj)
-                if support is not None:
-                    self.g.add_edge(support, name, relation="supports")
-            for place in self._containers_of(obj):
-                self.g.add_edge(place, name, relation="has_inside")
+    def _settle(self) -> None:
+        """Recompute the relations that can have changed and rewrite only their edges."""
+        for change in self._derived.settle():
+            self._rewrite(change)
 
-    def _find_support(self, obj: ObjectBelief) -> str | None:
-        """What obj rests on: the object under it (in that object's frame), else a surface."""
-        x, y, _ = obj.position
-        best: tuple[float, str] | None = None
-        for other in self._objects.values():
-            if other.name in (obj.name, self._held) or other.top_z >= obj.top_z:
-                continue
-            gap = abs(obj.bottom_z - other.top_z)
-            if gap <= ON_TOLERANCE_M and other.over(x, y) and (best is None or gap < best[0]):
-                best = (gap, other.name)
-        if best is not None:
-            return best[1]
-        for r in self.regions.values():
-            if r.kind == "area":
-                continue
-            # In the surface's frame: the centre over its top, the underside at its height.
-            lx, ly, lz = x - r.center[0], y - r.center[1], obj.bottom_z - r.top
-            over = (abs(lx) <= r.size[0] / 2 + OVER_MARGIN_M
-                    and abs(ly) <= r.size[1] / 2 + OVER_MARGIN_M)
-            if over and abs(lz) <= ON_TOLERANCE_M and (best is None or abs(lz) < best[0]):
-                best = (abs(lz), r.name)
-        return best[1] if best else None
-
-    def _containers_of(self, obj: ObjectBelief) -> list[str]:
-        x, y, z = obj.position
-        out = [zone.name for zone in self.zones.values() if zone.contains(x, y, z)]
-        for r in self.regions.values():
-            if (r.kind == "area" and r.contains_xy(x, y)
-                    and r.top - ON_TOLERANCE_M <= obj.bottom_z and z <= r.top + AREA_HEIGHT_M):
-                out.append(r.name)
-        return out
+    def _rewrite(self, c: Change) -> None:
+        old_support = c.old.support if c.old else None
+        old_inside = set(c.old.inside) if c.old else set()
+        if old_support != c.new.support:
+            # An edge from a node removed this frame went with it: remove_edges_from skips it.
+            self.g.remove_edges_from([(old_support, c.name)] if old_support else [])
+            if c.new.support is not None:
+                self.g.add_edge(c.new.support, c.name, relation="supports")
+        self.g.remove_edges_from((p, c.name) for p in old_inside - set(c.new.inside))
+        for place in c.new.inside:
+            if place not in old_inside:
+                self.g.add_edge(place, c.name, relation="has_inside")
 
     def _related(self, node: str, relation: str, out: bool = True) -> list[str]:
         edges = self.g.out_edges(node, data="relation") if out else self.g.in_edges(
