@@ -166,13 +166,16 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """Plan a goal over a scene, or a PDDL domain / problem pair."""
-    from marcer.planning.goals import GoalSyntaxError, parse_goal
-    from marcer.planning.planner import input_from_layout, plan_files, plan_goal
-    from marcer.planning.problem import domain_text
-    from marcer.scene.checks import check_scene
-    from marcer.scene.spec import SceneError, load_scene
+    import logging
 
+    # The planner's choice and every Fast Downward call, with its time, go to stderr.
+    if not logging.getLogger().handlers:
+        logging.basicConfig(format="%(levelname)s %(name)s: %(message)s")
+    logging.getLogger("marcer.planning").setLevel(logging.INFO)
     if args.domain or args.problem:
+        # A bare PDDL pair needs only the engines: no scene models to import.
+        from marcer.planning.pairs import plan_files
+
         if not (args.domain and args.problem) or args.scene or args.goal:
             err.print("marcer plan: give --domain and --problem, or --scene and --goal")
             return EXIT_UNUSABLE
@@ -184,6 +187,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
             return EXIT_UNUSABLE
         _print_plan(out, args.json)
         return EXIT_OK if out["error"] is None else EXIT_FAILED
+    from marcer.planning.goals import GoalSyntaxError, parse_goal
+    from marcer.planning.planner import input_from_layout, plan_goal
+    from marcer.planning.problem import domain_text
+    from marcer.scene.checks import check_scene
+    from marcer.scene.spec import SceneError, load_scene
+
     if not (args.scene and args.goal):
         err.print("marcer plan: give --scene and --goal (or --domain and --problem)")
         return EXIT_UNUSABLE

@@ -1,4 +1,9 @@
-"""Benchmark suite `planning`: random blocks worlds of 4 to 60 blocks, per engine setting."""
+"""Benchmark suite `planning`: random blocks worlds of 4 to 60 blocks, per engine setting,
+and `marcer plan` against Fast Downward's own driver on IPC-2000 blocks (4 to 30 blocks).
+
+`--set parts=ipc` (or `random`, `motion`, comma-separated) runs only those parts;
+`--set repeats=N` times each IPC instance N times both ways (default 3, 1 with --quick).
+"""
 
 from __future__ import annotations
 
@@ -6,6 +11,7 @@ import random
 import statistics
 import time
 
+from marcer.bench import planning_cli
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.planning.goals import Goal, Literal
 from marcer.planning.planner import TaskPlan, plan_goal
@@ -16,6 +22,7 @@ EDGE_M = 0.05
 SIZES = [4, 6, 8, 12, 20, 40, 60]
 # Which engines run on which sizes: the optimal one and pyperplan only where they can finish.
 ENGINE_MAX_BLOCKS = {"fd-auto": 60, "fd-lama": 60, "fd-lmcut": 12, "pyperplan": 8}
+PARTS = ("random", "ipc", "motion")
 
 
 def _towers(names: list[str], rng: random.Random) -> list[list[str]]:
@@ -83,6 +90,26 @@ def goal_to_first_motion_s(runs: int, seed: int) -> list[float]:
 
 @suite("planning")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    """Random worlds per engine, IPC-2000 blocks by the CLI and the driver, goal to motion."""
+    parts = str(opts.extra.get("parts", ",".join(PARTS))).split(",")
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        raise ValueError(f"planning: unknown parts {sorted(unknown)} (known: {', '.join(PARTS)})")
+    metrics: list[Metric] = []
+    if "random" in parts:
+        metrics += _random_worlds(opts, progress)
+    if "ipc" in parts:
+        repeats = int(opts.extra.get("repeats", 1 if opts.quick else 3))
+        metrics += planning_cli.metrics(planning_cli.measure(opts.quick, progress, repeats))
+    if "motion" in parts:
+        e2e = goal_to_first_motion_s(3 if opts.quick else 20, opts.seed)
+        metrics.append(Metric("goal_to_first_motion_seconds_median",
+                              round(statistics.median(e2e), 3), "s",
+                              {"runs": len(e2e), "scene": "blocks"}))
+    return metrics
+
+
+def _random_worlds(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Solve time, plan length, solved rate and optimality ratio per size and engine."""
     sizes = [4, 8] if opts.quick else SIZES
     per_size = 2 if opts.quick else 5
@@ -113,7 +140,4 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
         if ratios:
             metrics.append(Metric("plan_length_ratio_to_optimal", round(max(ratios), 3), "ratio",
                                   {"blocks": n, "engine": "fd-auto"}))
-    e2e = goal_to_first_motion_s(3 if opts.quick else 20, opts.seed)
-    metrics.append(Metric("goal_to_first_motion_seconds_median", round(statistics.median(e2e), 3),
-                          "s", {"runs": len(e2e), "scene": "blocks"}))
     return metrics

@@ -6,7 +6,12 @@ becomes a clear error, never a stuck robot. Fast Downward is GPL-3 and stays a s
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import logging
+import os
+import shlex
+import signal
 import subprocess
 import sys
 import tempfile
@@ -15,9 +20,11 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from pathlib import Path
 
+from marcer.planning.size import ProblemSize, problem_size
 from marcer.registry import Registry
 
 PlanActions = list[tuple[str, ...]]
+log = logging.getLogger("marcer.planning")
 
 
 @dataclass(frozen=True)
@@ -29,6 +36,22 @@ class EngineResult:
     seconds: float
     unsolvable: bool = False
     error: str | None = None
+    config: str = ""
+    """The search that ran: a Fast Downward alias, or pyperplan's search and heuristic."""
+    choice: str = ""
+    """Why this engine and search were used (the size policy's reason), when chosen."""
+    size: ProblemSize | None = None
+    """The problem's size, when a policy read it."""
+
+    def choice_json(self) -> dict[str, object]:
+        """Which search ran and why: the fields `marcer plan --json` adds to its object."""
+        size = None if self.size is None else {"objects": self.size.objects,
+                                                "facts": self.size.facts}
+        return {"config": self.config, "choice": self.choice or None, "size": size}
+
+
+NO_CHOICE: dict[str, object] = {"config": None, "choice": None, "size": None}
+"""The choice fields of `marcer plan --json` when no engine returned (it failed to run)."""
 
 
 class EngineError(RuntimeError):
@@ -47,6 +70,16 @@ class Engine(ABC):
 
 ENGINES: Registry[Engine] = Registry("planner engine")
 DEFAULT_ENGINE = "fd-auto"
+# Optimal search (seq-opt-lmcut) time by problem size, measured on this 2-core machine
+# under load with scripts/planning_crossover.py (CPU seconds; wall was up to 2x more):
+#   IPC-2000 blocks, 12 problems a size: 8 objects: all under 0.47 s | 9: all under 0.89 s
+#   | 10: 4 of 12 past 1 s (one past 10 s) | 11: 7 of 12 past 1 s (4 past 10 s) | 12 to
+#   14: most past 1 s. lama-first: 0.11-0.19 s at all these sizes.
+#   Tabletop domain, 3 random worlds a size: up to 11 objects under 0.75 s | 12: 3.5 s.
+# Facts do not predict it across domains (12-16 in IPC vs 200-233 in tabletop at 10).
+OPTIMAL_MAX_OBJECTS = 8
+"""The most objects for which the default engine tries optimal search first: every measured
+problem of this size finished in under half a second, one more and some need seconds."""
 
 
 def register(engine: Engine) -> Engine:
@@ -71,12 +104,28 @@ def read_plan(text: str) -> PlanActions:
 
 def _run(cmd: list[str], cwd: Path, timeout_s: float,
          engine: str) -> subprocess.CompletedProcess[str]:
+    """Run a planner in its own process group, so a time-out also ends its children."""
+    log.info("%s: %s", engine, shlex.join(cmd))
+    t0 = time.perf_counter()
     try:
-        return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout_s)
-    except subprocess.TimeoutExpired:
-        raise EngineError(f"{engine}: no plan within {timeout_s:g} s (time limit)") from None
+        proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True, start_new_session=True)
     except OSError as exc:
         raise EngineError(f"{engine}: cannot start: {exc}") from None
+    try:
+        out, err = proc.communicate(timeout=timeout_s)
+    except BaseException as exc:
+        # The driver starts the translator and the search as children: killing only the
+        # driver would leave a search running on the robot's cores.
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        log.info("%s: killed after %.2f s", engine, time.perf_counter() - t0)
+        if isinstance(exc, subprocess.TimeoutExpired):
+            raise EngineError(f"{engine}: no plan within {timeout_s:g} s (time limit)") from None
+        raise
+    log.info("%s: exit %d after %.2f s", engine, proc.returncode, time.perf_counter() - t0)
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
 def fast_downward_script() -> Path:
@@ -116,9 +165,10 @@ class FastDownward(Engine):
             seconds = time.perf_counter() - t0
             plans = sorted(d.glob("plan*"))
             if proc.returncode in (0, 1, 2, 3) and plans:
-                return EngineResult(self.name, read_plan(plans[-1].read_text()), seconds)
+                return EngineResult(self.name, read_plan(plans[-1].read_text()), seconds,
+                                    config=self.alias)
             if proc.returncode in _FD_UNSOLVABLE:
-                return EngineResult(self.name, None, seconds, unsolvable=True)
+                return EngineResult(self.name, None, seconds, unsolvable=True, config=self.alias)
             if proc.returncode in _FD_OUT_OF_TIME:
                 raise EngineError(f"{self.name}: out of time")
             tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
@@ -126,46 +176,42 @@ class FastDownward(Engine):
 
 
 class Fallback(Engine):
-    """Try a first engine within a limit; on timeout (or failure) use a second one."""
+    """Try a first engine within a limit; on timeout (or failure) use a second one.
+
+    With `first_max_objects`, the first engine is only tried on problems of at most that
+    many objects: past it, the second engine runs straight away.
+    """
 
     def __init__(self, name: str, first: Engine, second: Engine, first_limit_s: float,
-                 use_first: int | None = None):
+                 first_max_objects: int | None = None):
         self.name, self.first, self.second = name, first, second
         self.first_limit_s = first_limit_s
-        self.use_first = use_first
-        """Only try the first engine when the problem has at most this many objects."""
+        self.first_max_objects = first_max_objects
 
     def solve(self, domain: str, problem: str, timeout_s: float) -> EngineResult:
-        """The first engine's plan if it finishes in time, else the second's."""
+        """The first engine's plan if it may run and finishes in time, else the second's."""
         t0 = time.perf_counter()
-        if self.use_first is None or _count_objects(problem) <= self.use_first:
+        size = problem_size(problem)
+        limit = self.first_max_objects
+        if limit is not None and size.objects > limit:
+            choice = f"{size.objects} objects > {limit}: {self.first.name} would not be quick"
+        else:
+            within = "" if limit is None else f"{size.objects} objects <= {limit}: "
             try:
                 res = self.first.solve(domain, problem, min(timeout_s, self.first_limit_s + 1.0))
-                return EngineResult(res.engine, res.plan, time.perf_counter() - t0,
-                                    res.unsolvable, res.error)
-            except EngineError:
-                pass
+                return self._chosen(res, t0, size, f"{within}{self.first.name} tried first")
+            except EngineError as exc:
+                choice = f"{within}{self.first.name} tried first and gave up ({exc})"
         left = max(1.0, timeout_s - (time.perf_counter() - t0))
-        res = self.second.solve(domain, problem, left)
+        return self._chosen(self.second.solve(domain, problem, left), t0, size, choice)
+
+    def _chosen(self, res: EngineResult, t0: float, size: ProblemSize,
+                choice: str) -> EngineResult:
+        """The result under this engine's clock, saying which engine gave it and why."""
+        choice = f"{choice}; plan from {res.engine}"
+        log.info("%s: %s", self.name, choice)
         return EngineResult(res.engine, res.plan, time.perf_counter() - t0, res.unsolvable,
-                            res.error)
-
-
-def _count_objects(problem: str) -> int:
-    """How many PDDL objects, other than our slots, a problem declares."""
-    start, end = problem.find("(:objects"), problem.find("(:init")
-    if start < 0 or end < start:
-        return 0
-    tokens = problem[start + len("(:objects"):end].replace(")", " ").split()
-    count, skip = 0, False
-    for tok in tokens:
-        if skip:
-            skip = False
-        elif tok == "-":
-            skip = True  # the next token is a type name
-        elif not tok.startswith("slot-"):
-            count += 1
-    return count
+                            res.error, res.config, choice, size)
 
 
 class Pyperplan(Engine):
@@ -191,10 +237,12 @@ class Pyperplan(Engine):
             proc = _run(cmd, d, timeout_s, self.name)
             seconds = time.perf_counter() - t0
             soln = d / "problem.pddl.soln"
+            config = f"{self.search} {self.heuristic}"
             if proc.returncode == 0 and soln.is_file():
-                return EngineResult(self.name, read_plan(soln.read_text()), seconds)
+                return EngineResult(self.name, read_plan(soln.read_text()), seconds,
+                                    config=config)
             if proc.returncode == 0:
-                return EngineResult(self.name, None, seconds, unsolvable=True)
+                return EngineResult(self.name, None, seconds, unsolvable=True, config=config)
             tail = (proc.stderr or proc.stdout).strip().splitlines()[-2:]
             raise EngineError(f"pyperplan failed (exit {proc.returncode}): {' | '.join(tail)}")
 
@@ -203,8 +251,8 @@ FD_LAMA = register(FastDownward("fd-lama", "lama-first"))
 FD_LMCUT = FastDownward("fd-lmcut", "seq-opt-lmcut", search_limit_s=20.0)
 register(FD_LMCUT)
 register(Fallback("fd-opt", FastDownward("fd-lmcut", "seq-opt-lmcut", 2.0), FD_LAMA, 2.0))
-# The default: optimal plans for small problems (where A*+lmcut finishes in well under a
-# second), lama-first straight away for large ones.
+# The default: optimal plans where A*+lmcut is known to finish quickly, lama-first
+# straight away past that size (measured by scripts/planning_crossover.py).
 register(Fallback(DEFAULT_ENGINE, FastDownward("fd-lmcut", "seq-opt-lmcut", 1.0), FD_LAMA,
-                  1.0, use_first=12))
+                  1.0, first_max_objects=OPTIMAL_MAX_OBJECTS))
 register(Pyperplan())

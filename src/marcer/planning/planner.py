@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from marcer.errors import ErrorCode, Failure
-from marcer.planning.engines import DEFAULT_ENGINE, EngineError, EngineResult, get_engine
+from marcer.planning.engines import (
+    DEFAULT_ENGINE,
+    NO_CHOICE,
+    EngineError,
+    EngineResult,
+    get_engine,
+)
 from marcer.planning.goals import Goal, Literal
 from marcer.planning.problem import (
     GoalError,
@@ -50,6 +55,8 @@ class TaskPlan:
     seconds: float = 0.0
     failure: Failure | None = None
     problem: Problem | None = None
+    result: EngineResult | None = None
+    """What the engine returned for the plan (which search ran, and why)."""
 
     def to_json(self) -> dict[str, object]:
         """The `marcer plan --json` object."""
@@ -57,7 +64,8 @@ class TaskPlan:
                 "plan": [s.to_json() for s in self.steps], "length": len(self.steps),
                 "seconds": round(self.seconds, 3),
                 "error": self.failure.code.value if self.failure else None,
-                "reason": self.failure.detail if self.failure else None}
+                "reason": self.failure.detail if self.failure else None,
+                **(NO_CHOICE if self.result is None else self.result.choice_json())}
 
 
 def input_from_layout(layout: Layout) -> PlanningInput:
@@ -103,7 +111,7 @@ def plan_goal(state: PlanningInput, goal: Goal, *, engine: str = DEFAULT_ENGINE,
             result, problem = _solve(state, full, engine, timeout_s, spare, reachable)
             if result.plan is not None:
                 plan.steps, plan.problem = _steps(result, problem), problem
-                plan.engine = result.engine
+                plan.engine, plan.result = result.engine, result
                 break
         else:
             culprit = _culprit(state, goal, engine, timeout_s, reachable)
@@ -126,23 +134,3 @@ def _culprit(state: PlanningInput, goal: Goal, engine: str, timeout_s: float,
         if result.plan is None:
             return str(lit)
     return str(goal)
-
-
-def plan_files(domain: Path, problem: Path, *, engine: str = DEFAULT_ENGINE,
-               timeout_s: float = DEFAULT_TIMEOUT_S) -> dict[str, object]:
-    """Plan any STRIPS PDDL pair; the same JSON shape as a scene goal."""
-    t0 = time.perf_counter()
-    out: dict[str, object] = {"goal": None, "engine": engine, "plan": [], "length": 0,
-                              "seconds": 0.0, "error": None}
-    try:
-        res = get_engine(engine).solve(domain.read_text(), problem.read_text(), timeout_s)
-        out["engine"] = res.engine
-        if res.plan is None:
-            out["error"], out["reason"] = ErrorCode.NO_PLAN.value, "the problem is unsolvable"
-        else:
-            out["plan"] = [list(a) for a in res.plan]
-            out["length"] = len(res.plan)
-    except EngineError as exc:
-        out["error"], out["reason"] = ErrorCode.NO_PLAN.value, str(exc)
-    out["seconds"] = round(time.perf_counter() - t0, 3)
-    return out

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-10-0)
+(:domain BLOCKS)
+(:objects E C H J F B I D A G - block)
+(:INIT (ONTABLE C) (CLEAR C) (ONTABLE F) (ON B F) (ON G B) (ON E G) (ON J E) (ON A J) (ON I A) (ON H I) (ON D H) (CLEAR D) (HANDEMPTY))
+(:goal (AND (ON H D) (ON I H) (ON C I) (ON A C) (ON F B) (ON E F) (ON G E) (ON J G)))
+)

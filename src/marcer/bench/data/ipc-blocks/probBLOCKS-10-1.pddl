@@ -1,0 +1,6 @@
+(define (problem BLOCKS-10-1)
+(:domain BLOCKS)
+(:objects C G J B A D H I F E - block)
+(:INIT (ONTABLE H) (ON B H) (ON C B) (ON J C) (ON D J) (ON I D) (ON F I) (ON G F) (ON E G) (ON A E) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON B E) (ON J B) (ON A C) (ON F A)))
+)

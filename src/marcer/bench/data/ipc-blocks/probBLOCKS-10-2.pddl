@@ -1,0 +1,6 @@
+(define (problem BLOCKS-10-2)
+(:domain BLOCKS)
+(:objects E I D F J H A G C B - block)
+(:INIT (ONTABLE D) (ON F D) (ON A F) (CLEAR A) (ONTABLE C) (ON I C) (CLEAR I) (ONTABLE B) (CLEAR B) (ONTABLE J) (ON E J) (CLEAR E) (ONTABLE H) (ON G H) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON J I) (ON A J) (ON D A) (ON E F) (ON B E) (ON C B) (ON G C)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-11-0)
+(:domain BLOCKS)
+(:objects I H B C A J E K D G F - block)
+(:INIT (ONTABLE I) (CLEAR I) (ONTABLE D) (ON B D) (ON K B) (ON A K) (CLEAR A) (ONTABLE G) (CLEAR G) (ONTABLE C) (ON E C) (ON F E) (ON H F) (ON J H) (CLEAR J) (HANDEMPTY))
+(:goal (AND (ON J G) (ON F J) (ON K F) (ON E K) (ON I E) (ON D I) (ON A D) (ON B H) (ON C B)))
+)

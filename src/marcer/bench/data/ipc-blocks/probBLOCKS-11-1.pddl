@@ -1,0 +1,6 @@
+(define (problem BLOCKS-11-1)
+(:domain BLOCKS)
+(:objects I J C B E F D K A G H - block)
+(:INIT (ONTABLE C) (ON B C) (ON E B) (ON J E) (ON D J) (ON K D) (ON G K) (CLEAR G) (ONTABLE H) (ON I H) (ON F I) (CLEAR F) (ONTABLE A) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON E D) (ON G E) (ON K G) (ON C K) (ON A C) (ON F A) (ON H F) (ON I J)))
+)

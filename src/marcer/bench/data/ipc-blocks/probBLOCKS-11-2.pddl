@@ -1,0 +1,6 @@
+(define (problem BLOCKS-11-2)
+(:domain BLOCKS)
+(:objects B A I C E G K F J H D - block)
+(:INIT (ONTABLE E) (ON K E) (CLEAR K) (ONTABLE J) (ON B J) (ON D B) (ON I D) (ON F I) (CLEAR F) (ONTABLE C) (ON G C) (CLEAR G) (ONTABLE H) (CLEAR H) (ONTABLE A) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON K J) (ON I K) (ON E I) (ON C E) (ON B C) (ON G B) (ON H G) (ON A H) (ON D A) (ON F D)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-12-0)
+(:domain BLOCKS)
+(:objects I C G L E F A J B K H D - block)
+(:INIT (ONTABLE I) (ON E I) (ON D E) (ON L D) (ON B L) (ON K B) (CLEAR K) (ONTABLE F) (ON A F) (ON C A) (CLEAR C) (ONTABLE G) (ON J G) (CLEAR J) (ONTABLE H) (CLEAR H) (HANDEMPTY))
+(:goal (AND (ON L G) (ON K L) (ON B C) (ON E B) (ON F E) (ON H F) (ON J H) (ON A J)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-12-1)
+(:domain BLOCKS)
+(:objects E K I B L G D A J C F H - block)
+(:INIT (ONTABLE K) (CLEAR K) (ONTABLE I) (ON J I) (CLEAR J) (ONTABLE B) (CLEAR B) (ONTABLE A) (ON L A) (ON H L) (ON G H) (ON F G) (ON D F) (ON E D) (ON C E) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON E D) (ON C E) (ON F C) (ON J F) (ON H J) (ON L H) (ON I L) (ON K I) (ON A G)))
+)

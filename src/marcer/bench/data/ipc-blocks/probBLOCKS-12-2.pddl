@@ -1,0 +1,6 @@
+(define (problem BLOCKS-12-2)
+(:domain BLOCKS)
+(:objects A B C F I J E D G H K L - block)
+(:INIT (ONTABLE I) (CLEAR I) (ONTABLE H) (ON F H) (ON J F) (CLEAR J) (ONTABLE B) (ON K B) (ON L K) (ON C L) (ON D C) (ON A D) (ON E A) (ON G E) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON F K) (ON H F) (ON D H) (ON L D) (ON E L) (ON A E) (ON I A) (ON J I) (ON B C)))
+)

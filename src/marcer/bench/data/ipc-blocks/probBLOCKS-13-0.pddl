@@ -1,0 +1,6 @@
+(define (problem BLOCKS-13-0)
+(:domain BLOCKS)
+(:objects G M L E C F B J H K A D I - block)
+(:INIT (ONTABLE I) (ON L I) (ON D L) (CLEAR D) (ONTABLE C) (ON E C) (ON G E) (ON M G) (ON F M) (ON K F) (ON B K) (ON A B) (ON H A) (ON J H) (CLEAR J) (HANDEMPTY))
+(:goal (AND (ON E A) (ON G E) (ON K G) (ON D K) (ON M D) (ON J M) (ON L F) (ON I L) (ON B I) (ON H B)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-13-1)
+(:domain BLOCKS)
+(:objects H G L I M K E B J F C D A - block)
+(:INIT (ONTABLE F) (ON C F) (ON L C) (ON H L) (ON J H) (ON D J) (CLEAR D) (ONTABLE K) (ON E K) (ON G E) (ON I G) (ON A I) (ON M A) (CLEAR M) (ONTABLE B) (CLEAR B) (HANDEMPTY))
+(:goal (AND (ON M C) (ON D M) (ON L D) (ON H E) (ON B K) (ON J B) (ON G A) (ON I G)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-13-2)
+(:domain BLOCKS)
+(:objects B C M H G I L K F D A J E - block)
+(:INIT (ONTABLE A) (ON L A) (ON I L) (ON J I) (ON C J) (ON B C) (ON K B) (ON D K) (CLEAR D) (ONTABLE G) (ON F G) (ON M F) (ON H M) (CLEAR H) (ONTABLE E) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON K M) (ON E K) (ON C E) (ON J D) (ON A J) (ON B A) (ON I B) (ON L I) (ON F L) (ON G F) (ON H G)))
+)

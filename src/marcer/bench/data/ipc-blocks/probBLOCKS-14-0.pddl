@@ -1,0 +1,6 @@
+(define (problem BLOCKS-14-0)
+(:domain BLOCKS)
+(:objects C E I L J N D A F K M H B G - block)
+(:INIT (ONTABLE E) (ON H E) (ON L H) (CLEAR L) (ONTABLE D) (ON C D) (ON M C) (ON B M) (ON A B) (ON I A) (ON N I) (CLEAR N) (ONTABLE J) (CLEAR J) (ONTABLE K) (ON G K) (ON F G) (CLEAR F) (HANDEMPTY))
+(:goal (AND (ON L C) (ON G L) (ON F G) (ON H F) (ON I J) (ON B I) (ON K A) (ON E K) (ON D E)))
+)

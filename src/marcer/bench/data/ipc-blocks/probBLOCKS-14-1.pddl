@@ -1,0 +1,6 @@
+(define (problem BLOCKS-14-1)
+(:domain BLOCKS)
+(:objects C M B E N H F D L A K J G I - block)
+(:INIT (ONTABLE C) (ON J C) (CLEAR J) (ONTABLE M) (ON A M) (ON G A) (ON I G) (ON B I) (ON K B) (ON L K) (ON H L) (ON F H) (CLEAR F) (ONTABLE E) (ON D E) (CLEAR D) (ONTABLE N) (CLEAR N) (HANDEMPTY))
+(:goal (AND (ON J I) (ON E J) (ON F E) (ON D F) (ON M D) (ON A C) (ON K A) (ON L K) (ON G L) (ON H G) (ON B H)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-14-2)
+(:domain BLOCKS)
+(:objects F G D A E N C L K I H B M J - block)
+(:INIT (ONTABLE K) (ON N K) (ON J N) (CLEAR J) (ONTABLE C) (CLEAR C) (ONTABLE B) (CLEAR B) (ONTABLE M) (CLEAR M) (ONTABLE A) (CLEAR A) (ONTABLE I) (ON H I) (ON G H) (ON F G) (ON E F) (ON L E) (ON D L) (CLEAR D) (HANDEMPTY))
+(:goal (AND (ON K E) (ON G K) (ON C G) (ON J C) (ON N J) (ON H I) (ON L H) (ON M L) (ON F M) (ON A F) (ON D A)))
+)

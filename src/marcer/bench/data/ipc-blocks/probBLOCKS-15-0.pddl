@@ -1,0 +1,6 @@
+(define (problem BLOCKS-15-0)
+(:domain BLOCKS)
+(:objects C J A L K O H G M D B I E N F - block)
+(:INIT (ONTABLE E) (ON M E) (CLEAR M) (ONTABLE D) (ON O D) (ON I O) (ON F I) (CLEAR F) (ONTABLE G) (ON K G) (CLEAR K) (ONTABLE H) (CLEAR H) (ONTABLE B) (CLEAR B) (ONTABLE N) (ON A N) (CLEAR A) (ONTABLE J) (ON C J) (CLEAR C) (ONTABLE L) (CLEAR L) (HANDEMPTY))
+(:goal (AND (ON O A) (ON N O) (ON I N) (ON H I) (ON B H) (ON D B) (ON L F) (ON C L) (ON E C) (ON G E) (ON M G) (ON J M) (ON K J)))
+)

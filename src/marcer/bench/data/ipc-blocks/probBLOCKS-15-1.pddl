@@ -1,0 +1,6 @@
+(define (problem BLOCKS-15-1)
+(:domain BLOCKS)
+(:objects A K N D H C M F L J O E B I G - block)
+(:INIT (ONTABLE D) (ON L D) (ON C L) (ON M C) (ON G M) (ON O G) (CLEAR O) (ONTABLE A) (ON F A) (ON B F) (CLEAR B) (ONTABLE E) (ON H E) (ON J H) (ON K J) (ON I K) (ON N I) (CLEAR N) (HANDEMPTY))
+(:goal (AND (ON M H) (ON B M) (ON I B) (ON J I) (ON F J) (ON A F) (ON L A) (ON N L) (ON C N) (ON E D) (ON G O)))
+)

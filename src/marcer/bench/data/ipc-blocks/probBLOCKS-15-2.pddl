@@ -1,0 +1,6 @@
+(define (problem BLOCKS-15-2)
+(:domain BLOCKS)
+(:objects I A M L F B G N E D J C O H K - block)
+(:INIT (ONTABLE D) (CLEAR D) (ONTABLE C) (ON J C) (ON M J) (CLEAR M) (ONTABLE B) (ON K B) (ON H K) (ON A H) (ON F A) (CLEAR F) (ONTABLE I) (CLEAR I) (ONTABLE L) (CLEAR L) (ONTABLE N) (ON O N) (ON E O) (ON G E) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON A J) (ON C N) (ON L M) (ON K L) (ON F K) (ON E F) (ON O E) (ON G O) (ON I G) (ON B I)))
+)

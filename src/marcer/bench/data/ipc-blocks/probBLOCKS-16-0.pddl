@@ -1,0 +1,6 @@
+(define (problem BLOCKS-16-0)
+(:domain BLOCKS)
+(:objects O N F D M I E G B P J K L A H C - block)
+(:INIT (ONTABLE G) (ON I G) (ON M I) (CLEAR M) (ONTABLE F) (ON J F) (ON C J) (ON K C) (ON L K) (ON H L) (ON E H) (CLEAR E) (ONTABLE P) (ON O P) (ON N O) (ON A N) (ON B A) (ON D B) (CLEAR D) (HANDEMPTY))
+(:goal (AND (ON B N) (ON P B) (ON M P) (ON J D) (ON A J) (ON I A) (ON G I) (ON C G) (ON E C) (ON K E) (ON H K) (ON F H)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-16-1)
+(:domain BLOCKS)
+(:objects D P A N E O L G F I H K B J M C - block)
+(:INIT (ONTABLE F) (ON B F) (CLEAR B) (ONTABLE A) (ON N A) (CLEAR N) (ONTABLE I) (ON P I) (ON G P) (ON E G) (ON M E) (ON L M) (CLEAR L) (ONTABLE H) (ON J H) (ON K J) (ON D K) (CLEAR D) (ONTABLE O) (ON C O) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON H D) (ON J I) (ON C L) (ON P C) (ON G P) (ON A G) (ON O A) (ON M K) (ON E M) (ON B E) (ON F B) (ON N F)))
+)

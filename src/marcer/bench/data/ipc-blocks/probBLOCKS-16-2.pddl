@@ -1,0 +1,6 @@
+(define (problem BLOCKS-16-2)
+(:domain BLOCKS)
+(:objects N G O P C J M K A B D I L F H E - block)
+(:INIT (ONTABLE H) (ON O H) (ON F O) (CLEAR F) (ONTABLE M) (ON D M) (ON G D) (ON E G) (CLEAR E) (ONTABLE P) (ON B P) (ON C B) (ON K C) (ON I K) (CLEAR I) (ONTABLE A) (CLEAR A) (ONTABLE L) (CLEAR L) (ONTABLE J) (CLEAR J) (ONTABLE N) (CLEAR N) (HANDEMPTY))
+(:goal (AND (ON C M) (ON K C) (ON P K) (ON J P) (ON H J) (ON I H) (ON D I) (ON B D) (ON N B) (ON G N) (ON L G) (ON O L) (ON F E) (ON A F)))
+)

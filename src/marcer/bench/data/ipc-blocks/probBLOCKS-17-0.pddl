@@ -1,0 +1,6 @@
+(define (problem BLOCKS-17-0)
+(:domain BLOCKS)
+(:objects H E A Q P O I J M L N K B C G D F - block)
+(:INIT (ONTABLE I) (ON O I) (ON Q O) (ON B Q) (CLEAR B) (ONTABLE G) (ON D G) (CLEAR D) (ONTABLE J) (CLEAR J) (ONTABLE P) (CLEAR P) (ONTABLE K) (ON M K) (ON A M) (ON L A) (ON H L) (ON E H) (ON F E) (ON C F) (ON N C) (CLEAR N) (HANDEMPTY))
+(:goal (AND (ON L G) (ON I L) (ON O I) (ON P C) (ON A P) (ON Q A) (ON E H) (ON B E) (ON F B) (ON K F) (ON J K) (ON M J)))
+)

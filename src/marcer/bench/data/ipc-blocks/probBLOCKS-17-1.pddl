@@ -1,0 +1,6 @@
+(define (problem BLOCKS-17-1)
+(:domain BLOCKS)
+(:objects G Q C M K H L E I B A N J P D O F - block)
+(:INIT (ONTABLE A) (ON G A) (ON J G) (ON I J) (ON Q I) (ON B Q) (ON L B) (ON M L) (ON H M) (ON O H) (ON E O) (ON P E) (ON C P) (ON D C) (ON N D) (ON F N) (ON K F) (CLEAR K) (HANDEMPTY))
+(:goal (AND (ON N A) (ON J F) (ON H J) (ON K Q) (ON I K) (ON E B) (ON C D) (ON G C)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-17-2)
+(:domain BLOCKS)
+(:objects C L K I E G J Q H F O D P N M A B - block)
+(:INIT (ONTABLE A) (ON J A) (ON L J) (CLEAR L) (ONTABLE I) (ON M I) (ON D M) (ON P D) (ON F P) (ON B F) (ON N B) (ON E N) (ON Q E) (ON O Q) (ON G O) (ON K G) (ON H K) (ON C H) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON E G) (ON L A) (ON M L) (ON K M) (ON O P) (ON H J) (ON D H) (ON I D) (ON B I) (ON C B) (ON Q C) (ON F Q)))
+)

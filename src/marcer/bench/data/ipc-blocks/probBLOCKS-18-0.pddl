@@ -1,0 +1,6 @@
+(define (problem BLOCKS-18-0)
+(:domain BLOCKS)
+(:objects A B Q H M O J I F C P N R L G K E D - block)
+(:INIT (ONTABLE H) (CLEAR H) (ONTABLE E) (ON Q E) (CLEAR Q) (ONTABLE G) (ON R G) (ON N R) (ON L N) (ON I L) (CLEAR I) (ONTABLE J) (ON A J) (ON O A) (CLEAR O) (ONTABLE D) (ON B D) (CLEAR B) (ONTABLE M) (ON F M) (ON C F) (ON K C) (ON P K) (CLEAR P) (HANDEMPTY))
+(:goal (AND (ON E M) (ON B E) (ON H B) (ON O H) (ON D O) (ON L D) (ON Q L) (ON C P) (ON N C) (ON F N) (ON K F) (ON J K) (ON G J) (ON A G) (ON I A)))
+)

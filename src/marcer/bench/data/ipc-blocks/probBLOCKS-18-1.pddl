@@ -1,0 +1,6 @@
+(define (problem BLOCKS-18-1)
+(:domain BLOCKS)
+(:objects K C A I O H G M B L Q J E N F R P D - block)
+(:INIT (ONTABLE C) (ON M C) (CLEAR M) (ONTABLE O) (ON G O) (ON Q G) (ON H Q) (CLEAR H) (ONTABLE R) (ON L R) (ON A L) (CLEAR A) (ONTABLE I) (ON N I) (ON K N) (CLEAR K) (ONTABLE P) (ON D P) (ON J D) (ON F J) (ON B F) (ON E B) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON K I) (ON F K) (ON G E) (ON L G) (ON J L) (ON H J) (ON O H) (ON D O) (ON P D) (ON A P) (ON Q A) (ON R Q) (ON M C) (ON N M)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-18-2)
+(:domain BLOCKS)
+(:objects J N D R H O K E B Q A L M G F C P I - block)
+(:INIT (ONTABLE I) (ON A I) (ON M A) (ON K M) (CLEAR K) (ONTABLE C) (ON J C) (CLEAR J) (ONTABLE O) (CLEAR O) (ONTABLE B) (ON G B) (ON L G) (ON P L) (CLEAR P) (ONTABLE Q) (ON D Q) (CLEAR D) (ONTABLE N) (CLEAR N) (ONTABLE F) (ON E F) (ON R E) (ON H R) (CLEAR H) (HANDEMPTY))
+(:goal (AND (ON N P) (ON E N) (ON K E) (ON R K) (ON L Q) (ON J L) (ON A J) (ON I A) (ON G B) (ON D G) (ON H O) (ON C H)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-19-0)
+(:domain BLOCKS)
+(:objects K N R A P J M C I O S E H L G D F B Q - block)
+(:INIT (ONTABLE H) (ON Q H) (ON P Q) (ON O P) (CLEAR O) (ONTABLE A) (ON M A) (ON S M) (ON J S) (ON E J) (ON I E) (ON F I) (ON G F) (ON K G) (ON L K) (CLEAR L) (ONTABLE R) (ON D R) (ON C D) (ON B C) (ON N B) (CLEAR N) (HANDEMPTY))
+(:goal (AND (ON K Q) (ON C S) (ON I C) (ON D I) (ON H D) (ON E G) (ON A E) (ON L A) (ON N L) (ON R F) (ON O R) (ON M O) (ON B M)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-19-1)
+(:domain BLOCKS)
+(:objects Q F B S A R I O L E M C P G J N H D K - block)
+(:INIT (ONTABLE J) (CLEAR J) (ONTABLE B) (ON P B) (CLEAR P) (ONTABLE N) (ON O N) (CLEAR O) (ONTABLE D) (ON I D) (CLEAR I) (ONTABLE R) (ON F R) (ON C F) (CLEAR C) (ONTABLE A) (ON G A) (ON K G) (ON L K) (ON M L) (CLEAR M) (ONTABLE H) (CLEAR H) (ONTABLE E) (ON S E) (ON Q S) (CLEAR Q) (HANDEMPTY))
+(:goal (AND (ON H I) (ON K H) (ON E K) (ON R E) (ON B N) (ON O B) (ON D O) (ON J D) (ON S J) (ON F S) (ON M F) (ON C G) (ON A C) (ON L A) (ON Q L)))
+)

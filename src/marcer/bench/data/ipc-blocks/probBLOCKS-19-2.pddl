@@ -1,0 +1,6 @@
+(define (problem BLOCKS-19-2)
+(:domain BLOCKS)
+(:objects S J N L F K H E C G M Q O D P I R A B - block)
+(:INIT (ONTABLE C) (ON P C) (ON Q P) (ON H Q) (ON N H) (ON B N) (CLEAR B) (ONTABLE D) (ON G D) (CLEAR G) (ONTABLE A) (ON L A) (ON J L) (ON K J) (CLEAR K) (ONTABLE O) (ON M O) (ON F M) (ON I F) (CLEAR I) (ONTABLE S) (ON E S) (ON R E) (CLEAR R) (HANDEMPTY))
+(:goal (AND (ON O L) (ON E Q) (ON P M) (ON F P) (ON J F) (ON A J) (ON C A) (ON B C) (ON S N) (ON H S) (ON I H) (ON G I) (ON K G) (ON R K) (ON D R)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-20-0)
+(:domain BLOCKS)
+(:objects L K C G S R N F J O T E H Q M P B D I A - block)
+(:INIT (ONTABLE B) (ON Q B) (CLEAR Q) (ONTABLE E) (ON G E) (CLEAR G) (ONTABLE K) (ON N K) (ON D N) (ON P D) (ON I P) (CLEAR I) (ONTABLE S) (ON C S) (ON R C) (ON H R) (CLEAR H) (ONTABLE O) (ON A O) (ON F A) (ON M F) (ON T M) (ON J T) (ON L J) (CLEAR L) (HANDEMPTY))
+(:goal (AND (ON I O) (ON N I) (ON E N) (ON B E) (ON T B) (ON M T) (ON G M) (ON S G) (ON F S) (ON J K) (ON A J) (ON C A) (ON R C) (ON H R) (ON Q H) (ON L D)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-20-1)
+(:domain BLOCKS)
+(:objects L M B G Q N F P E O S R J A T C K D I H - block)
+(:INIT (ONTABLE T) (ON I T) (ON B I) (CLEAR B) (ONTABLE O) (ON M O) (ON F M) (ON Q F) (ON J Q) (ON K J) (ON C K) (CLEAR C) (ONTABLE E) (CLEAR E) (ONTABLE S) (ON D S) (ON A D) (CLEAR A) (ONTABLE L) (CLEAR L) (ONTABLE N) (ON H N) (ON P H) (ON R P) (ON G R) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON Q D) (ON P Q) (ON E P) (ON R E) (ON O R) (ON I O) (ON A I) (ON F A) (ON T B) (ON K T) (ON G K) (ON S G) (ON C S) (ON N C) (ON M H) (ON J M)))
+)

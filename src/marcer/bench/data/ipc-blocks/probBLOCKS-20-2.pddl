@@ -1,0 +1,6 @@
+(define (problem BLOCKS-20-2)
+(:domain BLOCKS)
+(:objects E T D C G H F R L J A B N O Q P S K M I - block)
+(:INIT (ONTABLE D) (ON B D) (ON T B) (CLEAR T) (ONTABLE K) (ON A K) (ON H A) (CLEAR H) (ONTABLE F) (ON N F) (ON O N) (ON P O) (ON L P) (CLEAR L) (ONTABLE G) (ON Q G) (ON I Q) (CLEAR I) (ONTABLE M) (ON C M) (ON R C) (ON J R) (CLEAR J) (ONTABLE S) (ON E S) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON S K) (ON C S) (ON I C) (ON O I) (ON D O) (ON B D) (ON R B) (ON F Q) (ON J L) (ON G J) (ON E G) (ON T E) (ON A T)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-21-0)
+(:domain BLOCKS)
+(:objects E I A P F Q H G L U J M B O C R D S N K T - block)
+(:INIT (ONTABLE U) (ON Q U) (CLEAR Q) (ONTABLE I) (ON L I) (ON K L) (ON G K) (ON D G) (CLEAR D) (ONTABLE N) (ON C N) (ON J C) (CLEAR J) (ONTABLE E) (ON S E) (ON O S) (ON A O) (ON P A) (ON F P) (ON H F) (ON M H) (ON R M) (ON B R) (ON T B) (CLEAR T) (HANDEMPTY))
+(:goal (AND (ON O Q) (ON P K) (ON C E) (ON A C) (ON I A) (ON N I) (ON M N) (ON H M) (ON T H) (ON G T) (ON U G) (ON F U) (ON S F) (ON J S) (ON L J) (ON D B) (ON R D)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-21-1)
+(:domain BLOCKS)
+(:objects P C M Q T I A R B U O G D F H L J N E S K - block)
+(:INIT (ONTABLE E) (ON P E) (ON B P) (ON L B) (CLEAR L) (ONTABLE M) (ON A M) (ON H A) (ON J H) (CLEAR J) (ONTABLE C) (ON K C) (ON I K) (CLEAR I) (ONTABLE Q) (ON D Q) (ON T D) (ON S T) (ON R S) (ON U R) (ON N U) (CLEAR N) (ONTABLE O) (ON F O) (ON G F) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON G S) (ON C G) (ON O C) (ON L R) (ON K Q) (ON A D) (ON T A) (ON H T) (ON U J) (ON F U) (ON M F) (ON N M)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-21-2)
+(:domain BLOCKS)
+(:objects G H T M L A B P O F C I E S R K Q N D U J - block)
+(:INIT (ONTABLE C) (CLEAR C) (ONTABLE N) (ON B N) (ON J B) (ON S J) (ON H S) (ON L H) (ON M L) (CLEAR M) (ONTABLE K) (ON O K) (CLEAR O) (ONTABLE R) (ON P R) (ON E P) (CLEAR E) (ONTABLE F) (CLEAR F) (ONTABLE U) (ON T U) (CLEAR T) (ONTABLE D) (ON A D) (ON Q A) (CLEAR Q) (ONTABLE I) (ON G I) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON F P) (ON N F) (ON B N) (ON L B) (ON G L) (ON M G) (ON O M) (ON K U) (ON J K) (ON S Q) (ON E S) (ON R E) (ON H R) (ON T H) (ON A T) (ON D A)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-22-0)
+(:domain BLOCKS)
+(:objects J M R I S V E H N G U C F K P A T Q D B L O - block)
+(:INIT (ONTABLE P) (ON K P) (CLEAR K) (ONTABLE C) (CLEAR C) (ONTABLE V) (CLEAR V) (ONTABLE T) (CLEAR T) (ONTABLE B) (ON D B) (CLEAR D) (ONTABLE L) (ON S L) (ON N S) (ON G N) (ON H G) (ON O H) (CLEAR O) (ONTABLE A) (CLEAR A) (ONTABLE E) (ON F E) (ON U F) (ON M U) (ON J M) (ON R J) (CLEAR R) (ONTABLE I) (ON Q I) (CLEAR Q) (HANDEMPTY))
+(:goal (AND (ON T R) (ON K T) (ON U K) (ON N U) (ON D N) (ON I D) (ON C I) (ON F C) (ON B F) (ON L B) (ON J P) (ON M J) (ON H M) (ON G H) (ON O G) (ON V O) (ON E V) (ON S E) (ON A S) (ON Q A)))
+)

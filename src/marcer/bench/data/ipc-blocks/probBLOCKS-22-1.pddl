@@ -1,0 +1,6 @@
+(define (problem BLOCKS-22-1)
+(:domain BLOCKS)
+(:objects E L T J M U B F K S A G P R D V Q I C N O H - block)
+(:INIT (ONTABLE V) (ON Q V) (CLEAR Q) (ONTABLE M) (ON G M) (CLEAR G) (ONTABLE T) (ON F T) (ON O F) (ON D O) (ON B D) (CLEAR B) (ONTABLE S) (CLEAR S) (ONTABLE E) (ON I E) (ON R I) (ON K R) (ON J K) (ON A J) (ON H A) (ON U H) (ON N U) (CLEAR N) (ONTABLE C) (ON P C) (ON L P) (CLEAR L) (HANDEMPTY))
+(:goal (AND (ON G A) (ON O G) (ON V O) (ON M V) (ON T S) (ON R N) (ON Q K) (ON B Q) (ON D B) (ON I D) (ON F I) (ON P F) (ON J P) (ON U J)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-22-2)
+(:domain BLOCKS)
+(:objects H U G J B C M F N K A Q D I L S P V R E T O - block)
+(:INIT (ONTABLE M) (CLEAR M) (ONTABLE L) (ON U L) (ON P U) (ON G P) (ON D G) (ON E D) (CLEAR E) (ONTABLE I) (CLEAR I) (ONTABLE H) (CLEAR H) (ONTABLE A) (ON Q A) (ON B Q) (ON K B) (CLEAR K) (ONTABLE O) (ON J O) (ON T J) (CLEAR T) (ONTABLE F) (CLEAR F) (ONTABLE C) (ON V C) (ON N V) (ON R N) (ON S R) (CLEAR S) (HANDEMPTY))
+(:goal (AND (ON L R) (ON H L) (ON J H) (ON B J) (ON E O) (ON V E) (ON D V) (ON U D) (ON P U) (ON I A) (ON K I) (ON T M) (ON N T) (ON Q N) (ON G Q) (ON S G) (ON C S)))
+)

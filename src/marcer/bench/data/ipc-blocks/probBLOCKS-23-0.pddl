@@ -1,0 +1,6 @@
+(define (problem BLOCKS-23-0)
+(:domain BLOCKS)
+(:objects C Q P D F M R L N B V E K G U W A T H O I S J - block)
+(:INIT (ONTABLE S) (ON A S) (CLEAR A) (ONTABLE D) (ON Q D) (CLEAR Q) (ONTABLE J) (CLEAR J) (ONTABLE U) (ON E U) (ON O E) (CLEAR O) (ONTABLE K) (ON P K) (ON T P) (CLEAR T) (ONTABLE W) (ON F W) (ON C F) (CLEAR C) (ONTABLE B) (CLEAR B) (ONTABLE G) (CLEAR G) (ONTABLE L) (ON H L) (ON M H) (ON V M) (ON N V) (CLEAR N) (ONTABLE R) (CLEAR R) (ONTABLE I) (CLEAR I) (HANDEMPTY))
+(:goal (AND (ON O A) (ON C S) (ON W C) (ON P W) (ON V P) (ON D R) (ON T D) (ON B T) (ON Q B) (ON I M) (ON L I) (ON H J) (ON F H) (ON E F) (ON G E) (ON K G)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-23-1)
+(:domain BLOCKS)
+(:objects T B D N V Q E S R K W J I L O F P C A H G M U - block)
+(:INIT (ONTABLE R) (ON V R) (CLEAR V) (ONTABLE G) (ON O G) (ON S O) (CLEAR S) (ONTABLE I) (CLEAR I) (ONTABLE U) (CLEAR U) (ONTABLE J) (ON M J) (ON W M) (ON N W) (CLEAR N) (ONTABLE P) (ON Q P) (ON A Q) (ON C A) (ON H C) (ON L H) (CLEAR L) (ONTABLE E) (ON K E) (CLEAR K) (ONTABLE D) (ON F D) (CLEAR F) (ONTABLE B) (ON T B) (CLEAR T) (HANDEMPTY))
+(:goal (AND (ON G C) (ON V U) (ON M V) (ON Q M) (ON D Q) (ON E D) (ON T E) (ON W T) (ON J W) (ON S R) (ON K S) (ON P K) (ON H A) (ON I H) (ON L I) (ON B N)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-23-2)
+(:domain BLOCKS)
+(:objects H N F M A T I Q J E D S B V G K R L W P C U O - block)
+(:INIT (ONTABLE V) (ON L V) (ON U L) (ON S U) (ON A S) (ON H A) (ON C H) (ON W C) (ON M W) (CLEAR M) (ONTABLE J) (ON K J) (ON B K) (ON N B) (ON D N) (ON I D) (ON R I) (CLEAR R) (ONTABLE P) (ON E P) (ON Q E) (ON O Q) (ON T O) (CLEAR T) (ONTABLE F) (ON G F) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON U S) (ON K U) (ON E K) (ON B J) (ON N B) (ON O N) (ON D O) (ON V W) (ON F P) (ON R F) (ON I R) (ON A M) (ON L Q)))
+)

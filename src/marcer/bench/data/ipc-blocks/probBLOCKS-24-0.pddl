@@ -1,0 +1,6 @@
+(define (problem BLOCKS-24-0)
+(:domain BLOCKS)
+(:objects E L N K O P G H F B D X J W S C A V I U T Q M R - block)
+(:INIT (ONTABLE P) (CLEAR P) (ONTABLE F) (ON U F) (ON W U) (ON E W) (ON X E) (ON T X) (ON H T) (ON G H) (ON B G) (CLEAR B) (ONTABLE L) (ON J L) (ON V J) (ON S V) (CLEAR S) (ONTABLE M) (ON O M) (ON D O) (ON K D) (ON C K) (CLEAR C) (ONTABLE Q) (ON I Q) (ON R I) (ON N R) (CLEAR N) (ONTABLE A) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON J G) (ON R T) (ON F R) (ON C F) (ON U C) (ON L I) (ON Q L) (ON O Q) (ON M O) (ON E M) (ON H E) (ON X H) (ON W V) (ON B W) (ON S A)))
+)

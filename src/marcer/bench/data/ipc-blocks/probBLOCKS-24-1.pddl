@@ -1,0 +1,6 @@
+(define (problem BLOCKS-24-1)
+(:domain BLOCKS)
+(:objects F L W M T X G N S Q C V E R H O D P U J A I B K - block)
+(:INIT (ONTABLE W) (ON M W) (ON J M) (ON R J) (ON K R) (ON X K) (CLEAR X) (ONTABLE E) (ON U E) (ON L U) (ON F L) (ON B F) (ON N B) (ON V N) (ON A V) (ON G A) (CLEAR G) (ONTABLE Q) (CLEAR Q) (ONTABLE T) (CLEAR T) (ONTABLE D) (ON S D) (ON C S) (ON O C) (ON I O) (CLEAR I) (ONTABLE H) (ON P H) (CLEAR P) (HANDEMPTY))
+(:goal (AND (ON W L) (ON I W) (ON F I) (ON J B) (ON Q S) (ON E Q) (ON P O) (ON K T) (ON M K) (ON V M) (ON U N) (ON D H) (ON R X) (ON A R)))
+)

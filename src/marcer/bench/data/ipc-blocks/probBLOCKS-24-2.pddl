@@ -1,0 +1,6 @@
+(define (problem BLOCKS-24-2)
+(:domain BLOCKS)
+(:objects V Q L T S H A K D J P X F B I R M C E W O U G N - block)
+(:INIT (ONTABLE I) (ON J I) (ON A J) (CLEAR A) (ONTABLE C) (ON B C) (CLEAR B) (ONTABLE L) (CLEAR L) (ONTABLE K) (ON M K) (CLEAR M) (ONTABLE P) (CLEAR P) (ONTABLE Q) (ON F Q) (ON O F) (ON X O) (ON V X) (ON S V) (CLEAR S) (ONTABLE E) (CLEAR E) (ONTABLE W) (ON N W) (ON D N) (ON U D) (ON R U) (ON T R) (CLEAR T) (ONTABLE H) (ON G H) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON M O) (ON X M) (ON B X) (ON G B) (ON I G) (ON V F) (ON J V) (ON T J) (ON C T) (ON N C) (ON R N) (ON Q R) (ON U Q) (ON W P) (ON L D) (ON S L) (ON K S) (ON H A) (ON E H)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-25-0)
+(:domain BLOCKS)
+(:objects V Q U P S A E R G F W N M X Y T I B O H C L D K J - block)
+(:INIT (ONTABLE M) (ON B M) (ON L B) (CLEAR L) (ONTABLE F) (ON H F) (ON P H) (ON R P) (ON C R) (ON W C) (ON O W) (ON X O) (ON S X) (CLEAR S) (ONTABLE J) (ON A J) (ON Y A) (CLEAR Y) (ONTABLE U) (CLEAR U) (ONTABLE N) (CLEAR N) (ONTABLE V) (ON E V) (ON G E) (ON K G) (ON T K) (ON Q T) (ON D Q) (ON I D) (CLEAR I) (HANDEMPTY))
+(:goal (AND (ON E V) (ON J E) (ON N J) (ON P N) (ON A C) (ON U L) (ON S U) (ON Y Q) (ON G F) (ON R G) (ON I R) (ON X I) (ON K T) (ON W K)))
+)

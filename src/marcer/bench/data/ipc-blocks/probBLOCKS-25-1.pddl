@@ -1,0 +1,6 @@
+(define (problem BLOCKS-25-1)
+(:domain BLOCKS)
+(:objects E L Q F J B H I G U X O Y W V D N M T A R C S P K - block)
+(:INIT (ONTABLE M) (ON C M) (ON N C) (CLEAR N) (ONTABLE G) (ON O G) (ON H O) (ON W H) (ON V W) (ON E V) (CLEAR E) (ONTABLE D) (ON U D) (CLEAR U) (ONTABLE S) (ON J S) (ON K J) (ON A K) (CLEAR A) (ONTABLE T) (ON X T) (ON L X) (CLEAR L) (ONTABLE F) (CLEAR F) (ONTABLE B) (ON R B) (ON P R) (ON I P) (ON Y I) (ON Q Y) (CLEAR Q) (HANDEMPTY))
+(:goal (AND (ON T K) (ON E T) (ON S E) (ON O S) (ON U O) (ON Y U) (ON P Y) (ON Q P) (ON R Q) (ON N D) (ON B N) (ON J B) (ON C J) (ON I C) (ON L I) (ON M X) (ON G M) (ON W G) (ON H W) (ON A V)))
+)

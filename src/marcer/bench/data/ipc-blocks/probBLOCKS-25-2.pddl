@@ -1,0 +1,6 @@
+(define (problem BLOCKS-25-2)
+(:domain BLOCKS)
+(:objects P S G A U Q X I E B R Y L H D J N W O T V C K F M - block)
+(:INIT (ONTABLE E) (CLEAR E) (ONTABLE R) (CLEAR R) (ONTABLE L) (CLEAR L) (ONTABLE B) (CLEAR B) (ONTABLE T) (ON V T) (ON O V) (ON S O) (ON P S) (ON X P) (ON U X) (ON K U) (ON D K) (ON A D) (ON J A) (ON G J) (CLEAR G) (ONTABLE W) (ON F W) (CLEAR F) (ONTABLE I) (ON Y I) (ON Q Y) (ON C Q) (ON N C) (ON M N) (ON H M) (CLEAR H) (HANDEMPTY))
+(:goal (AND (ON E F) (ON O E) (ON M Y) (ON J I) (ON C R) (ON D L) (ON T D) (ON N T) (ON A X) (ON W A) (ON G W) (ON Q G) (ON S Q) (ON H S) (ON U H) (ON P U) (ON K P) (ON B K)))
+)

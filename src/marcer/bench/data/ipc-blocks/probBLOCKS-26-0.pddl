@@ -1,0 +1,6 @@
+(define (problem BLOCKS-26-0)
+(:domain BLOCKS)
+(:objects F J T H R S W X U Q O E Y G D M N L V B A P K C Z I - block)
+(:INIT (ONTABLE V) (ON S V) (ON G S) (CLEAR G) (ONTABLE H) (ON A H) (ON F A) (ON J F) (CLEAR J) (ONTABLE P) (ON M P) (ON E M) (ON D E) (ON K D) (ON X K) (ON O X) (CLEAR O) (ONTABLE B) (ON Z B) (ON U Z) (ON N U) (ON C N) (ON Q C) (ON W Q) (CLEAR W) (ONTABLE L) (ON T L) (ON Y T) (ON R Y) (ON I R) (CLEAR I) (HANDEMPTY))
+(:goal (AND (ON G W) (ON J U) (ON K J) (ON E K) (ON R E) (ON H R) (ON L H) (ON C L) (ON Y C) (ON A Q) (ON D A) (ON M D) (ON V M) (ON N X) (ON O B) (ON P F) (ON Z S) (ON T Z)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-26-1)
+(:domain BLOCKS)
+(:objects H G U K S P Q Z L V Y B O N C D W R E X F J I A T M - block)
+(:INIT (ONTABLE E) (ON R E) (ON Z R) (ON N Z) (ON M N) (CLEAR M) (ONTABLE C) (ON L C) (ON U L) (ON D U) (ON T D) (ON Q T) (CLEAR Q) (ONTABLE X) (CLEAR X) (ONTABLE S) (CLEAR S) (ONTABLE P) (ON Y P) (ON J Y) (ON K J) (ON G K) (CLEAR G) (ONTABLE I) (ON O I) (ON W O) (ON H W) (ON F H) (CLEAR F) (ONTABLE A) (ON B A) (CLEAR B) (ONTABLE V) (CLEAR V) (HANDEMPTY))
+(:goal (AND (ON Q R) (ON M Q) (ON C M) (ON U C) (ON N U) (ON A N) (ON B E) (ON D B) (ON P J) (ON G P) (ON H X) (ON Z F) (ON O Z) (ON I O) (ON V I) (ON Y V) (ON K S)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-26-2)
+(:domain BLOCKS)
+(:objects X J Q B D V L N W C Y A T M S K Z R P O U I E F H G - block)
+(:INIT (ONTABLE W) (ON L W) (CLEAR L) (ONTABLE G) (CLEAR G) (ONTABLE K) (ON D K) (ON E D) (ON V E) (ON S V) (ON X S) (ON Z X) (ON N Z) (ON R N) (ON Q R) (ON T Q) (ON B T) (ON M B) (ON I M) (ON A I) (ON J A) (ON C J) (ON O C) (CLEAR O) (ONTABLE F) (ON H F) (ON P H) (CLEAR P) (ONTABLE U) (ON Y U) (CLEAR Y) (HANDEMPTY))
+(:goal (AND (ON N H) (ON S N) (ON J I) (ON U V) (ON D U) (ON T D) (ON P Q) (ON L P) (ON O X) (ON E O) (ON M E) (ON A M) (ON K A) (ON G K) (ON Y B)))
+)

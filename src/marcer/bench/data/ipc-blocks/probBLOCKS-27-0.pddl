@@ -1,0 +1,6 @@
+(define (problem BLOCKS-27-0)
+(:domain BLOCKS)
+(:objects R W Z AA T J H P O C X V E M Y Q I S L U F N A B G D K - block)
+(:INIT (ONTABLE V) (ON S V) (ON W S) (ON B W) (ON F B) (CLEAR F) (ONTABLE O) (ON Z O) (ON N Z) (ON I N) (CLEAR I) (ONTABLE Q) (ON D Q) (ON M D) (ON H M) (ON X H) (ON G X) (ON AA G) (ON C AA) (ON K C) (ON U K) (ON L U) (CLEAR L) (ONTABLE Y) (ON T Y) (ON R T) (ON J R) (ON E J) (ON P E) (CLEAR P) (ONTABLE A) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON U S) (ON Q U) (ON N I) (ON R N) (ON B E) (ON D B) (ON O A) (ON X O) (ON G Z) (ON V G) (ON AA C) (ON H AA) (ON W F) (ON K W) (ON L K) (ON T L) (ON Y T) (ON M Y) (ON J M) (ON P J)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-27-1)
+(:domain BLOCKS)
+(:objects Z O U J I N Y E Q S B X P F W K M C AA G R L A V T D H - block)
+(:INIT (ONTABLE AA) (CLEAR AA) (ONTABLE U) (ON E U) (ON D E) (ON B D) (ON O B) (ON N O) (CLEAR N) (ONTABLE S) (ON I S) (ON M I) (CLEAR M) (ONTABLE J) (CLEAR J) (ONTABLE X) (ON Y X) (ON V Y) (ON F V) (ON Z F) (ON G Z) (ON W G) (ON H W) (CLEAR H) (ONTABLE L) (CLEAR L) (ONTABLE P) (ON T P) (ON A T) (ON K A) (ON R K) (ON Q R) (ON C Q) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON J O) (ON P J) (ON K P) (ON G K) (ON AA G) (ON S AA) (ON E A) (ON I E) (ON H I) (ON U H) (ON B C) (ON V M) (ON Q V) (ON D R) (ON Y D) (ON N Y) (ON X Z) (ON F X) (ON L F)))
+)

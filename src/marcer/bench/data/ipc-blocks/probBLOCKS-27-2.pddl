@@ -1,0 +1,6 @@
+(define (problem BLOCKS-27-2)
+(:domain BLOCKS)
+(:objects H T K X P L Y F V U M E J S I A AA N R D C G W Z Q B O - block)
+(:INIT (ONTABLE H) (CLEAR H) (ONTABLE C) (ON Q C) (ON X Q) (ON F X) (ON O F) (ON L O) (ON K L) (ON U K) (ON V U) (CLEAR V) (ONTABLE T) (ON P T) (ON AA P) (ON A AA) (ON I A) (ON N I) (ON D N) (CLEAR D) (ONTABLE W) (ON E W) (ON B E) (ON J B) (ON M J) (CLEAR M) (ONTABLE R) (ON S R) (ON G S) (ON Y G) (CLEAR Y) (ONTABLE Z) (CLEAR Z) (HANDEMPTY))
+(:goal (AND (ON C L) (ON M C) (ON W V) (ON I W) (ON O E) (ON J O) (ON X J) (ON G P) (ON U G) (ON A AA) (ON F A) (ON T N) (ON Q T) (ON H Q) (ON B H) (ON S B) (ON D S) (ON Z D) (ON R Z) (ON Y R) (ON K Y)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-28-0)
+(:domain BLOCKS)
+(:objects P N Y M G A U AB H D S F X Q K W L B O V I Z J E AA R T C - block)
+(:INIT (ONTABLE V) (ON S V) (ON Y S) (ON D Y) (ON Q D) (ON R Q) (ON AA R) (ON G AA) (ON U G) (CLEAR U) (ONTABLE O) (CLEAR O) (ONTABLE H) (ON AB H) (ON W AB) (CLEAR W) (ONTABLE A) (ON M A) (ON K M) (CLEAR K) (ONTABLE I) (ON C I) (ON X C) (ON L X) (ON E L) (ON F E) (CLEAR F) (ONTABLE P) (ON B P) (ON N B) (ON Z N) (CLEAR Z) (ONTABLE J) (ON T J) (CLEAR T) (HANDEMPTY))
+(:goal (AND (ON F V) (ON N F) (ON Y N) (ON R C) (ON M Z) (ON K M) (ON E K) (ON G E) (ON J G) (ON T U) (ON I P) (ON D I) (ON B D) (ON AA B) (ON O AA) (ON AB O) (ON Q AB) (ON X Q) (ON A W) (ON H A) (ON L H)))
+)

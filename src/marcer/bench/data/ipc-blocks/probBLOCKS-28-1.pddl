@@ -1,0 +1,6 @@
+(define (problem BLOCKS-28-1)
+(:domain BLOCKS)
+(:objects AA B H I S AB J N Q X Z R P F G V E A L Y W T U K D C O M - block)
+(:INIT (ONTABLE L) (CLEAR L) (ONTABLE E) (CLEAR E) (ONTABLE D) (CLEAR D) (ONTABLE Y) (CLEAR Y) (ONTABLE F) (ON C F) (ON B C) (ON W B) (ON J W) (CLEAR J) (ONTABLE K) (CLEAR K) (ONTABLE N) (CLEAR N) (ONTABLE AB) (ON G AB) (ON Q G) (ON M Q) (ON H M) (ON S H) (ON AA S) (CLEAR AA) (ONTABLE P) (ON V P) (CLEAR V) (ONTABLE U) (CLEAR U) (ONTABLE I) (ON Z I) (ON R Z) (ON A R) (CLEAR A) (ONTABLE O) (CLEAR O) (ONTABLE X) (ON T X) (CLEAR T) (HANDEMPTY))
+(:goal (AND (ON AB C) (ON M F) (ON S M) (ON AA S) (ON D AA) (ON O D) (ON P O) (ON Q P) (ON N Q) (ON H X) (ON B T) (ON G B) (ON Y G) (ON A Y) (ON E A) (ON Z R) (ON K Z) (ON W K) (ON I W) (ON U I)))
+)

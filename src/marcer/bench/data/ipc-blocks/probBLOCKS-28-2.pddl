@@ -1,0 +1,6 @@
+(define (problem BLOCKS-28-2)
+(:domain BLOCKS)
+(:objects Z V Q H W M P K T B AA G X J U N AB S E O L D A C R Y F I - block)
+(:INIT (ONTABLE H) (ON P H) (CLEAR P) (ONTABLE R) (ON AA R) (ON V AA) (ON J V) (CLEAR J) (ONTABLE L) (CLEAR L) (ONTABLE Z) (CLEAR Z) (ONTABLE I) (ON W I) (ON T W) (ON Y T) (CLEAR Y) (ONTABLE M) (ON A M) (ON G A) (ON E G) (ON U E) (ON B U) (ON N B) (ON Q N) (ON S Q) (ON X S) (ON AB X) (ON O AB) (CLEAR O) (ONTABLE D) (CLEAR D) (ONTABLE K) (ON C K) (ON F C) (CLEAR F) (HANDEMPTY))
+(:goal (AND (ON M AB) (ON O M) (ON V O) (ON K V) (ON A K) (ON D A) (ON J F) (ON E J) (ON L E) (ON G L) (ON Z G) (ON S Z) (ON P S) (ON U P) (ON X U) (ON H X) (ON N H) (ON Y N) (ON AA Q) (ON T AA) (ON B T) (ON C B)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-29-0)
+(:domain BLOCKS)
+(:objects K O AB Z Q I Y AA V P L H W N A R AC J G D F T U M E C B S X - block)
+(:INIT (ONTABLE H) (CLEAR H) (ONTABLE C) (ON E C) (ON A E) (ON M A) (CLEAR M) (ONTABLE P) (ON K P) (ON S K) (CLEAR S) (ONTABLE J) (ON W J) (ON F W) (CLEAR F) (ONTABLE Z) (ON B Z) (ON R B) (ON O R) (ON T O) (CLEAR T) (ONTABLE I) (ON Y I) (CLEAR Y) (ONTABLE G) (ON U G) (ON N U) (ON L N) (ON V L) (ON D V) (ON X D) (ON AC X) (CLEAR AC) (ONTABLE AA) (ON Q AA) (ON AB Q) (CLEAR AB) (HANDEMPTY))
+(:goal (AND (ON X AB) (ON AA X) (ON S AA) (ON O S) (ON Z O) (ON A Z) (ON L A) (ON M L) (ON Q M) (ON Y Q) (ON D Y) (ON P D) (ON J P) (ON G F) (ON N U) (ON AC N) (ON R AC) (ON I R) (ON E V) (ON W E) (ON B W) (ON K H) (ON C K)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-29-1)
+(:domain BLOCKS)
+(:objects R N Q X O C L M D W Z H K S T E A B G V P F I AA AB AC U J Y - block)
+(:INIT (ONTABLE F) (ON R F) (ON P R) (ON D P) (ON K D) (ON Q K) (CLEAR Q) (ONTABLE M) (ON E M) (ON S E) (ON U S) (ON L U) (ON AC L) (CLEAR AC) (ONTABLE C) (ON X C) (ON T X) (ON B T) (ON W B) (ON I W) (ON A I) (ON Z A) (CLEAR Z) (ONTABLE G) (ON Y G) (ON AA Y) (ON H AA) (CLEAR H) (ONTABLE J) (ON V J) (ON N V) (ON AB N) (ON O AB) (CLEAR O) (HANDEMPTY))
+(:goal (AND (ON W E) (ON Y W) (ON U Y) (ON P U) (ON F P) (ON A F) (ON M A) (ON C M) (ON O AA) (ON D O) (ON J D) (ON V J) (ON R V) (ON Z R) (ON S Z) (ON L S) (ON G L) (ON AC K) (ON H AC) (ON T H) (ON Q T) (ON AB X) (ON B N) (ON I B)))
+)

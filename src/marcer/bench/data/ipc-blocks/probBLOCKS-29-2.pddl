@@ -1,0 +1,6 @@
+(define (problem BLOCKS-29-2)
+(:domain BLOCKS)
+(:objects M D E K I C Q F R U AB A B AA Y V P O G Z J N H X T S W L AC - block)
+(:INIT (ONTABLE K) (ON J K) (ON R J) (ON O R) (ON AC O) (ON U AC) (ON N U) (CLEAR N) (ONTABLE W) (CLEAR W) (ONTABLE T) (CLEAR T) (ONTABLE AB) (ON S AB) (ON L S) (CLEAR L) (ONTABLE X) (ON Y X) (ON C Y) (ON Z C) (ON P Z) (ON E P) (CLEAR E) (ONTABLE F) (ON G F) (ON M G) (ON D M) (ON H D) (ON I H) (ON V I) (ON A V) (CLEAR A) (ONTABLE AA) (ON B AA) (CLEAR B) (ONTABLE Q) (CLEAR Q) (HANDEMPTY))
+(:goal (AND (ON E C) (ON Y E) (ON X Y) (ON K O) (ON A K) (ON AA T) (ON M AA) (ON I W) (ON D I) (ON U D) (ON N U) (ON P N) (ON Q V) (ON R B) (ON G L) (ON S G) (ON H S) (ON AC F) (ON Z AC) (ON J Z)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-30-0)
+(:domain BLOCKS)
+(:objects U H M L C P F AD J I W Y B X S AB G K E D AC A N O R Z T AA V Q - block)
+(:INIT (ONTABLE N) (ON A N) (ON V A) (ON Q V) (ON X Q) (ON H X) (ON S H) (ON AD S) (CLEAR AD) (ONTABLE E) (ON K E) (ON F K) (ON C F) (ON G C) (CLEAR G) (ONTABLE U) (ON L U) (ON D L) (ON P D) (ON R P) (ON AC R) (ON I AC) (ON AB I) (CLEAR AB) (ONTABLE W) (ON Y W) (ON T Y) (CLEAR T) (ONTABLE M) (ON AA M) (ON B AA) (ON Z B) (ON J Z) (ON O J) (CLEAR O) (HANDEMPTY))
+(:goal (AND (ON J Q) (ON R J) (ON Z R) (ON O Z) (ON F O) (ON U P) (ON V U) (ON C V) (ON AD C) (ON A AC) (ON W AB) (ON I W) (ON X M) (ON E X) (ON K E) (ON D N) (ON L T) (ON B AA)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-30-1)
+(:domain BLOCKS)
+(:objects M G K AD AC V A AB C O U P L D B Q H X W Z I S T F R N Y E AA J - block)
+(:INIT (ONTABLE X) (ON H X) (CLEAR H) (ONTABLE I) (CLEAR I) (ONTABLE AC) (ON Y AC) (ON C Y) (CLEAR C) (ONTABLE G) (ON AA G) (ON E AA) (ON S E) (ON L S) (ON Q L) (ON W Q) (ON Z W) (ON V Z) (ON M V) (ON J M) (ON U J) (ON A U) (ON O A) (CLEAR O) (ONTABLE N) (ON P N) (ON D P) (ON R D) (ON AB R) (CLEAR AB) (ONTABLE T) (ON B T) (ON AD B) (ON F AD) (ON K F) (CLEAR K) (HANDEMPTY))
+(:goal (AND (ON T I) (ON J T) (ON O J) (ON N O) (ON M N) (ON D M) (ON B D) (ON L B) (ON C L) (ON AC C) (ON S AC) (ON E S) (ON P E) (ON X P) (ON K X) (ON AB K) (ON F AB) (ON U AD) (ON V A) (ON AA G) (ON W R) (ON Q W)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-30-2)
+(:domain BLOCKS)
+(:objects B F K R D I AC E U V AB C H N O S L Y J Z A T X M G AA Q AD W P - block)
+(:INIT (ONTABLE V) (CLEAR V) (ONTABLE AA) (ON Y AA) (CLEAR Y) (ONTABLE L) (CLEAR L) (ONTABLE K) (ON E K) (ON I E) (CLEAR I) (ONTABLE R) (ON S R) (ON M S) (CLEAR M) (ONTABLE G) (ON D G) (CLEAR D) (ONTABLE W) (ON X W) (ON O X) (ON Z O) (ON A Z) (CLEAR A) (ONTABLE B) (ON Q B) (CLEAR Q) (ONTABLE J) (ON AB J) (ON P AB) (ON AC P) (CLEAR AC) (ONTABLE H) (ON F H) (ON U F) (ON AD U) (ON T AD) (ON C T) (CLEAR C) (ONTABLE N) (CLEAR N) (HANDEMPTY))
+(:goal (AND (ON W U) (ON L R) (ON S L) (ON X S) (ON AD X) (ON K AD) (ON J K) (ON Y J) (ON T Y) (ON D T) (ON AC Q) (ON N C) (ON B N) (ON Z B) (ON M Z) (ON G M) (ON I AA) (ON AB H) (ON F E)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-4-0)
+(:domain BLOCKS)
+(:objects C D A B - block)
+(:INIT (ONTABLE D) (ON A D) (ON B A) (ON C B) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON D A) (ON C D)))
+)

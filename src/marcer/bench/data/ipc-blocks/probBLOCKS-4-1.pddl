@@ -1,0 +1,6 @@
+(define (problem BLOCKS-4-1)
+(:domain BLOCKS)
+(:objects C B D A - block)
+(:INIT (ONTABLE B) (ON A B) (ON C A) (ON D C) (CLEAR D) (HANDEMPTY))
+(:goal (AND (ON D B) (ON A C)))
+)

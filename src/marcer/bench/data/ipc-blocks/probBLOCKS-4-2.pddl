@@ -1,0 +1,6 @@
+(define (problem BLOCKS-4-2)
+(:domain BLOCKS)
+(:objects C B D A - block)
+(:INIT (ONTABLE C) (CLEAR C) (ONTABLE D) (ON B D) (CLEAR B) (ONTABLE A) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON A D)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-5-0)
+(:domain BLOCKS)
+(:objects C D E A B - block)
+(:INIT (ONTABLE B) (CLEAR B) (ONTABLE D) (ON C D) (CLEAR C) (ONTABLE E) (ON A E) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON B D) (ON C B) (ON E C)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-5-1)
+(:domain BLOCKS)
+(:objects A D E B C - block)
+(:INIT (ONTABLE B) (ON E B) (CLEAR E) (ONTABLE A) (CLEAR A) (ONTABLE D) (ON C D) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON E B) (ON D E) (ON A D) (ON C A)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-5-2)
+(:domain BLOCKS)
+(:objects E C D B A - block)
+(:INIT (ONTABLE A) (ON C A) (ON E C) (CLEAR E) (ONTABLE D) (ON B D) (CLEAR B) (HANDEMPTY))
+(:goal (AND (ON D B) (ON E D)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-6-0)
+(:domain BLOCKS)
+(:objects E F D C B A - block)
+(:INIT (ONTABLE B) (CLEAR B) (ONTABLE A) (ON F A) (ON D F) (CLEAR D) (ONTABLE C) (ON E C) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON F D) (ON C F) (ON E C) (ON A E) (ON B A)))
+)

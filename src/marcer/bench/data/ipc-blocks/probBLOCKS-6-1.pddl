@@ -1,0 +1,6 @@
+(define (problem BLOCKS-6-1)
+(:domain BLOCKS)
+(:objects C B D A F E - block)
+(:INIT (ONTABLE B) (CLEAR B) (ONTABLE D) (ON F D) (ON A F) (ON E A) (ON C E) (CLEAR C) (HANDEMPTY))
+(:goal (AND (ON C E) (ON A C) (ON F A) (ON D F)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-6-2)
+(:domain BLOCKS)
+(:objects F C B D A E - block)
+(:INIT (ONTABLE E) (ON C E) (ON D C) (ON A D) (CLEAR A) (ONTABLE F) (ON B F) (CLEAR B) (HANDEMPTY))
+(:goal (AND (ON A E) (ON B A) (ON F B) (ON C F)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-7-0)
+(:domain BLOCKS)
+(:objects F C A E G D B - block)
+(:INIT (ONTABLE D) (ON C D) (ON F C) (CLEAR F) (ONTABLE E) (ON G E) (ON A G) (CLEAR A) (ONTABLE B) (CLEAR B) (HANDEMPTY))
+(:goal (AND (ON F C) (ON D F) (ON G D) (ON A G) (ON B A)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-7-1)
+(:domain BLOCKS)
+(:objects C G A E F D B - block)
+(:INIT (ONTABLE F) (CLEAR F) (ONTABLE E) (ON A E) (ON C A) (ON D C) (ON B D) (ON G B) (CLEAR G) (HANDEMPTY))
+(:goal (AND (ON F C) (ON D A) (ON E D)))
+)

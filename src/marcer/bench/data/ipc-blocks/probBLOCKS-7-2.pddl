@@ -1,0 +1,6 @@
+(define (problem BLOCKS-7-2)
+(:domain BLOCKS)
+(:objects A C F B G D E - block)
+(:INIT (ONTABLE A) (ON E A) (ON G E) (ON C G) (ON D C) (ON F D) (CLEAR F) (ONTABLE B) (CLEAR B) (HANDEMPTY))
+(:goal (AND (ON G B) (ON E G) (ON F E) (ON D F) (ON A D)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-8-0)
+(:domain BLOCKS)
+(:objects A B G E C D F H - block)
+(:INIT (ONTABLE G) (ON B G) (ON F B) (ON E F) (ON D E) (CLEAR D) (ONTABLE C) (ON H C) (ON A H) (CLEAR A) (HANDEMPTY))
+(:goal (AND (ON G F) (ON D G) (ON H B) (ON E A) (ON C E)))
+)

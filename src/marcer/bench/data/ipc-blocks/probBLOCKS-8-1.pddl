@@ -1,0 +1,6 @@
+(define (problem BLOCKS-8-1)
+(:domain BLOCKS)
+(:objects C D H A B G E F - block)
+(:INIT (ONTABLE D) (ON B D) (ON A B) (ON H A) (CLEAR H) (ONTABLE F) (ON C F) (ON G C) (ON E G) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON F B) (ON E F) (ON G E) (ON D G) (ON A D) (ON C A)))
+)

@@ -1,0 +1,6 @@
+(define (problem BLOCKS-8-2)
+(:domain BLOCKS)
+(:objects A G D F C E B H - block)
+(:INIT (ONTABLE C) (ON H C) (ON G H) (ON A G) (ON D A) (CLEAR D) (ONTABLE E) (ON B E) (ON F B) (CLEAR F) (HANDEMPTY))
+(:goal (AND (ON B C) (ON F E) (ON G F) (ON H G) (ON A H) (ON D A)))
+)

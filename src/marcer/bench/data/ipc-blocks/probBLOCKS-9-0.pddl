@@ -1,0 +1,6 @@
+(define (problem BLOCKS-9-0)
+(:domain BLOCKS)
+(:objects H G B F A D E I C - block)
+(:INIT (ONTABLE C) (ON F C) (CLEAR F) (ONTABLE D) (ON H D) (ON I H) (ON G I) (ON B G) (ON A B) (ON E A) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON I D) (ON C I) (ON H C) (ON E B) (ON A G) (ON F A)))
+)

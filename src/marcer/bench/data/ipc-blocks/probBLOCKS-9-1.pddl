@@ -1,0 +1,6 @@
+(define (problem BLOCKS-9-1)
+(:domain BLOCKS)
+(:objects H A B C G E F D I - block)
+(:INIT (ONTABLE A) (CLEAR A) (ONTABLE F) (CLEAR F) (ONTABLE D) (CLEAR D) (ONTABLE H) (ON E H) (ON G E) (CLEAR G) (ONTABLE B) (ON C B) (ON I C) (CLEAR I) (HANDEMPTY))
+(:goal (AND (ON B F) (ON G B) (ON D G) (ON E D) (ON A E) (ON C A) (ON I C)))
+)

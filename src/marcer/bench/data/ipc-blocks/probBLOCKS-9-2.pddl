@@ -1,0 +1,6 @@
+(define (problem BLOCKS-9-2)
+(:domain BLOCKS)
+(:objects C D A G B H E I F - block)
+(:INIT (ONTABLE I) (ON B I) (ON H B) (CLEAR H) (ONTABLE G) (CLEAR G) (ONTABLE F) (ON D F) (ON C D) (ON A C) (ON E A) (CLEAR E) (HANDEMPTY))
+(:goal (AND (ON F G) (ON H F) (ON I H) (ON B I) (ON A B) (ON D C)))
+)
