@@ -60,7 +60,8 @@ def test_bench_sim_json_shape() -> None:
     report = json.loads(out.stdout)
     assert report["machine"]["cpus"] >= 1 and "started" in report
     metrics = report["suites"]["sim"]["metrics"]
-    names = {(m["name"], m["params"]["objects"]) for m in metrics}
+    # Per-scene rows name their object count; the process rows (peak_rss_mb, ...) do not.
+    names = {(m["name"], m["params"].get("objects")) for m in metrics}
     assert {("realtime_factor", 4), ("scene_build_seconds", 16)} <= names
     assert all(m["value"] > 0 for m in metrics)
 
