@@ -50,7 +50,7 @@ def test_program_loops_over_what_is_in_the_place(graph: SceneGraph) -> None:
     assert run(program, graph, d.rule.trigger).actions == ()  # the dish area is empty now
     # Once the sponge is in the dish area, the same program picks it and places it.
     sponge = graph.object("sponge")
-    from marcer.perception.detection import Detection
+    from marcer.scene.detection import Detection
 
     dets = [Detection(n, graph.object(n).kind, graph.object(n).color, graph.object(n).position,
                       graph.object(n).yaw_deg, graph.object(n).size_m) for n in graph.objects()

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from marcer.perception.detection import Detection
 from marcer.perception.tracker import Tracker
+from marcer.scene.detection import Detection
 
 
 def _block(id_: str, x: float, y: float, color: str = "red", edge: float = 0.05,

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import pytest
 
-from marcer.perception.detection import Detection
+from marcer.scene.detection import Detection
 from marcer.scene.graph import GRIPPER, SceneGraph
 from marcer.scene.spec import SceneSpec, load_scene, parse_scene
 from tests.conftest import SCENES

@@ -20,11 +20,10 @@ from dataclasses import replace
 
 import pytest
 
-from marcer.perception.detection import BoxGeometry, Detection
 from marcer.scene.derived import MOVE_THRESHOLD_M, ON_TOLERANCE_M, OVER_MARGIN_M, moved_past
+from marcer.scene.detection import BoxGeometry, Detection
 from marcer.scene.graph import GRIPPER, SceneGraph
-from marcer.scene.layout import Region, ZoneBox
-from marcer.scene.relations import AREA_HEIGHT_M
+from marcer.scene.layout import AREA_HEIGHT_M, Region, ZoneBox
 from marcer.scene.spatial import GridIndex
 from marcer.scene.spec import SceneSpec
 

@@ -21,10 +21,10 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
-from marcer.perception.detection import Detection
 from marcer.perception.rgbd import RgbdConfig, RgbdPipeline
 from marcer.perception.segment import canonical_yaw
 from marcer.perception.tracker import Tracker
+from marcer.scene.detection import Detection
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout, Region
 from marcer.scene.placement import Footprint, free_spot

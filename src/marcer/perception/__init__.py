@@ -14,10 +14,10 @@ Wiring, once per scene and then at each tick (what `system.py` does)::
 """
 
 from marcer.perception.base import MODES, PerceptionMode, create_mode, register_mode
-from marcer.perception.detection import Detection
 from marcer.perception.mocap import MocapPerception
 from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline, head_camera
 from marcer.perception.tracker import Track, Tracker
+from marcer.scene.detection import Detection
 
 __all__ = ["MODES", "Detection", "MocapPerception", "PerceptionMode", "RgbdConfig",
            "RgbdPerception", "RgbdPipeline", "Track", "Tracker", "create_mode", "head_camera",

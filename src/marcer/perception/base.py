@@ -6,8 +6,8 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-from marcer.perception.detection import Detection
 from marcer.registry import Registry
+from marcer.scene.detection import Detection
 
 
 class PerceptionMode(ABC):

@@ -8,7 +8,7 @@ from typing import Protocol
 import numpy as np
 
 from marcer.perception.base import PerceptionMode, register_mode
-from marcer.perception.detection import Detection
+from marcer.scene.detection import Detection
 from marcer.scene.layout import Layout
 from marcer.scene.state import WorldState
 

@@ -17,7 +17,6 @@ import cv2
 import numpy as np
 
 from marcer.perception.base import PerceptionMode, register_mode
-from marcer.perception.detection import Detection
 from marcer.perception.segment import (
     SATURATED_COLORS,
     Plane,
@@ -30,6 +29,7 @@ from marcer.perception.segment import (
     outline_rect,
     voxel_components,
 )
+from marcer.scene.detection import Detection
 from marcer.scene.layout import (
     BOARD_THICKNESS_M,
     SHELF_PANEL_M,

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from marcer.perception.detection import Detection
+from marcer.scene.detection import Detection
 
 _FAR = 1e6
 

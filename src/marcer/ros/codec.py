@@ -11,8 +11,8 @@ from typing import Any
 from marcer.actions import Action
 from marcer.dispatch.feedback import Feedback
 from marcer.errors import ErrorCode, Failure
-from marcer.perception.detection import Detection
 from marcer.planning.goals import parse_goal
+from marcer.scene.detection import Detection
 from marcer.scene.layout import ZoneBox
 from marcer.scene.state import GripperState, ObjectState, WorldState
 

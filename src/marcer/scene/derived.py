@@ -19,9 +19,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from marcer.perception.detection import BoxGeometry
-from marcer.scene.layout import Region, ZoneBox, footprint_half_extents
-from marcer.scene.relations import AREA_HEIGHT_M
+from marcer.scene.detection import BoxGeometry
+from marcer.scene.layout import AREA_HEIGHT_M, Region, ZoneBox, footprint_half_extents
 from marcer.scene.spatial import Box2, GridIndex
 
 ON_TOLERANCE_M = 0.015

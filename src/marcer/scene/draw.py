@@ -75,7 +75,7 @@ def draw_graph(graph: SceneGraph, path: str | Path, title: str | None = None) ->
     """Render the graph to a PNG file and return its path."""
     path = Path(path)
     pos = layout_positions(graph)
-    g = graph.g
+    g = graph.g.to_networkx()
     colors = [COLORS.get(g.nodes[n].get("type", ""), "#cccccc") for n in g.nodes]
     xs = [p[0] for p in pos.values()]
     width = max(6.0, min(24.0, (max(xs) - min(xs)) * 1.3 + 3.0))

@@ -1,7 +1,8 @@
 """The scene graph: the system's shared belief about surfaces, zones, objects and the gripper.
 
-A NetworkX DiGraph, as in MARCER. Nodes are surfaces (tables, trays, shelves and their
-boards, marked areas), zones, objects and the gripper; edges carry a `relation`:
+A directed graph as in MARCER (with NetworkX's interface, `scene.digraph`; `g.to_networkx()`
+gives the real one). Nodes are surfaces (tables, trays, shelves and their boards, marked
+areas), zones, objects and the gripper; edges carry a `relation`:
 
 | relation    | from → to                     | meaning                                  |
 |-------------|-------------------------------|------------------------------------------|
@@ -24,10 +25,9 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
-import networkx as nx
-
-from marcer.perception.detection import BoxGeometry, Detection
 from marcer.scene.derived import MOVE_THRESHOLD_M, Change, DerivedRelations
+from marcer.scene.detection import BoxGeometry, Detection
+from marcer.scene.digraph import DiGraph
 from marcer.scene.layout import Layout, Region, ZoneBox
 from marcer.scene.spec import SceneSpec, Vec2, Vec3
 
@@ -68,7 +68,7 @@ class SceneGraph:
                  move_threshold_m: float = MOVE_THRESHOLD_M):
         self.spec = spec
         self.layout = layout or Layout(spec)
-        self.g: nx.DiGraph = nx.DiGraph()
+        self.g = DiGraph()
         self.zones: dict[str, ZoneBox] = {}
         self.regions: dict[str, Region] = dict(self.layout.regions)
         self._objects: dict[str, ObjectBelief] = {}

@@ -16,6 +16,8 @@ BOARD_THICKNESS_M = 0.015
 SHELF_PANEL_M = 0.012
 TRAY_RIM_HEIGHT_M = 0.03
 TRAY_RIM_M = 0.01
+AREA_HEIGHT_M = 0.4
+"""How high above an area an object's centre may be and still count as in it."""
 
 
 @dataclass(frozen=True)

@@ -10,15 +10,13 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from marcer.scene.layout import Layout, ZoneBox
+from marcer.scene.layout import AREA_HEIGHT_M, Layout, ZoneBox
 from marcer.scene.state import ObjectState, WorldState
 
 ON_TOLERANCE_M = 0.012
 """How far a's bottom may be from b's top for a to rest on b."""
 SETTLED_SPEED_M_S = 0.03
 SETTLED_ANGULAR_RAD_S = 0.6
-AREA_HEIGHT_M = 0.4
-"""How high above an area an object's centre may be and still count as in it."""
 
 
 def _rotation(q: tuple[float, float, float, float]) -> np.ndarray:

@@ -13,7 +13,6 @@ import time
 from typing import Any
 
 from marcer.perception import Tracker, create_mode
-from marcer.perception.detection import Detection
 from marcer.ros import names
 from marcer.ros.codec import detection_to_wire, state_from_wire
 from marcer.ros.env import rospy, sensor_msgs
@@ -21,6 +20,7 @@ from marcer.ros.node import Part
 from marcer.ros.parts import camera
 from marcer.ros.parts.camera import CameraFeed
 from marcer.ros.wire import Awaited, JsonPublisher, serve, subscribe
+from marcer.scene.detection import Detection
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneSpec

@@ -1,4 +1,6 @@
-"""What a perception mode reports: one detected object, in the spirit of vision_msgs/Detection3D."""
+"""What perception reports and the belief is built from: one detected object (in the spirit of
+vision_msgs/Detection3D) and its box geometry. Owned by the scene layer, so the belief never
+imports the perception edge."""
 
 from __future__ import annotations
 
