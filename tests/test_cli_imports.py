@@ -93,3 +93,11 @@ def test_a_simulating_command_keeps_pybullet_off_stdout() -> None:
 def test_help_names_rules_as_the_full_parser_does() -> None:
     # `marcer --help` lists `rules` without importing its parser: the listing must not differ.
     assert build_parser("").format_help() == build_parser().format_help()
+
+
+def test_interpret_loads_no_numeric_or_vision_library() -> None:
+    # What keeps `marcer interpret` start-up short: the belief and the parser need none of
+    # these (NetworkX is only for drawing the graph; scipy and OpenCV are perception's).
+    out, imported = _marcer(*COMMANDS["interpret"](Path()))
+    assert out.returncode == 0, out.stderr
+    assert sorted(imported & {"networkx", "scipy", "cv2", "matplotlib"}) == []
