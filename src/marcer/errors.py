@@ -17,6 +17,7 @@ class ErrorCode(StrEnum):
     NOT_GRASPABLE = "NOT_GRASPABLE"
     UNREACHABLE = "UNREACHABLE"
     NO_PLAN = "NO_PLAN"
+    PLANNER_FAILED = "PLANNER_FAILED"
     MOTION_PLANNING_FAILED = "MOTION_PLANNING_FAILED"
     GRASP_FAILED = "GRASP_FAILED"
     PLACE_FAILED = "PLACE_FAILED"
@@ -38,6 +39,7 @@ _SENTENCES: dict[ErrorCode, str] = {
     ErrorCode.NOT_GRASPABLE: "I cannot grasp {what}.",
     ErrorCode.UNREACHABLE: "I cannot reach {what}.",
     ErrorCode.NO_PLAN: "I cannot find a way to make {what} true.",
+    ErrorCode.PLANNER_FAILED: "My task planner {what}, so I did not move. Please ask again.",
     ErrorCode.MOTION_PLANNING_FAILED: "I cannot find a safe motion to {what}.",
     ErrorCode.GRASP_FAILED: "I failed to grasp {what}.",
     ErrorCode.PLACE_FAILED: "I failed to place the object on {what}.",
@@ -58,6 +60,7 @@ _DEFAULT_WHAT: dict[ErrorCode, str] = {
     ErrorCode.NOT_GRASPABLE: "that object",
     ErrorCode.UNREACHABLE: "that",
     ErrorCode.NO_PLAN: "that goal",
+    ErrorCode.PLANNER_FAILED: "failed",
     ErrorCode.MOTION_PLANNING_FAILED: "do that",
     ErrorCode.GRASP_FAILED: "the object",
     ErrorCode.PLACE_FAILED: "the target",

@@ -7,6 +7,7 @@ snapshots; they never touch PyBullet.
 
 from __future__ import annotations
 
+import logging
 import queue
 import time
 from dataclasses import dataclass
@@ -28,6 +29,7 @@ from marcer.manipulation.node import ManipulationNode
 from marcer.perception import Tracker, create_mode
 from marcer.planning.goals import Goal
 from marcer.rules import RuleMonitor, RuleStore
+from marcer.rules.model import EventKind, RuleEvent
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.relations import Relations
@@ -36,11 +38,46 @@ from marcer.sim.person import MoveError, move_object
 from marcer.sim.world import TIME_STEP_S, World
 
 __all__ = ["MoveError", "Outcome", "System"]
+log = logging.getLogger("marcer")
 
 DEFAULT_RATES_HZ = {"mocap": 10.0, "rgbd": 5.0}
 """The belief changes only at perception's rate; 10 Hz keeps zone triggers within 0.1 s."""
 IDLE_SPEED_M_S = 0.01
 """Objects slower than this count as at rest when deciding the system is idle."""
+STALE_AFTER_S = 1.0
+"""With no perception frame for this long the belief is stale: ten missed mocap frames,
+five rgbd ones, far past a frame's normal jitter but before a rule would act on old poses."""
+CAMERA_STOPPED = ("My camera stopped sending images, so I will not act on what I saw "
+                  "until it is back.")
+CAMERA_BACK = "My camera is back."
+
+DRAFT_KEY = "pending_draft"
+"""The store's meta key naming the rule draft that waits for approval."""
+
+
+def restore_report(store: RuleStore, now_s: float) -> list[str]:
+    """At start-up: log firings a crash cut off as failed and drop a draft left unanswered;
+    return what to tell the person."""
+    out = []
+    cut = store.open_firings()
+    if cut:
+        store.write(events=[RuleEvent(EventKind.FAILED, rule, now_s, firing,
+                                      ErrorCode.PREEMPTED.value, "interrupted by a restart")
+                            for rule, firing in cut])
+        names = ", ".join(sorted({rule for rule, _ in cut}))
+        log.warning("restart: %d rule firings were cut off (%s)", len(cut), names)
+        out.append(f"I was restarted while carrying out rule {names}; I did not finish it "
+                   "and will not repeat it.")
+    draft = store.get_meta(DRAFT_KEY)
+    if draft is not None:
+        store.write(events=[RuleEvent(EventKind.DROPPED, draft, now_s, None, None,
+                                      "draft not approved before a restart")])
+        store.set_meta(DRAFT_KEY, None)
+        log.warning("restart: dropped the unapproved rule draft %s", draft)
+        out.append(f"I was restarted before you approved the rule {draft}, so I dropped "
+                   "it; say it again to redraft it.")
+    return out
+
 
 @dataclass
 class Outcome:
@@ -79,9 +116,13 @@ class System:
             self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback))
         self.interpreter = Interpreter(self.graph, wake_word=self.settings.wake_word,
                                        rule_parser=rule_parser_for(self.settings))
-        self.rules = RuleMonitor(rule_store)
+        self.rules = RuleMonitor(rule_store, log_cap=self.settings.event_log_cap,
+                                 prune_every_s=self.settings.prune_interval_s)
         """The Rule Monitor; with a store, rules and timers survive restarts."""
         self.approval = ApprovalSession(self.rules, self.graph)
+        self._draft_saved: object | None = None
+        if rule_store is not None:
+            self.replies.extend(restore_report(rule_store, self.clock.sim_s))
         self._firings: dict[int, int] = {}
         """Dispatcher job id → the rule firing it carries out."""
         from marcer.speech.pipeline import SpeechPart  # the edge: audio in, voice out
@@ -90,6 +131,8 @@ class System:
         self.realtime = realtime
         """Pace ticks to wall time (demo) instead of running as fast as possible."""
         self._wall_start: float | None = None
+        self._frame_s = 0.0
+        """When perception last delivered a frame (simulated seconds)."""
 
     # -- inputs ---------------------------------------------------------------------------
     def submit(self, event: Event) -> None:
@@ -102,6 +145,7 @@ class System:
         self._drain_events()
         if self.perception.due(self.clock.sim_s):
             self.perceive(paced=True)
+        self._mark_stale()
         for firing in self.rules.tick(self.clock.sim_s, self.clock.now, self.graph,
                                       busy=self.dispatcher.busy):
             job = self.dispatcher.submit(list(firing.actions), source=f"rule {firing.rule}")
@@ -117,12 +161,28 @@ class System:
         held_now = self.graph.held()
         if held_now:
             self.tracker.carry(held_now, self.world.robot.ee_pose().position, self.clock.sim_s)
-        detections = self.tracker.update(self.perception.detect(), self.clock.sim_s,
+        try:
+            frame = self.perception.detect()
+        except OSError as exc:  # a sensor that stopped delivering (device error, read timeout)
+            log.warning("perception: no frame at %.2f s (%s)", self.clock.sim_s, exc)
+            return
+        self._frame_s = self.clock.sim_s
+        detections = self.tracker.update(frame, self.clock.sim_s,
                                          keep=[held_now] if held_now else [])
         self.graph.update(detections, self.clock.sim_s)
         held = self.motion.holding()
         if held != self.graph.held() and (held is None or held in self.graph.objects()):
             self.graph.set_held(held)
+
+    def _mark_stale(self) -> None:
+        """Flag the belief stale when frames stop, and tell the person once each way."""
+        stale = self.clock.sim_s - self._frame_s > STALE_AFTER_S
+        if stale == self.graph.stale:
+            return
+        self.graph.stale = stale
+        log.warning("perception: belief %s at %.2f s", "stale" if stale else "fresh again",
+                    self.clock.sim_s)
+        self.replies.append(CAMERA_STOPPED if stale else CAMERA_BACK)
 
     def _on_feedback(self, fb: Feedback) -> None:
         self.feedback.append(fb)
@@ -213,7 +273,16 @@ class System:
         r = respond(text, self.interpreter, self, approval=approval)
         self.outcome = Outcome(error=r.error, reply=r.text, intent=r.intent)
         self.replies.append(r.text)
+        self._save_draft()
         return r.interpretation
+
+    def _save_draft(self) -> None:
+        """Note the pending draft's name in the store, so a restart can say it was dropped."""
+        draft = self.approval.pending
+        if draft is self._draft_saved or self.rules.store is None:
+            return
+        self._draft_saved = draft
+        self.rules.store.set_meta(DRAFT_KEY, None if draft is None else draft.name)
 
     def now_s(self) -> float:
         """Simulated seconds: the clock rules count from."""

@@ -24,7 +24,7 @@ from marcer.errors import ErrorCode, Failure
 from marcer.planning.belief import goal_holds, literal_holds, planning_input
 from marcer.planning.engines import DEFAULT_ENGINE
 from marcer.planning.goals import Goal, Literal
-from marcer.planning.planner import PlanStep, plan_goal
+from marcer.planning.planner import DEFAULT_TIMEOUT_S, PlanStep, plan_goal
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import CONTAINER_KINDS
 
@@ -67,6 +67,8 @@ class DispatchPorts:
     """Take a fresh perception into the scene graph now."""
     publish: Callable[[Feedback], None]
     engine: str = DEFAULT_ENGINE
+    plan_timeout_s: float = DEFAULT_TIMEOUT_S
+    """The task planner's time limit; past it the goal ends PLANNER_FAILED, nothing moved."""
 
 
 @dataclass
@@ -215,7 +217,8 @@ class ActionDispatcher:
     def _plan_goal(self, job: Job) -> None:
         assert job.goal is not None
         self._publish(State.TASK_PLANNING, message=progress_sentence("achieve", None))
-        plan = plan_goal(planning_input(self.ports.graph), job.goal, engine=self.ports.engine)
+        plan = plan_goal(planning_input(self.ports.graph), job.goal, engine=self.ports.engine,
+                         timeout_s=self.ports.plan_timeout_s)
         if plan.failure is not None:
             self._finish(plan.failure)
             return

@@ -10,9 +10,11 @@ backend drafts the rule instead and the person is told (LLM_UNAVAILABLE).
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 import re
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,6 +33,7 @@ from marcer.language.rulegen.prompts import (
 from marcer.rules import Rule, UnsafeRuleError, run, trigger_from_json, validate
 from marcer.scene.graph import SceneGraph
 
+log = logging.getLogger("marcer.language")
 RULE_START = re.compile(r"^(?:when|whenever|if|once|every|each|in \w+|after|at \d|at noon|"
                         r"on (?:mon|tue|wed|thu|fri|sat|sun)|right now|as soon as)\b")
 
@@ -51,6 +54,9 @@ class LlmConfig:
     timeout_s: float = 30.0
     retries: int = 2
     max_tokens: int = 256
+    retry_after_s: float = 60.0
+    """After the server failed, rules go straight to the grammar for this long (wall s), so
+    a hung server costs the person its time-outs once, not on every rule."""
 
     @property
     def api_key(self) -> str:
@@ -153,22 +159,34 @@ class LlmRuleGenerator:
         self.config = config
         self.client = LlmClient(config)
         self.last_error: str | None = None
+        self._down_until = -math.inf
+        """Until when (time.monotonic) the server is left alone after it failed."""
+        self._told = False
+        """Whether the person has heard that the server is unavailable in this outage."""
 
     def __call__(self, text: str, raw: str, graph: SceneGraph,
                  resolver: Resolver) -> RuleDraftIntent | None:
-        """A rule draft from the LLM, or from the grammar (with a notice) if it fails."""
+        """A rule draft from the LLM, or from the grammar (told once per outage) if it fails."""
         if not RULE_START.match(text):
             return None
-        try:
-            return self.generate(raw, graph, resolver)
-        except LlmUnavailable as exc:
-            self.last_error = str(exc)
-            draft = draft_rule(text, raw, graph, resolver)
-            if draft is None:
-                return None
-            note = sentence(ErrorCode.LLM_UNAVAILABLE, "the built-in grammar")
-            return RuleDraftIntent(draft.trigger, draft.actions, draft.source, draft.description,
-                                   draft.name, draft.utterance, draft.rule, note=note)
+        if time.monotonic() >= self._down_until:
+            try:
+                intent = self.generate(raw, graph, resolver)
+            except LlmUnavailable as exc:
+                self.last_error = str(exc)
+                self._down_until = time.monotonic() + self.config.retry_after_s
+                log.warning("llm: unavailable (%s); the grammar drafts rules for %g s",
+                            exc, self.config.retry_after_s)
+            else:
+                self._told = False
+                return intent
+        draft = draft_rule(text, raw, graph, resolver)
+        if draft is None:
+            return None
+        note = "" if self._told else sentence(ErrorCode.LLM_UNAVAILABLE, "the built-in grammar")
+        self._told = True
+        return RuleDraftIntent(draft.trigger, draft.actions, draft.source, draft.description,
+                               draft.name, draft.utterance, draft.rule, note=note)
 
     def generate(self, utterance: str, graph: SceneGraph, resolver: Resolver) -> RuleDraftIntent:
         """Stages (a), (b), (c) on the server; every program passes the sandbox."""

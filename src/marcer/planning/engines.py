@@ -18,6 +18,7 @@ import tempfile
 import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from enum import StrEnum
 from pathlib import Path
 
 from marcer.planning.size import ProblemSize, problem_size
@@ -54,8 +55,25 @@ NO_CHOICE: dict[str, object] = {"config": None, "choice": None, "size": None}
 """The choice fields of `marcer plan --json` when no engine returned (it failed to run)."""
 
 
+class EngineFault(StrEnum):
+    """Why an engine gave no answer."""
+
+    MISSING = "MISSING"
+    """Not installed, or its program could not be started."""
+    CRASHED = "CRASHED"
+    """It exited with an error of its own."""
+    KILLED = "KILLED"
+    """A signal ended it (another process, or the system out of memory)."""
+    OUT_OF_TIME = "OUT_OF_TIME"
+    """Its time limit ran out before a plan or a proof of unsolvability."""
+
+
 class EngineError(RuntimeError):
-    """An engine that could not run: missing, crashed, or out of time."""
+    """An engine that could not run: missing, crashed, killed, or out of time."""
+
+    def __init__(self, message: str, fault: EngineFault = EngineFault.CRASHED):
+        super().__init__(message)
+        self.fault = fault
 
 
 class Engine(ABC):
@@ -111,7 +129,7 @@ def _run(cmd: list[str], cwd: Path, timeout_s: float,
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 text=True, start_new_session=True)
     except OSError as exc:
-        raise EngineError(f"{engine}: cannot start: {exc}") from None
+        raise EngineError(f"{engine}: cannot start: {exc}", EngineFault.MISSING) from None
     try:
         out, err = proc.communicate(timeout=timeout_s)
     except BaseException as exc:
@@ -122,9 +140,12 @@ def _run(cmd: list[str], cwd: Path, timeout_s: float,
         proc.communicate()
         log.info("%s: killed after %.2f s", engine, time.perf_counter() - t0)
         if isinstance(exc, subprocess.TimeoutExpired):
-            raise EngineError(f"{engine}: no plan within {timeout_s:g} s (time limit)") from None
+            raise EngineError(f"{engine}: no plan within {timeout_s:g} s (time limit)",
+                              EngineFault.OUT_OF_TIME) from None
         raise
     log.info("%s: exit %d after %.2f s", engine, proc.returncode, time.perf_counter() - t0)
+    if proc.returncode < 0:
+        raise EngineError(f"{engine}: killed by signal {-proc.returncode}", EngineFault.KILLED)
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
@@ -132,10 +153,11 @@ def fast_downward_script() -> Path:
     """The fast-downward.py driver inside the up-fast-downward wheel (found, not imported)."""
     spec = importlib.util.find_spec("up_fast_downward")
     if spec is None or not spec.submodule_search_locations:
-        raise EngineError("Fast Downward is not installed (pip package up-fast-downward)")
+        raise EngineError("Fast Downward is not installed (pip package up-fast-downward)",
+                          EngineFault.MISSING)
     script = Path(list(spec.submodule_search_locations)[0]) / "downward" / "fast-downward.py"
     if not script.is_file():
-        raise EngineError(f"Fast Downward driver missing at {script}")
+        raise EngineError(f"Fast Downward driver missing at {script}", EngineFault.MISSING)
     return script
 
 
@@ -170,7 +192,7 @@ class FastDownward(Engine):
             if proc.returncode in _FD_UNSOLVABLE:
                 return EngineResult(self.name, None, seconds, unsolvable=True, config=self.alias)
             if proc.returncode in _FD_OUT_OF_TIME:
-                raise EngineError(f"{self.name}: out of time")
+                raise EngineError(f"{self.name}: out of time", EngineFault.OUT_OF_TIME)
             tail = (proc.stderr or proc.stdout).strip().splitlines()[-3:]
             raise EngineError(f"{self.name} failed (exit {proc.returncode}): {' | '.join(tail)}")
 

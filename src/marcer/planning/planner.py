@@ -10,6 +10,7 @@ from marcer.planning.engines import (
     DEFAULT_ENGINE,
     NO_CHOICE,
     EngineError,
+    EngineFault,
     EngineResult,
     get_engine,
 )
@@ -27,6 +28,10 @@ from marcer.planning.problem import (
 from marcer.scene.layout import Layout
 
 DEFAULT_TIMEOUT_S = 60.0
+_FAULT_WORDS = {EngineFault.MISSING: "is not installed", EngineFault.CRASHED: "crashed",
+                EngineFault.KILLED: "was stopped before it finished",
+                EngineFault.OUT_OF_TIME: "ran out of time"}
+"""How the spoken sentence names each engine fault."""
 
 
 @dataclass(frozen=True)
@@ -120,7 +125,7 @@ def plan_goal(state: PlanningInput, goal: Goal, *, engine: str = DEFAULT_ENGINE,
     except GoalError as exc:
         plan.failure = Failure(ErrorCode.NO_PLAN, exc.literal, str(exc))
     except EngineError as exc:
-        plan.failure = Failure(ErrorCode.NO_PLAN, str(goal), str(exc))
+        plan.failure = Failure(ErrorCode.PLANNER_FAILED, _FAULT_WORDS[exc.fault], str(exc))
     plan.seconds = time.perf_counter() - t0
     return plan
 

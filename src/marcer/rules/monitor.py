@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode, Failure
-from marcer.rules.model import EventKind, Repeat, Rule, RuleEvent
+from marcer.rules.model import EventKind, Repeat, Rule, RuleEvent, ZoneTrigger
 from marcer.rules.program import run
 from marcer.rules.sandbox import Program, UnsafeRuleError, validate
 from marcer.rules.store import RuleStore
@@ -63,8 +63,14 @@ def _position(entry: _Entry) -> int:
 class RuleMonitor:
     """Rules in priority order, their timers, the firing queue and the event log."""
 
-    def __init__(self, store: RuleStore | None = None, keep_events: int = 2000):
+    def __init__(self, store: RuleStore | None = None, keep_events: int = 2000,
+                 log_cap: int | None = None, prune_every_s: float = 600.0):
+        """keep_events: held in memory; log_cap: kept in the store, pruned every prune_every_s."""
         self.store = store
+        self.log_cap = log_cap
+        self.prune_every_s = prune_every_s
+        self._pruned_s: float | None = None
+        """When the store's event log was last pruned (simulated s); None: not yet."""
         self._rules: dict[str, _Entry] = {}
         self._order: list[str] = []
         self._ordered_cache: list[_Entry] | None = None
@@ -87,6 +93,8 @@ class RuleMonitor:
 
     def _load(self, store: RuleStore) -> None:
         rules, states = store.load()
+        # Ids go on from the log, so a firing cut off by a crash keeps its own id.
+        self._next_id = store.last_firing_id() + 1
         for rule in rules:
             # Stored programs were validated when added; validate again (never trust a file).
             # One that no longer passes is kept, disabled, so it can be seen and fixed.
@@ -233,6 +241,11 @@ class RuleMonitor:
         self._ordered()  # positions up to date
         # Only the rules that can fire now, in priority order: the rest would do nothing.
         for entry in sorted(self._watch.candidates(t, view), key=_position):
+            if graph.stale and isinstance(entry.rule.trigger, ZoneTrigger):
+                # Perception stopped: a zone or dwell trigger judged on old poses would act
+                # on what may no longer be there. Look again once frames come back.
+                self._watch.watch(entry, entry.rule.trigger)
+                continue
             subjects, changed = due(entry.rule.trigger, entry.state, t, view)
             self._watch.settle(entry, entry.rule.trigger, entry.state)
             if changed:
@@ -243,7 +256,17 @@ class RuleMonitor:
         if not busy and self._running is None and self._queue:
             out = self._dispatch(graph)
         self._flush(durable=False)
+        self._prune(now_s)
         return out
+
+    def _prune(self, now_s: float) -> None:
+        """Cut the store's event log to log_cap, at most once per prune_every_s."""
+        if self.store is None or self.log_cap is None:
+            return
+        if self._pruned_s is not None and now_s - self._pruned_s < self.prune_every_s:
+            return
+        self._pruned_s = now_s
+        self.store.prune_events(self.log_cap)
 
     def _fire(self, entry: _Entry, subjects: tuple[str, ...]) -> None:
         name = entry.rule.name

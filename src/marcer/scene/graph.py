@@ -74,6 +74,8 @@ class SceneGraph:
         self._objects: dict[str, ObjectBelief] = {}
         self._held: str | None = None
         self.time_s = 0.0
+        self.stale = False
+        """Whether perception has sent no frame for a while: poses may be old (see System)."""
         ux, uy = spec.user.position
         norm = math.hypot(ux, uy)
         # The person faces the robot (at the origin); their left is the facing turned +90 deg.
