@@ -46,6 +46,15 @@ class Settings(BaseModel):
     """Time of day at t = 0, "YYYY-MM-DD HH:MM"."""
     step_timeout_s: float = 300.0
     """Sim seconds a scenario step may wait for the robot to become idle."""
+    event_log_cap: int = Field(default=100_000, ge=1)
+    """Events the rule store's log keeps; older ones are deleted at each prune (between
+    prunes it grows by one interval's events: a busy hour writes a few hundred)."""
+    prune_interval_s: float = Field(default=600.0, gt=0)
+    """Simulated seconds between prunes of the event log, run from the rule monitor's tick."""
+    recordings_cap: int = Field(default=20, ge=1)
+    """Uploaded recordings kept on disk; saving one deletes the oldest beyond this."""
+    recordings_dir: Path | None = None
+    """Where uploaded recordings are saved for speech (default: the system's temp folder)."""
     speech: SpeechSettings = Field(default_factory=SpeechSettings)
     llm_base_url: str | None = None
     llm_model: str | None = None

@@ -93,7 +93,8 @@ class LazySuites(Registry[SuiteFn]):
 
 
 SUITES = LazySuites({name: f"marcer.bench.{name}" for name in (
-    "language", "manipulation", "perception", "planning", "ros", "rules", "sim", "speech", "ui")})
+    "language", "manipulation", "perception", "planning", "ros", "rules", "sim", "soak", "speech",
+    "ui")})
 
 
 def suite(name: str) -> Callable[[SuiteFn], SuiteFn]:

@@ -11,8 +11,11 @@ from __future__ import annotations
 
 import html
 import io
+import os
+import tempfile
 import wave
 from dataclasses import dataclass
+from pathlib import Path
 
 UPLOAD_LABEL = "Send a recording (WAV)"
 """The upload button the microphone's WAV goes through (the page finds it by this label)."""
@@ -68,6 +71,39 @@ def check_recording(data: bytes) -> RecordingCheck:
         return RecordingCheck(seconds, f"it is too long ({seconds:.0f} s; at most "
                                        f"{MAX_S:.0f} s)")
     return RecordingCheck(seconds)
+
+
+UPLOAD_PREFIX = "marcer-upload-"
+"""Saved recordings are named so that pruning touches only them, never a neighbour's file."""
+
+
+def save_recording(wav: bytes, folder: Path | None = None, keep: int = 20) -> Path:
+    """Write an accepted recording for speech to read, then delete all but the newest `keep`."""
+    where = folder or Path(tempfile.gettempdir())
+    where.mkdir(parents=True, exist_ok=True)
+    fd, name = tempfile.mkstemp(prefix=UPLOAD_PREFIX, suffix=".wav", dir=where)
+    with os.fdopen(fd, "wb") as f:
+        f.write(wav)
+    path = Path(name)
+    prune_recordings(where, keep, spare=path)
+    return path
+
+
+def prune_recordings(folder: Path, keep: int, spare: Path | None = None) -> int:
+    """Delete saved recordings in folder beyond the newest `keep` (spare always stays, and
+    counts as one of them); return how many were deleted."""
+    def age(p: Path) -> float:
+        try:
+            return p.stat().st_mtime
+        except FileNotFoundError:  # another process pruned it meanwhile
+            return 0.0
+
+    others = sorted((p for p in folder.glob(f"{UPLOAD_PREFIX}*.wav") if p != spare),
+                    key=age, reverse=True)
+    gone = others[max(0, keep - (spare is not None)):]
+    for old in gone:
+        old.unlink(missing_ok=True)
+    return len(gone)
 
 
 # The page's side. Inline handlers run when viser inserts the HTML (a <script> would not);

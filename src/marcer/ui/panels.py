@@ -8,7 +8,6 @@ work to the loop with `call`. `sync()` runs on the loop's thread and reads the S
 from __future__ import annotations
 
 import copy
-import os
 import tempfile
 import threading
 from collections.abc import Callable
@@ -25,7 +24,13 @@ from marcer.events import Approve, Audio, Execute, RequireExecute, Say
 from marcer.scene.draw import draw_graph
 from marcer.scene.graph import SceneGraph
 from marcer.system import System
-from marcer.ui.microphone import MIC_FILENAME, UPLOAD_LABEL, check_recording, push_to_talk_html
+from marcer.ui.microphone import (
+    MIC_FILENAME,
+    UPLOAD_LABEL,
+    check_recording,
+    push_to_talk_html,
+    save_recording,
+)
 from marcer.ui.scene_view import camera_presets
 
 LOG_LINES = 12
@@ -97,12 +102,11 @@ class ConversationPanel:
             self.notice = f"**Recording not used:** {check.problem}."
             self.log.append(f"**You:** ({where}) — *not used: {check.problem}*")
             return False
-        fd, path = tempfile.mkstemp(prefix="marcer-upload-", suffix=".wav")
-        with os.fdopen(fd, "wb") as f:
-            f.write(wav)
+        settings = self.system.settings
+        path = save_recording(wav, settings.recordings_dir, keep=settings.recordings_cap)
         self.notice = ""
         self.log.append(f"**You:** ({where}, {check.seconds:.1f} s)")
-        self.system.submit(Audio(path))
+        self.system.submit(Audio(str(path)))
         return True
 
     def say(self, text: str) -> None:
