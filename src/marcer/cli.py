@@ -271,6 +271,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
         extra["base_url"] = args.base_url
     if args.model:
         extra["model"] = args.model
+    if args.hours is not None:
+        extra["hours"] = args.hours
     return run_bench(args.suites, as_json=args.json, quick=args.quick, seed=args.seed,
                      extra=extra)
 
@@ -383,6 +385,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--base-url", help="an OpenAI-compatible server for the llm backend")
     bench.add_argument("--model", help="the model name on that server")
+    bench.add_argument("--hours", type=float, help="simulated hours for the soak suite "
+                       "(default 24; 1 with --quick)")
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
     bench.set_defaults(func=cmd_bench)
