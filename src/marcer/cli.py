@@ -339,7 +339,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="the whole system, paced to wall time")
     demo.add_argument("--scene", default="examples/scenes/blocks.yaml")
     demo.add_argument("--host", default="127.0.0.1",
-                      help="address to listen on (anything but 127.0.0.1 is reachable by others)")
+                      help="address to listen on; any but loopback asks browsers for a token "
+                           "(printed in the URL; MARCER_UI_TOKEN sets it)")
     demo.add_argument("--port", type=int, default=8080)
     demo.add_argument("--speed", type=float, default=1.0,
                       help="simulated seconds per wall second")

@@ -51,8 +51,8 @@ class BackgroundDemo:
     """`marcer demo`'s System, loop and WebUI, run in a thread on a free port."""
 
     def __init__(self, spec: SceneSpec, data_dir: Path, speed: float = 1.0,
-                 port: int | None = None):
-        self.spec, self.speed = spec, speed
+                 port: int | None = None, host: str = LOCAL_HOST):
+        self.spec, self.speed, self.host = spec, speed, host
         self.settings = Settings().merged(data_dir=data_dir)
         self.port = port or free_port()
         self.system: System | None = None
@@ -72,7 +72,7 @@ class BackgroundDemo:
         try:
             self.system = System(self.spec, self.settings, rule_store=store)
             self.loop = DemoLoop(self.system, speed=self.speed)
-            self.ui = WebUI(self.system, self.loop, port=self.port,
+            self.ui = WebUI(self.system, self.loop, host=self.host, port=self.port,
                             zone_store=zone_store_for(self.settings))
         except BaseException as exc:
             self._error = exc

@@ -5,14 +5,16 @@ conversation, rules with approval, the scene graph picture.
     ui = WebUI(system, loop, port=8080)   # build on the loop's thread
     loop.run()                            # ticks, and syncs the UI at 20 Hz
 
-Safety: binds 127.0.0.1 unless told otherwise, and every browser action goes through the
-System's own inputs (Say / Approve / Audio events, System.say, System.set_zone on the
+Safety: binds 127.0.0.1 unless told otherwise; any other address is served through a
+token check (access.Guard) in front of a loopback-only viser. Every browser action goes
+through the System's own inputs (Say / Approve / Audio events, System.say, System.set_zone on the
 loop's thread); uploaded and microphone recordings are checked before they become Audio.
 """
 
 from __future__ import annotations
 
 import contextlib
+import io
 import signal
 import sys
 from pathlib import Path
@@ -23,6 +25,7 @@ from marcer.config import Settings
 from marcer.rules.store import RuleStore
 from marcer.scene.spec import SceneSpec
 from marcer.system import System
+from marcer.ui.access import Guard, is_loopback, resolve_token
 from marcer.ui.loop import DemoLoop
 from marcer.ui.panels import (
     ApprovalPanel,
@@ -45,10 +48,25 @@ class WebUI:
     """Every part of the page, built on and synced from the loop's thread."""
 
     def __init__(self, system: System, loop: DemoLoop, host: str = LOCAL_HOST,
-                 port: int = 8080, zone_store: ZoneStore | None = None):
+                 port: int = 8080, zone_store: ZoneStore | None = None,
+                 token: str | None = None):
         self.system, self.loop = system, loop
-        with contextlib.redirect_stdout(sys.stderr):  # viser prints its banner on stdout
-            self.server = viser.ViserServer(host=host, port=port, label="MARCER", verbose=False)
+        guarded = not is_loopback(host)
+        # viser prints its banner on stdout; behind the guard its loopback port is no URL to open.
+        with contextlib.redirect_stdout(io.StringIO() if guarded else sys.stderr):
+            # Beyond loopback viser takes any free loopback port; the guard takes the one asked.
+            self.server = viser.ViserServer(host=LOCAL_HOST if guarded else host,
+                                            port=0 if guarded else port, label="MARCER",
+                                            verbose=False)
+        self.guard: Guard | None = None
+        """The token check in front of viser, when the host is not loopback."""
+        if guarded:
+            try:
+                self.guard = Guard(host, port, int(self.server.get_port()),
+                                   resolve_token(token)).start()
+            except BaseException:
+                self.close()
+                raise
         self.server.gui.configure_theme(control_width="large", show_logo=False)
         self.editor = ZoneEditor(system, zone_store)
         self.editor.restore()
@@ -77,8 +95,15 @@ class WebUI:
 
     @property
     def port(self) -> int:
-        """The port the server listens on."""
-        return int(self.server.get_port())
+        """The port browsers connect to."""
+        return self.guard.port if self.guard else int(self.server.get_port())
+
+    def url_to_open(self) -> str:
+        """The address to print: with the token when the interface is guarded."""
+        if self.guard is not None:
+            return self.guard.url_to_open()
+        host = self.server.get_host()
+        return f"http://{'localhost' if host == LOCAL_HOST else host}:{self.port}"
 
     def sync(self) -> None:
         """Refresh the 3D view and the panels from the simulation (loop's thread)."""
@@ -95,7 +120,9 @@ class WebUI:
         return len(self.server.get_clients())
 
     def close(self) -> None:
-        """Stop the server."""
+        """Stop the server (and its guard)."""
+        if self.guard is not None:
+            self.guard.stop()
         with contextlib.redirect_stdout(sys.stderr):
             self.server.stop()
 
@@ -108,15 +135,15 @@ def zone_store_for(settings: Settings) -> ZoneStore:
 def serve(spec: SceneSpec, settings: Settings, host: str = LOCAL_HOST, port: int = 8080,
           speed: float = 1.0) -> int:
     """Run the whole system with the browser interface until Ctrl-C (the demo)."""
-    if host != LOCAL_HOST:
-        print(f"warning: the interface listens on {host}:{port}; anyone who can reach it "
-              "can command the robot", file=sys.stderr)
     store = RuleStore.open(settings)
     system = System(spec, settings, rule_store=store)
     loop = DemoLoop(system, speed=speed)
     ui = WebUI(system, loop, host=host, port=port, zone_store=zone_store_for(settings))
-    print(f"MARCER is running: open http://{'localhost' if host == LOCAL_HOST else host}:"
-          f"{ui.port} (Ctrl-C stops)", file=sys.stderr)
+    if ui.guard is not None:
+        print(f"The interface listens on {host}:{ui.port}: it asks for the token in this URL, "
+              "and anyone who has it can command the robot (plain HTTP: on a trusted network "
+              "only, docs/security.md)", file=sys.stderr)
+    print(f"MARCER is running: open {ui.url_to_open()} (Ctrl-C stops)", file=sys.stderr)
     signal.signal(signal.SIGTERM, lambda *_: loop.stop())
     try:
         loop.run()
