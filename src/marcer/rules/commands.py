@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from marcer.atomic import write_atomic
 from marcer.rules.model import Rule
 from marcer.rules.monitor import RuleMonitor
 from marcer.rules.sandbox import UnsafeRuleError, validate
@@ -173,7 +174,10 @@ def _export(monitor: RuleMonitor, args: argparse.Namespace) -> int:
     text = yaml.safe_dump({"rules": [_export_one(r) for r in monitor.rules()]},
                           sort_keys=False, allow_unicode=True)
     if args.file:
-        Path(args.file).write_text(text)
+        try:
+            write_atomic(args.file, text)
+        except OSError as exc:
+            raise _Unusable(f"cannot write {args.file}: {exc.strerror or exc}") from None
         print(f"wrote {len(monitor)} rules to {args.file}", file=sys.stderr)
     else:
         sys.stdout.write(text)

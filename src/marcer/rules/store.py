@@ -25,7 +25,10 @@ CREATE TABLE IF NOT EXISTS events (
     id INTEGER PRIMARY KEY AUTOINCREMENT, time_s REAL NOT NULL, kind TEXT NOT NULL,
     rule TEXT NOT NULL, firing INTEGER, error TEXT, detail TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS events_rule ON events (rule, id);
+CREATE INDEX IF NOT EXISTS events_firing ON events (firing);
 """
+_CLOSED = ("finished", "failed", "dropped")
+"""Event kinds that end a firing; a fired one with none of these was cut off by a crash."""
 
 
 class StoreError(RuntimeError):
@@ -128,6 +131,36 @@ class RuleStore:
             f"SELECT time_s, kind, rule, firing, error, detail FROM events {where} "
             "ORDER BY id DESC LIMIT ?", [*args, int(limit)]).fetchall()
         return [RuleEvent(EventKind(k), r, t, f, e, d) for t, k, r, f, e, d in reversed(rows)]
+
+    def last_firing_id(self) -> int:
+        """The highest firing id in the log (firing ids stay unique across restarts)."""
+        row = self._db.execute("SELECT MAX(firing) FROM events").fetchone()
+        return int(row[0] or 0)
+
+    def open_firings(self) -> list[tuple[str, int]]:
+        """(rule, firing id) of every firing that was fired but never ended, oldest first."""
+        marks = ",".join("?" * len(_CLOSED))
+        rows = self._db.execute(
+            "SELECT f.firing, (SELECT rule FROM events l WHERE l.firing = f.firing "
+            "ORDER BY l.id DESC LIMIT 1) FROM events f WHERE f.kind = 'fired' AND NOT EXISTS "
+            f"(SELECT 1 FROM events c WHERE c.firing = f.firing AND c.kind IN ({marks})) "
+            "ORDER BY f.id", _CLOSED).fetchall()
+        return [(str(rule), int(firing)) for firing, rule in rows]
+
+    def get_meta(self, key: str) -> str | None:
+        """A value kept beside the rules (the pending draft), or None."""
+        row = self._db.execute("SELECT value FROM meta WHERE key=?", (key,)).fetchone()
+        return None if row is None else str(row[0])
+
+    def set_meta(self, key: str, value: str | None) -> None:
+        """Keep (or with None, forget) a value beside the rules, durably."""
+        self._set_sync(durable=True)
+        with self.transaction() as db:
+            if value is None:
+                db.execute("DELETE FROM meta WHERE key=?", (key,))
+            else:
+                db.execute("INSERT INTO meta VALUES (?, ?) ON CONFLICT(key) "
+                           "DO UPDATE SET value=excluded.value", (key, value))
 
     def prune_events(self, keep: int = 100_000) -> int:
         """Delete all but the latest `keep` events; return how many were deleted."""

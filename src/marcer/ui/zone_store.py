@@ -7,11 +7,11 @@ its new place after a restart and the rule's trigger follows it.
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from marcer.atomic import write_atomic
 from marcer.scene.layout import ZoneBox
 
 FILENAME = "zones.json"
@@ -70,7 +70,4 @@ class ZoneStore:
         """Replace a scene's saved zones."""
         data = self._read()
         data[scene] = [z.to_json() for z in zones]
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(data, indent=1))
-        os.replace(tmp, self.path)
+        write_atomic(self.path, json.dumps(data, indent=1))
