@@ -13,6 +13,9 @@ from tests.reliability.demo_process import DemoProcess, query, rules_cli, wait_f
 
 pytestmark = pytest.mark.slow
 STACK = "in 1 second, wave"
+SLOW = 0.5
+"""Simulated seconds per wall second in the first run: the wave lasts long enough in wall
+time for the draft and the kill to land inside it on a busy machine."""
 
 
 def _rule_count(data_dir: Path) -> int:
@@ -33,7 +36,7 @@ def _events(data_dir: Path, rule: str) -> list[tuple[str, int | None, str | None
 
 
 def test_kill_mid_motion_and_mid_approval_then_restart(tmp_path: Path) -> None:
-    demo = DemoProcess(tmp_path)
+    demo = DemoProcess(tmp_path, speed=SLOW)
     try:
         _add_rule(demo, "every 10 minutes, wave")
         _add_rule(demo, "every 20 minutes, wave")
