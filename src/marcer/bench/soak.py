@@ -275,8 +275,11 @@ class Soak:
             self._zone_check()
 
     def _zone_check(self) -> None:
-        """Count true entries of the watched object into the zone (the zone rule's due)."""
-        now_in = self.system.relations().inside(ZONE_OBJECT, ZONE)
+        """Count true entries of the watched object into the zone (the zone rule's due); held,
+        it is not in the zone (as the monitor sees it), so a failed grasp that drops it back
+        is an entry."""
+        truth = self.system.relations()
+        now_in = truth.inside(ZONE_OBJECT, ZONE) and truth.holding() != ZONE_OBJECT
         self.entries += now_in and not self.was_in
         self.was_in = now_in
 
@@ -331,6 +334,7 @@ class Soak:
             else:
                 busy = True
                 self._full(0.05)
+                self._zone_check()
             if s.clock.sim_s >= next_prune:
                 next_prune += PRUNE_S
                 self.written.append(0)
