@@ -27,6 +27,7 @@ class ErrorCode(StrEnum):
     RULE_REJECTED = "RULE_REJECTED"
     LLM_UNAVAILABLE = "LLM_UNAVAILABLE"
     NO_AUDIO_DEVICE = "NO_AUDIO_DEVICE"
+    STORAGE_FAILED = "STORAGE_FAILED"
 
 
 # {what} is the object, place or words involved; sentences stay short enough to speak.
@@ -49,6 +50,8 @@ _SENTENCES: dict[ErrorCode, str] = {
     ErrorCode.RULE_REJECTED: "Okay, I dropped the rule {what}.",
     ErrorCode.LLM_UNAVAILABLE: "The language model is unavailable, so I used {what}.",
     ErrorCode.NO_AUDIO_DEVICE: "There is no microphone: {what}.",
+    ErrorCode.STORAGE_FAILED: ("I cannot save rules right now: the data folder is {what}. "
+                               "Your rules keep running; I will save them when I can."),
 }
 
 _DEFAULT_WHAT: dict[ErrorCode, str] = {
@@ -70,6 +73,7 @@ _DEFAULT_WHAT: dict[ErrorCode, str] = {
     ErrorCode.RULE_REJECTED: "",
     ErrorCode.LLM_UNAVAILABLE: "the built-in grammar",
     ErrorCode.NO_AUDIO_DEVICE: "check that one is connected",
+    ErrorCode.STORAGE_FAILED: "not writable",
 }
 
 

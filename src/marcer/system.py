@@ -18,7 +18,7 @@ from marcer.clock import SimClock, parse_start_time
 from marcer.config import Settings
 from marcer.conversation import respond
 from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
-from marcer.errors import ErrorCode
+from marcer.errors import ErrorCode, sentence
 from marcer.events import Approve, Audio, Event, Execute, MoveObject, RequireExecute, Say
 from marcer.language.approval import ApprovalSession
 from marcer.language.backends import rule_parser_for
@@ -30,6 +30,7 @@ from marcer.perception import Tracker, create_mode
 from marcer.planning.goals import Goal
 from marcer.rules import RuleMonitor, RuleStore
 from marcer.rules.model import EventKind, RuleEvent
+from marcer.rules.pending import StoreFault
 from marcer.scene.graph import SceneGraph
 from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.relations import Relations
@@ -50,6 +51,9 @@ five rgbd ones, far past a frame's normal jitter but before a rule would act on 
 CAMERA_STOPPED = ("My camera stopped sending images, so I will not act on what I saw "
                   "until it is back.")
 CAMERA_BACK = "My camera is back."
+STORAGE_BACK = "I can save rules again, and I have saved your changes."
+STORE_RETRY_S = 1.0
+"""While the rule store cannot save, retry this often (simulated s) even if nothing changes."""
 
 DRAFT_KEY = "pending_draft"
 """The store's meta key naming the rule draft that waits for approval."""
@@ -121,7 +125,9 @@ class System:
         """The Rule Monitor; with a store, rules and timers survive restarts."""
         self.approval = ApprovalSession(self.rules, self.graph)
         self._draft_saved: object | None = None
+        self._store_retry_s = 0.0
         if rule_store is not None:
+            rule_store.on_fault(self._on_store_fault)
             self.replies.extend(restore_report(rule_store, self.clock.sim_s))
         self._firings: dict[int, int] = {}
         """Dispatcher job id → the rule firing it carries out."""
@@ -150,6 +156,7 @@ class System:
                                       busy=self.dispatcher.busy):
             job = self.dispatcher.submit(list(firing.actions), source=f"rule {firing.rule}")
             self._firings[job] = firing.id
+        self._retry_store()
         self.dispatcher.step(TIME_STEP_S)
         self.world.step()
         self.clock.advance(TIME_STEP_S)
@@ -183,6 +190,18 @@ class System:
         log.warning("perception: belief %s at %.2f s", "stale" if stale else "fresh again",
                     self.clock.sim_s)
         self.replies.append(CAMERA_STOPPED if stale else CAMERA_BACK)
+
+    def _on_store_fault(self, fault: StoreFault | None) -> None:
+        """Tell the person once when rules stop being saved, and once when they are again."""
+        self.replies.append(STORAGE_BACK if fault is None
+                            else sentence(ErrorCode.STORAGE_FAILED, str(fault.kind)))
+
+    def _retry_store(self) -> None:
+        store = self.rules.store
+        if store is None or store.fault is None or self.clock.sim_s < self._store_retry_s:
+            return
+        self._store_retry_s = self.clock.sim_s + STORE_RETRY_S
+        store.flush()
 
     def _on_feedback(self, fb: Feedback) -> None:
         self.feedback.append(fb)

@@ -1,11 +1,16 @@
 """Rule persistence: one SQLite file (WAL) with the rules, their timer / zone state and the
-event log. Every write is one transaction, so a crash loses nothing that was committed."""
+event log. Every write is one transaction, so a crash loses nothing that was committed.
+
+A write that fails (the data folder read-only or full) does not raise: its changes stay
+pending and go out with the next write, and the fault is reported to `on_fault` callbacks
+once when saving stops working and once when it works again."""
 
 from __future__ import annotations
 
 import json
+import logging
 import sqlite3
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
@@ -13,6 +18,9 @@ from typing import Any
 
 from marcer.config import Settings
 from marcer.rules.model import EventKind, Rule, RuleEvent
+from marcer.rules.pending import WRITE_ERRORS, Pending, StoreFault, classify
+
+log = logging.getLogger("marcer.rules")
 
 FILENAME = "rules.sqlite3"
 SCHEMA_VERSION = "1"
@@ -46,6 +54,10 @@ class RuleStore:
     def __init__(self, path: str | Path, *, shared: bool = False):
         """Open (or create) the store; shared lets several threads use it, one at a time."""
         self.path = Path(path)
+        self.fault: StoreFault | None = None
+        """Why the last write failed; None while saving works."""
+        self._pending = Pending()
+        self._listeners: list[Callable[[StoreFault | None], None]] = []
         self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
             # Autocommit mode: transactions are opened explicitly in `transaction()`.
@@ -77,10 +89,11 @@ class RuleStore:
         self._db.execute("BEGIN IMMEDIATE")
         try:
             yield self._db
+            self._db.execute("COMMIT")
         except BaseException:
-            self._db.execute("ROLLBACK")
+            if self._db.in_transaction:  # SQLite rolls back by itself after an I/O error
+                self._db.execute("ROLLBACK")
             raise
-        self._db.execute("COMMIT")
 
     def _set_sync(self, durable: bool) -> None:
         # FULL: the commit is on disk before it returns (survives power loss). NORMAL (in WAL
@@ -92,27 +105,52 @@ class RuleStore:
             self._db.execute(f"PRAGMA synchronous={mode}")
             self._sync = mode
 
+    def on_fault(self, callback: Callable[[StoreFault | None], None]
+                 ) -> Callable[[StoreFault | None], None]:
+        """Call back with the fault when saving stops working, and with None when it works."""
+        self._listeners.append(callback)
+        return callback
+
     def write(self, *, rules: Iterable[Rule] = (), deleted: Iterable[str] = (),
               states: dict[str, dict[str, Any]] | None = None,
-              events: Iterable[RuleEvent] = (), durable: bool = True) -> None:
-        """Save rules (upsert), delete rules, save states and append events, atomically."""
-        self._set_sync(durable)
-        with self.transaction() as db:
-            for name in deleted:
-                db.execute("DELETE FROM rules WHERE name=?", (name,))
-                db.execute("DELETE FROM rule_state WHERE name=?", (name,))
-            db.executemany(
-                "INSERT INTO rules (name, position, data) VALUES (?, ?, ?) ON CONFLICT(name) "
-                "DO UPDATE SET position=excluded.position, data=excluded.data",
-                [(r.name, r.order, json.dumps(r.to_json())) for r in rules])
-            db.executemany(
-                "INSERT INTO rule_state (name, data) VALUES (?, ?) ON CONFLICT(name) "
-                "DO UPDATE SET data=excluded.data",
-                [(n, json.dumps(s)) for n, s in (states or {}).items()])
-            db.executemany(
-                "INSERT INTO events (time_s, kind, rule, firing, error, detail) "
-                "VALUES (?, ?, ?, ?, ?, ?)",
-                [(e.time_s, str(e.kind), e.rule, e.firing, e.error, e.detail) for e in events])
+              events: Iterable[RuleEvent] = (), durable: bool = True) -> bool:
+        """Save rules (upsert), delete rules, save states and append events, atomically,
+        with whatever earlier writes left pending; False if it is still pending."""
+        self._pending.add(rules, deleted, states or {}, events, {}, durable)
+        return self.flush()
+
+    def flush(self) -> bool:
+        """Try to write what is pending; True when nothing is left to write."""
+        if not self._pending:
+            return True
+        p = self._pending
+        try:
+            self._set_sync(p.durable)
+            with self.transaction() as db:
+                _apply(db, p)
+        except WRITE_ERRORS as exc:
+            self._failed(exc)
+            return False
+        self._pending = Pending()
+        if self.fault is not None:
+            log.warning("%s: saving works again; the pending changes are written", self.path)
+            self._report(None)
+        return True
+
+    def _failed(self, exc: Exception) -> None:
+        fault = classify(self.path, exc)
+        if self.fault is None:
+            log.warning("%s: cannot save (%s, %s); keeping the changes to retry",
+                        fault.path, fault.kind, fault.detail)
+            self._report(fault)
+        else:  # every retry fails the same way: said once above, not once per tick
+            log.debug("%s: still cannot save (%s)", fault.path, fault.detail)
+            self.fault = fault
+
+    def _report(self, fault: StoreFault | None) -> None:
+        self.fault = fault
+        for callback in self._listeners:
+            callback(fault)
 
     def load(self) -> tuple[list[Rule], dict[str, dict[str, Any]]]:
         """Every rule in priority order, and each rule's saved state."""
@@ -152,34 +190,68 @@ class RuleStore:
         row = self._db.execute("SELECT value FROM meta WHERE key=?", (key,)).fetchone()
         return None if row is None else str(row[0])
 
-    def set_meta(self, key: str, value: str | None) -> None:
-        """Keep (or with None, forget) a value beside the rules, durably."""
-        self._set_sync(durable=True)
-        with self.transaction() as db:
-            if value is None:
-                db.execute("DELETE FROM meta WHERE key=?", (key,))
-            else:
-                db.execute("INSERT INTO meta VALUES (?, ?) ON CONFLICT(key) "
-                           "DO UPDATE SET value=excluded.value", (key, value))
+    def set_meta(self, key: str, value: str | None) -> bool:
+        """Keep (or with None, forget) a value beside the rules, durably; False if pending."""
+        self._pending.add((), (), {}, (), {key: value}, durable=True)
+        return self.flush()
 
     def prune_events(self, keep: int = 100_000) -> int:
         """Delete all but the latest `keep` events; return how many were deleted."""
-        with self.transaction() as db:
-            cur = db.execute("DELETE FROM events WHERE id <= (SELECT MAX(id) FROM events) - ?",
-                             (int(keep),))
-            return int(cur.rowcount)
+        if self.fault is not None:  # housekeeping waits until the pending changes are out
+            return 0
+        try:
+            with self.transaction() as db:
+                cur = db.execute("DELETE FROM events WHERE id <= (SELECT MAX(id) FROM events)"
+                                 " - ?", (int(keep),))
+                return int(cur.rowcount)
+        except WRITE_ERRORS as exc:
+            self._failed(exc)
+            return 0
 
     def count_events(self) -> int:
         """How many events the log holds."""
         return int(self._db.execute("SELECT COUNT(*) FROM events").fetchone()[0])
 
     def close(self) -> None:
-        """Close the database file."""
+        """Write what is pending and close the file; StoreError if changes could not be saved."""
+        saved = self.flush()
         self._db.close()
+        if not saved:
+            raise StoreError(f"{self.path}: cannot save the rule changes "
+                             f"({self.fault.detail if self.fault else 'unknown error'})")
 
     def __enter__(self) -> RuleStore:
         return self
 
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:
-        self.close()
+        try:
+            self.close()
+        except StoreError:
+            if exc is None:  # an exception already on its way out says more
+                raise
+
+
+def _apply(db: sqlite3.Connection, p: Pending) -> None:
+    """Write pending changes inside an open transaction: deletes first, then upserts."""
+    for name in p.deleted:
+        db.execute("DELETE FROM rules WHERE name=?", (name,))
+        db.execute("DELETE FROM rule_state WHERE name=?", (name,))
+    db.executemany(
+        "INSERT INTO rules (name, position, data) VALUES (?, ?, ?) ON CONFLICT(name) "
+        "DO UPDATE SET position=excluded.position, data=excluded.data",
+        [(r.name, r.order, json.dumps(r.to_json())) for r in p.rules.values()])
+    db.executemany(
+        "INSERT INTO rule_state (name, data) VALUES (?, ?) ON CONFLICT(name) "
+        "DO UPDATE SET data=excluded.data",
+        [(n, json.dumps(s)) for n, s in p.states.items()])
+    db.executemany(
+        "INSERT INTO events (time_s, kind, rule, firing, error, detail) "
+        "VALUES (?, ?, ?, ?, ?, ?)",
+        [(e.time_s, str(e.kind), e.rule, e.firing, e.error, e.detail) for e in p.events])
+    for key, value in p.meta.items():
+        if value is None:
+            db.execute("DELETE FROM meta WHERE key=?", (key,))
+        else:
+            db.execute("INSERT INTO meta VALUES (?, ?) ON CONFLICT(key) "
+                       "DO UPDATE SET value=excluded.value", (key, value))
