@@ -24,7 +24,9 @@ import pytest
 
 from marcer.config import Settings
 from marcer.errors import ErrorCode, sentence
-from marcer.rules.store import FILENAME, RuleStore
+from marcer.rules.model import EventKind, Rule, RuleEvent
+from marcer.rules.pending import FaultKind, StoreFault
+from marcer.rules.store import FILENAME, RuleStore, StoreError
 from marcer.scene.spec import load_scene
 from marcer.system import STORAGE_BACK, System
 from tests.conftest import SCENES
@@ -56,9 +58,52 @@ def _immutable(paths: list[Path]) -> Iterator[None]:
         subprocess.run(["chattr", "-i", *map(str, paths)], check=True)
 
 
-@pytest.mark.skipif(shutil.which("chattr") is None,
-                    reason="chattr (Debian package e2fsprogs) is not installed, so the "
-                           "read-only fault cannot be made real")
+needs_chattr = pytest.mark.skipif(
+    shutil.which("chattr") is None,
+    reason="chattr (Debian package e2fsprogs) is not installed, so the read-only fault "
+           "cannot be made real")
+
+
+def _store_files(path: Path) -> list[Path]:
+    return [p for p in (path, path.with_name(FILENAME + "-wal"),
+                        path.with_name(FILENAME + "-journal")) if p.exists()]
+
+
+def _rule(name: str, enabled: bool = True) -> Rule:
+    return Rule.from_json({"name": name, "enabled": enabled, "actions": [["wave"]],
+                           "trigger": {"class": "time", "after_s": 60}})
+
+
+@needs_chattr
+def test_pending_writes_merge_in_order(tmp_path: Path) -> None:
+    """Writes that fail are kept and later written as if each had gone through in turn."""
+    path = tmp_path / FILENAME
+    store, other = RuleStore(path), RuleStore(path)
+    store.write(rules=[_rule("a")])
+    faults: list[StoreFault | None] = []
+    store.on_fault(faults.append)
+    with _immutable(_store_files(path)):
+        assert not store.write(rules=[_rule("b")], states={"b": {"phase": 1}})
+        assert not store.write(deleted=["a", "b"])
+        assert not store.write(rules=[_rule("a", enabled=False)], states={"a": {"phase": 2}},
+                               events=[RuleEvent(EventKind.DISABLED, "a", 1.0)])
+        assert not store.set_meta("pending_draft", "c")
+        assert not other.write(rules=[_rule("lost")])
+        with pytest.raises(StoreError, match="cannot save the rule changes"):
+            other.close()  # closing with changes unsaved is loud, never silent
+    assert [f and f.kind for f in faults] == [FaultKind.READ_ONLY]
+    assert store.flush()
+    assert [f and f.kind for f in faults] == [FaultKind.READ_ONLY, None]
+    store.close()
+    with RuleStore(path) as fresh:
+        rules, states = fresh.load()
+        assert [(r.name, r.enabled) for r in rules] == [("a", False)]
+        assert states == {"a": {"phase": 2}}
+        assert fresh.get_meta("pending_draft") == "c"
+        assert [(e.kind, e.rule) for e in fresh.events()] == [(EventKind.DISABLED, "a")]
+
+
+@needs_chattr
 def test_read_only_data_dir(tmp_path: Path, caplog: pytest.LogCaptureFixture) -> None:
     path = tmp_path / FILENAME
     store = RuleStore(path)
@@ -68,9 +113,8 @@ def test_read_only_data_dir(tmp_path: Path, caplog: pytest.LogCaptureFixture) ->
         system.say(RULE)
         system.say("yes", approval=True)
         assert _enabled_on_disk(path)
-        files = [p for p in (path, path.with_name(FILENAME + "-wal"),
-                             path.with_name(FILENAME + "-journal")) if p.exists()]
-        with caplog.at_level(logging.WARNING, logger="marcer.rules"), _immutable(files):
+        with caplog.at_level(logging.WARNING, logger="marcer.rules"), \
+                _immutable(_store_files(path)):
             system.say("disable the cheezit rule")
             assert not system.rules.get(RULE_NAME).enabled  # the rule itself is off now
             system.advance(3.0)  # every retry fails again, silently
