@@ -93,8 +93,8 @@ class LazySuites(Registry[SuiteFn]):
 
 
 SUITES = LazySuites({name: f"marcer.bench.{name}" for name in (
-    "language", "manipulation", "perception", "planning", "ros", "rules", "sim", "soak", "speech",
-    "ui")})
+    "fuzz", "language", "manipulation", "perception", "planning", "ros", "rules", "sim", "soak",
+    "speech", "ui")})
 
 
 def suite(name: str) -> Callable[[SuiteFn], SuiteFn]:

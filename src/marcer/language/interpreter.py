@@ -28,6 +28,9 @@ from marcer.language.rulegen import draft_rule
 from marcer.language.verbs import starts_command
 from marcer.scene.graph import SceneGraph
 
+MAX_UTTERANCE_CHARS = 400
+"""Longer input is no spoken command (the corpora's longest is 114): the parser's phrase
+matching grows faster than the length, and 10 kB took seconds (found by tests/fuzz)."""
 _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|approved|do it|"
                   r"sounds good|that's right|that is right|go ahead|confirm|affirmative|"
                   r"perfect|great|exactly|good)(?: .*)?$")
@@ -69,6 +72,9 @@ class Interpreter:
 
     def interpret(self, utterance: str) -> Interpretation:
         """What the utterance means now, with the reply to give."""
+        if len(utterance) > MAX_UTTERANCE_CHARS:
+            return self._error(Interpretation(utterance),
+                               ParseError(ErrorCode.NOT_UNDERSTOOD, "that"))
         raw, woke = strip_wake_word(utterance, self.wake_word)
         text = normalize(raw)
         out = Interpretation(utterance, woke=woke)

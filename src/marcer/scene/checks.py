@@ -110,8 +110,9 @@ def _check_references(spec: SceneSpec, layout: Layout, file: str) -> None:
 
 def _check_sizes(o: ObjectSpec, entry: str, file: str, opening: float) -> None:
     s = o.size
-    n = 1 if isinstance(s, int | float) else len(s)
-    want = {"block": (1, 3), "box": (1, 3), "sponge": (1, 3)}.get(o.kind, (2,))
+    n: int | str = "edge" if isinstance(s, int | float) else len(s)  # one number: a cube
+    want: tuple[int | str, ...] = {"block": ("edge", 3), "box": ("edge", 3),
+                                   "sponge": ("edge", 3)}.get(o.kind, (2,))
     if n not in want:
         shape = "[diameter, height]" if o.kind not in ("block", "box", "sponge") else "[x, y, z]"
         raise SceneError(f"a {o.kind} has size {shape}", file=file, entry=entry, field="size")
@@ -127,7 +128,6 @@ def _check_objects(spec: SceneSpec, layout: Layout, file: str) -> None:
     robot = robots.get(spec.robot)
     for i, o in enumerate(spec.objects):
         entry = _label("objects", i, o.name)
-        _check_sizes(o, entry, file, robot.gripper_opening_m)
         p = layout.placements[o.name]
         x, y, _ = p.position
         if o.on in layout.regions:
@@ -191,6 +191,10 @@ def check_scene(spec: SceneSpec, file: str = "<scene>") -> Layout:
     layout = Layout(partial)
     _check_surfaces(spec, layout, file)
     _check_references(spec, layout, file)
+    # Sizes before the layout: it reads every object's extents (a [d] block has no y, z).
+    opening = robots.get(spec.robot).gripper_opening_m
+    for i, o in enumerate(spec.objects):
+        _check_sizes(o, _label("objects", i, o.name), file, opening)
     layout = Layout(spec)
     _check_objects(spec, layout, file)
     return layout

@@ -40,13 +40,27 @@ Vec3 = tuple[float, float, float]
 
 def _clean_name(value: str) -> str:
     name = " ".join(str(value).split()).lower()
-    if not name:
-        raise ValueError("a name must not be empty")
+    if not any(c.isalnum() for c in name):  # empty, or only marks and zero-width spaces
+        raise ValueError("a name must have a letter or digit")
     return name
 
 
+MAX_ABS_VALUE = 1_000.0
+"""No length (m), mass (kg) or angle (deg) in a tabletop scene comes near this."""
+
+
+def _bounded(value: Any) -> Any:
+    numbers = value if isinstance(value, tuple | list) else [value]
+    if any(isinstance(v, float | int) and abs(v) > MAX_ABS_VALUE for v in numbers):
+        raise ValueError(f"numbers must lie within ±{MAX_ABS_VALUE:g}")
+    return value
+
+
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # NaN and inf compare false with every bound, so they would slip past each check below.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    _numbers = field_validator("*")(_bounded)
 
 
 class UserSpec(_Model):
@@ -194,8 +208,12 @@ def _entry_label(raw: Any, loc: tuple[Any, ...]) -> tuple[str, str]:
         key = loc[i]
         if isinstance(key, str) and i + 1 < len(loc) and isinstance(loc[i + 1], int):
             idx = loc[i + 1]
-            node = node.get(key, []) if isinstance(node, dict) else []
-            node = node[idx] if isinstance(node, list) and idx < len(node) else {}
+            items = node.get(key, []) if isinstance(node, dict) else []
+            item = items[idx] if isinstance(items, list) and idx < len(items) else {}
+            if not isinstance(item, dict) and entry:  # a number in a field ("at", 1): the field
+                field = ".".join(str(k) for k in loc[i:])
+                break
+            node = item
             name = node.get("name") if isinstance(node, dict) else None
             entry = f"{entry}." if entry else ""
             entry += f"{key}[{idx}]" + (f" {name!r}" if name else "")
