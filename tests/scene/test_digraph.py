@@ -31,6 +31,7 @@ def test_random_operations_match_networkx() -> None:
             theirs.remove_node(u)
         assert sorted(ours.edges()) == sorted(theirs.edges(data="relation"))
         assert sorted(ours.nodes) == sorted(theirs.nodes)
+        assert ours.has_node(u) == theirs.has_node(u)
     for n in theirs.nodes:
         assert sorted(ours.out_edges(n)) == sorted(theirs.out_edges(n, data="relation"))
         assert sorted(ours.in_edges(n)) == sorted(theirs.in_edges(n, data="relation"))

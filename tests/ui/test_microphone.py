@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import viser
 
+from marcer.config import Settings
 from marcer.events import Audio
 from marcer.speech.audio import read_wav
 from marcer.ui.harness import free_port
@@ -50,7 +51,7 @@ class FakeSystem:
         self.dispatcher = SimpleNamespace(state="IDLE")
         self.outcome = SimpleNamespace(error=None, reply="")
         self.speech = SimpleNamespace(heard=[], recordings=0)
-        self.settings = SimpleNamespace(wake_word="hey fetch")
+        self.settings = Settings(wake_word="hey fetch")
 
     def submit(self, event: object) -> None:
         self.events.append(event)

@@ -51,6 +51,10 @@ class DiGraph:
     def __contains__(self, name: object) -> bool:
         return name in self._nodes
 
+    def has_node(self, name: str) -> bool:
+        """Whether the node exists."""
+        return name in self._nodes
+
     def add_node(self, name: str, **attrs: Any) -> None:
         """Add a node, or update its attributes."""
         self._nodes.setdefault(name, {}).update(attrs)
