@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marcer.errors import ErrorCode, sentence
+from marcer.language.failures import ParseError
 from marcer.language.intents import ApprovalIntent, RuleDraftIntent
 from marcer.language.lexicon import normalize
-from marcer.language.parser import ParseError
 from marcer.language.reference import Resolver
 from marcer.language.rulegen import revise_draft
 from marcer.rules import Rule

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from marcer.errors import ErrorCode, Failure, default_what, sentence
 from marcer.language.admin import parse_admin
+from marcer.language.failures import ParseError
 from marcer.language.intents import (
     ApprovalIntent,
     ClarifyIntent,
@@ -22,7 +23,7 @@ from marcer.language.intents import (
     RuleDraftIntent,
 )
 from marcer.language.lexicon import normalize, strip_wake_word
-from marcer.language.parser import CommandParser, ParseError
+from marcer.language.parser import CommandParser
 from marcer.language.reference import Context, Resolver, parse_phrase
 from marcer.language.rulegen import draft_rule
 from marcer.language.verbs import starts_command

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from marcer.errors import ErrorCode, sentence
+from marcer.language.failures import ParseError
 from marcer.language.intents import RuleDraftIntent
-from marcer.language.parser import ParseError
 from marcer.language.reference import Resolver
 from marcer.language.rulegen import draft_rule
 from marcer.language.rulegen.prompts import (

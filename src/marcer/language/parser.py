@@ -14,78 +14,45 @@ from dataclasses import dataclass
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode
+from marcer.language.clauses import OPENERS, combine, split_clauses
+from marcer.language.failures import ParseError
 from marcer.language.intents import ActionsIntent, GoalIntent, Intent, StopIntent
 from marcer.language.lexicon import COLORS
+from marcer.language.patterns import (
+    COPULA,
+    DECLARE_LEAD,
+    DECLARE_MODAL,
+    FILL,
+    GERUNDS,
+    GIVE_WIPE,
+    POUR,
+    POUR_OBJECT,
+    READY,
+    STOP,
+    TOWER_HEAD,
+    USE_SPONGE,
+    WAVE,
+    WIPE,
+)
+from marcer.language.phrases import (
+    has_relation,
+    head,
+    plain,
+    plural,
+    source_as_relation,
+    split_source,
+    with_relation,
+)
 from marcer.language.queries import parse_query
 from marcer.language.reference import Phrase, ReferenceError_, Resolver, parse_phrase
+from marcer.language.towers import tower, tower_sentence
 from marcer.language.verbs import PARTICLES, Frame, starts_command, verb_at
 from marcer.planning.goals import Goal, Literal
 
-_SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after which|"
-                       r"once that is done|once you are done|when you are done(?: with that)?|"
-                       r"and when you are done(?: with that)?|once done|and finally|finally|"
-                       r"followed by|and also|and last|lastly|, next)(?:,\s*|\s)")
-_OPENERS = re.compile(r"^(?:and |then |first |firstly |next |finally |lastly |also |start by |"
-                      r"to start |begin by |after that |afterwards )+")
-_DECLARE_LEAD = re.compile(
-    r"^(?:(?:i|we) (?:would like|would love|want|need|wish|would prefer|prefer|expect)"
-    r"(?: to (?:have|see|get|find))?|(?:my|our|the) (?:goal|aim|plan|wish|idea|task|job) is "
-    r"(?:to (?:have|get|see|put|make|place|move)|that|for|having|getting)|make sure(?: that)?|"
-    r"ensure(?: that)?|see to it that|check that|it would be (?:nice|great|good|lovely|"
-    r"ideal|cool) (?:if|to have|to see)|i would be happy if|let us have|have|let|"
-    r"can we have|can we get|could we have|could we get|i would like it if)\s+(?P<rest>.+)$")
-_DECLARE_MODAL = re.compile(
-    r"^(?P<a>.+?) (?:should|must|needs to|need to|has to|have to|ought to|is to|are to|"
-    r"is supposed to|are supposed to|can|could|will|would|goes|go|belongs|belong|lives|live)"
-    r"\s+(?P<b>.+)$")
-_COPULA = re.compile(r"\b(?:to be|be|is|are|were|was|sitting|standing|resting|lying|placed|"
-                     r"put|set|located|positioned|ending up|end up|ends up|ended up|to go|go|"
-                     r"goes|to sit|sit|sits|to stay|stay|stays|to rest|rest|rests|stand|"
-                     r"stands|to end up|to end|moved|both|all)\s+(?=(?:on|in|at|to)\b)")
-_GERUNDS = {"putting": "put", "moving": "move", "placing": "place", "stacking": "stack",
-            "taking": "take", "getting": "get", "picking": "pick", "grabbing": "grab",
-            "setting": "set", "bringing": "bring", "wiping": "wipe", "pouring": "pour",
-            "clearing": "clear", "building": "build", "waving": "wave", "shifting": "shift"}
 _PICK_TOO = frozenset({"take", "get", "bring", "fetch", "lift", "carry", "grab"})
 """Placement verbs that mean a pick when no destination fits ("take the one on top")."""
 _PLACE_PREPS = ("on", "in", "to", "at", "towards", "toward")
-_SOURCE_PREPS = ("off", "from", "out of", "off of")
-_TOWER_HEAD = re.compile(r"^(?:me |us )?(?:one |a |an )?(?:tall |big |little |small |single )?"
-                         r"(?:tower|stack|pile|column)(?: out)?(?: of| with| from| using)?"
-                         r"(?: the)?\s*(?P<list>.*)$")
-_POUR = re.compile(r"^(?:out )?(?:some |the |a little |a bit of |a drop of |all the |all )?"
-                   r"(?:(?:water|liquid|juice|milk|coffee|tea|drink)s? )?(?:(?:from|out of) "
-                   r"(?P<src>.+?) )?(?:in|on) (?P<dst>.+?)(?: (?:from|out of|using|with) "
-                   r"(?P<src2>.+))?$")
-_POUR_OBJECT = re.compile(r"^(?:out )?(?P<src>.+?) (?:in|on) (?P<dst>.+)$")
-_FILL = re.compile(r"^(?:up )?(?P<dst>.+?)(?: (?:with|using) (?:some )?(?:water|liquid|juice|"
-                   r"milk|coffee|tea|drink))?(?: (?:from|out of|using|with) (?P<src>.+))?$")
-_WIPE = re.compile(r"^(?:down |off |up )?(?P<surface>.+?)(?: (?:with|using) (?P<tool>.+))?$")
-_GIVE_WIPE = re.compile(r"^give (?P<surface>.+?) a (?:quick |good |little |proper )?"
-                        r"(?:wipe|clean|scrub|wipe down|once over)(?: (?:with|using) "
-                        r"(?P<tool>.+))?$")
-_USE_SPONGE = re.compile(r"^(?:use|take|grab) (?P<tool>(?:the |a )?sponge) (?:to|and) "
-                         r"(?P<rest>.+)$")
-_READY = re.compile(r"^(?:go|head|move|return|get|come|drive)(?: back| home)?(?: to)? (?:your |"
-                    r"the |its )?(?:home|ready|start|starting|initial|rest|resting|neutral|"
-                    r"default|original)(?: pose| position| configuration| spot| point| place)?"
-                    r"$|^(?:go|head|come|get) back to where you (?:started|began|were)$")
-_WAVE = re.compile(r"^(?:wave|say (?:hi|hello|goodbye|bye)|greet|dance|"
-                   r"give (?:me |us |them |everyone )?a (?:little |quick |friendly |big )?wave|"
-                   r"do (?:a |the )?(?:little |quick |happy |small )?(?:dance|wave|jig))\b")
-_STOP = re.compile(r"^(?:(?:whoa|wait|hold on|no|hey)\s*,?\s*)*(?:stop|halt|freeze|abort|"
-                   r"cancel that|cancel|hold it|stop stop)\b(?:\s*(?:it|that|now|moving|"
-                   r"right there|right now|what you are doing|everything|immediately|"
-                   r"the robot|,))*$")
 
-
-class ParseError(ValueError):
-    """An utterance the grammar does not cover, or whose words name nothing known."""
-
-    def __init__(self, code: ErrorCode, what: str, candidates: list[str] | None = None,
-                 words: str = ""):
-        self.code, self.what, self.candidates, self.words = code, what, candidates or [], words
-        super().__init__(f"{code.value}: {what}")
 
 
 @dataclass
@@ -112,12 +79,12 @@ class CommandParser:
         t = " ".join(text.split()).strip(" ,")
         if not t:
             raise ParseError(ErrorCode.NOT_UNDERSTOOD, text)
-        if _STOP.match(t):
+        if STOP.match(t):
             return StopIntent()
         query = parse_query(t, self)
         if query is not None:
             return query
-        tower = self._tower_sentence(t)
+        tower = tower_sentence(self, t)
         if tower is not None:
             return tower
         m = re.match(r"^(?P<np>[^,]+), (?P<rest>.+)$", t)
@@ -127,23 +94,23 @@ class CommandParser:
             self.one(m.group("np"))  # "the juice box, pop that on the tray": "that" is it
             t = m.group("rest")
         steps = [self._clause(c) for c in split_clauses(t)]
-        return _combine(steps)
+        return combine(steps)
 
     # -- clauses ------------------------------------------------------------------------------
     def _clause(self, clause: str) -> GoalIntent | ActionsIntent:
-        c = _OPENERS.sub("", clause.strip(" ,")).strip(" ,")
+        c = OPENERS.sub("", clause.strip(" ,")).strip(" ,")
         c = re.sub(r" (?:instead|too|as well|again|please|for now|right now|now)$", "", c)
         words = c.split()
-        if words and words[0] in _GERUNDS:
-            words[0] = _GERUNDS[words[0]]
+        if words and words[0] in GERUNDS:
+            words[0] = GERUNDS[words[0]]
             c = " ".join(words)
         if not words:
             raise ParseError(ErrorCode.NOT_UNDERSTOOD, clause)
-        if _READY.match(c):
+        if READY.match(c):
             return ActionsIntent((Action("ready"),))
-        if _WAVE.match(c):
+        if WAVE.match(c):
             return ActionsIntent((Action("wave"),))
-        m = _GIVE_WIPE.match(c) or _USE_SPONGE.match(c)
+        m = GIVE_WIPE.match(c) or USE_SPONGE.match(c)
         if m is not None:
             if "rest" in m.groupdict():
                 return self._frame(f"{m.group('rest')} with {m.group('tool')}")
@@ -177,17 +144,17 @@ class CommandParser:
             if frame is Frame.STOP:
                 raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
             return ActionsIntent((Action(frame.value),))
-        if frame is Frame.TOWER or (verb.words == "stack" and _TOWER_HEAD.match(rest)
+        if frame is Frame.TOWER or (verb.words == "stack" and TOWER_HEAD.match(rest)
                                     and re.match(r"^(?:me |us )?(?:one |a |an )?\w* ?(?:tower|"
                                                  r"stack|pile)", rest)):
-            m = _TOWER_HEAD.match(rest)
+            m = TOWER_HEAD.match(rest)
             if m is None or not m.group("list"):
                 raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
-            return self._tower(m.group("list"))
+            return tower(self, m.group("list"))
         if frame is Frame.POUR:
             return self._pour(rest, fill=verb.words.startswith(("fill", "top")))
         if frame is Frame.WIPE:
-            m = _WIPE.match(rest)
+            m = WIPE.match(rest)
             if m is None:
                 raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
             return self._wipe(m.group("surface"), m.group("tool"))
@@ -203,14 +170,14 @@ class CommandParser:
             raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
         if frame is Frame.PUT_DOWN or (frame is Frame.PLACE and re.search(r" down$", rest)):
             return self._put_down(rest)
-        if _split_source(rest) is not None and re.search(r" off(?: of)? ", f" {rest} ") and \
+        if split_source(rest) is not None and re.search(r" off(?: of)? ", f" {rest} ") and \
                 frame in (Frame.PICK, Frame.PLACE) and \
-                _source_as_relation(rest, self.r, keep_destination=True) == rest:
+                source_as_relation(rest, self.r, keep_destination=True) == rest:
             return self._unstack(rest)
         if frame is Frame.PICK:
             return self._pick(rest, prefer_whole=True)
         if verb == "stack" and self._list_of_objects(rest):
-            return self._tower(rest)
+            return tower(self, rest)
         try:
             return self._pick(rest, prefer_whole=False)
         except ParseError:
@@ -238,7 +205,7 @@ class CommandParser:
         placed = self._relations(rest)
         if placed is not None:
             return placed
-        src = _split_source(rest)
+        src = split_source(rest)
         if src is not None and not prefer_whole:
             return self._unstack(rest)
         if first is not None:
@@ -246,7 +213,7 @@ class CommandParser:
         return self._holding(rest)
 
     def _holding(self, rest: str) -> GoalIntent:
-        words = _source_as_relation(rest, self.r)
+        words = source_as_relation(rest, self.r)
         return GoalIntent(Goal((Literal("holding", (self.one(words),)),)))
 
     def _put_down(self, rest: str) -> GoalIntent:
@@ -260,7 +227,7 @@ class CommandParser:
         return GoalIntent(Goal((Literal("on", (obj, self._main_table())),)))
 
     def _unstack(self, rest: str) -> GoalIntent:
-        split = _split_source(rest)
+        split = split_source(rest)
         if split is None:
             obj = self.one(rest)
             support = self.g.support_of(obj)
@@ -270,18 +237,18 @@ class CommandParser:
         what, src = split
         place = self.place(src)
         if place is not None:
-            objs = self._many(_with_relation(what, "on", src)) if what not in (
+            objs = self._many(with_relation(what, "on", src)) if what not in (
                 "everything", "all", "anything", "it all") else self.g.supported_by(place)
             return GoalIntent(Goal(tuple(Literal(self._pred(place, "on"), (o, place),
                                                  negated=True) for o in objs)))
         below = self.one(src)
-        obj = self.one(_with_relation(what, "on", src)) if what not in ("it", "that") \
+        obj = self.one(with_relation(what, "on", src)) if what not in ("it", "that") \
             else self.one(what)
         return GoalIntent(Goal((Literal("on", (obj, below), negated=True),)))
 
     def _clear(self, rest: str) -> GoalIntent:
         rest = re.sub(r"^(?:off |out |away |up )", "", rest)
-        split = _split_source(rest)
+        split = split_source(rest)
         if split is not None:
             return self._unstack(rest)
         place = self.place(rest)
@@ -293,75 +260,21 @@ class CommandParser:
             return GoalIntent(Goal(tuple(lits) or (Literal("handempty"),)))
         return GoalIntent(Goal((Literal("clear", (self.one(rest),)),)))
 
-    def _tower_sentence(self, t: str) -> GoalIntent | None:
-        """A whole sentence that builds a tower ("build a tower of red, green and blue")."""
-        m = re.match(r"^(?:(?:i )?(?:want|would like|need) |(?:build|make|stack|construct|"
-                     r"create|assemble|put together|stack up|pile up) )(?:me |us )?(?:one |a |"
-                     r"an )?(?:tall |big |little |small |single )?(?:tower|stack|pile|column)"
-                     r"\b(?P<rest>.*)$", t)
-        if m is None:
-            return None
-        rest = re.sub(r"^\s*(?:out of|of|with|from|using|:)\s*", "", m.group("rest").strip(" ,:"))
-        return self._tower(rest)
-
-    def _tower(self, listing: str) -> GoalIntent:
-        """Objects listed bottom first, with "X at the bottom", "X on top", "in the middle"."""
-        text = listing.strip(" ,:")
-        text = re.sub(r",? (?:in that order|from the bottom up|from bottom to top|bottom up|"
-                      r"in this order)\b", "", text)
-        reverse = bool(re.search(r"\bfrom (?:the )?top (?:to (?:the )?bottom|down)\b", text))
-        text = re.sub(r",? from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
-        slots: dict[str, str] = {}
-        parts: list[str] = []
-        for part in re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text):
-            p = re.sub(r"^(?:the |then |and )", "", part.strip())
-            if not p or p == "the":
-                continue
-            m = re.fullmatch(r"(?P<x>.+?) (?P<role>at the bottom|as the base|as the bottom|"
-                             r"on the bottom|at the base|on top|at the top|as the top|"
-                             r"in the middle)", p)
-            if m is None:
-                parts.append(p)
-                continue
-            role = m.group("role")
-            slots["top" if "top" in role else "middle" if "middle" in role else "bottom"] = \
-                m.group("x")
-        kind = None
-        names: list[str] = []
-        fixed = {k: self.one(v, inherit="block") for k, v in slots.items()}
-        for p in parts:
-            if re.fullmatch(r"(?:all |the )*(?:four |three |two )?(?:blocks|of them)", p):
-                continue
-            name = self.one(p, inherit=kind or "block")
-            kind = self.g.object(name).kind
-            if name not in fixed.values():
-                names.append(name)
-        names = [fixed[k] for k in ("bottom",) if k in fixed] + names + \
-            [fixed[k] for k in ("middle", "top") if k in fixed]
-        if reverse:
-            names.reverse()
-        if len(names) < 2:
-            raise ParseError(ErrorCode.NOT_UNDERSTOOD, listing)
-        if len(set(names)) < len(names):
-            raise ParseError(ErrorCode.SAME_OBJECT, names[0])
-        lits = [Literal("on", (top, below)) for below, top in zip(names, names[1:], strict=False)]
-        return GoalIntent(Goal(tuple(lits)))
-
     def _pour(self, rest: str, fill: bool) -> ActionsIntent:
         if fill:
-            m = _FILL.match(rest)
+            m = FILL.match(rest)
             src_text, dst = (m.group("src") or "" if m else ""), (m.group("dst") if m else rest)
         else:
-            mo = _POUR_OBJECT.match(rest)
+            mo = POUR_OBJECT.match(rest)
             m = None if mo is not None and self._names_object(
                 re.sub(r"^(?:some of |some |a little of |a bit of )", "", mo.group("src"))) \
-                else _POUR.match(rest)
+                else POUR.match(rest)
             if m is not None:
                 src_text, dst = (m.group("src") or m.group("src2") or ""), m.group("dst")
                 if not src_text and self.r.places(dst) == [] and not self._names_object(dst):
                     m = None
             if m is None:
-                m = _POUR_OBJECT.match(rest)
+                m = POUR_OBJECT.match(rest)
                 if m is None:
                     raise ParseError(ErrorCode.NOT_UNDERSTOOD, rest)
                 src_text, dst = m.group("src"), m.group("dst")
@@ -404,10 +317,10 @@ class CommandParser:
 
     # -- relations ------------------------------------------------------------------------------
     def _declarative(self, c: str) -> GoalIntent | None:
-        m = _DECLARE_LEAD.match(c)
+        m = DECLARE_LEAD.match(c)
         rest = m.group("rest") if m else None
         if rest is None:
-            m2 = _DECLARE_MODAL.match(c)
+            m2 = DECLARE_MODAL.match(c)
             if m2 is None or verb_at(c.split()) is not None:
                 return None
             rest = f"{m2.group('a')} {m2.group('b')}"
@@ -416,7 +329,7 @@ class CommandParser:
                       r"(?P<x>.+)$", rest)
         if m3 is not None:
             return self._clear(m3.group("x"))
-        rest = re.sub(r"\b(?:ended|ends|end|ending) up\b", "", _COPULA.sub("", rest))
+        rest = re.sub(r"\b(?:ended|ends|end|ending) up\b", "", COPULA.sub("", rest))
         rest = " ".join(rest.split())
         return self._relations(rest)
 
@@ -424,7 +337,7 @@ class CommandParser:
         """ "A on B and C on D", "all the red blocks in zone 1", "A to B"."""
         rest = re.sub(r"^(?:the )?(?:both|all) of ", "", rest)
         clauses = re.split(r",? and (?=(?:then )?(?:the |a |all |it\b|every |both ))", rest)
-        if len(clauses) == 1 or not all(_has_relation(x) for x in clauses):
+        if len(clauses) == 1 or not all(has_relation(x) for x in clauses):
             clauses = [rest]
         literals: list[Literal] = []
         for clause in clauses:
@@ -437,7 +350,7 @@ class CommandParser:
     def _placement(self, clause: str) -> list[Literal] | None:
         """ "A on B": every split point is tried (A or B may hold "on" themselves); the
         first that resolves wins, else the most telling error is reported."""
-        clause = _source_as_relation(clause, self.r, keep_destination=True)
+        clause = source_as_relation(clause, self.r, keep_destination=True)
         self._it = self.r.context.last
         errors: list[tuple[bool, ParseError]] = []
         words = clause.split()
@@ -488,7 +401,7 @@ class CommandParser:
         """The place the words name; several fitting places raise a question."""
         found = self.r.places(text)
         if len(found) > 1 and ask:
-            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, _head(text), found, words=text)
+            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, head(text), found, words=text)
         return found[0] if len(found) == 1 else None
 
     def one(self, text: str, kinds: tuple[str, ...] = (), inherit: str | None = None) -> str:
@@ -519,13 +432,13 @@ class CommandParser:
         return self._many_one(self._phrase(text), text, None)
 
     def _many_one(self, phrase: Phrase, text: str, kind: str | None) -> list[str]:
-        if phrase.quantifier == "the" and not _plural(text):
+        if phrase.quantifier == "the" and not plural(text):
             return [self.one(text, inherit=kind)]
         found = self.r.candidates(phrase, kind)
         if not found:
-            raise ParseError(ErrorCode.UNKNOWN_OBJECT, f"the {_plain(text)}", words=text)
+            raise ParseError(ErrorCode.UNKNOWN_OBJECT, f"the {plain(text)}", words=text)
         if phrase.count and phrase.count != len(found):
-            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, _plain(text), sorted(found),
+            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, plain(text), sorted(found),
                              words=text)
         self.r.context.last_set = found
         if found:
@@ -569,100 +482,3 @@ class CommandParser:
         if not tables:
             raise ParseError(ErrorCode.UNKNOWN_PLACE, "table")
         return tables[0].name
-
-
-def split_clauses(text: str) -> list[str]:
-    """Sequence clauses: "..., then ...", "and after that", "and <verb> ...", ", <verb> ..."."""
-    parts = [p for p in _SEQUENCE.split(f" {text} ") if p and p.strip(" ,")]
-    out: list[str] = []
-    for part in parts:
-        words = part.strip(" ,").split()
-        start = 0
-        for i in range(1, len(words)):
-            prev = words[i - 1]
-            said = words[start:i - 1] if prev in ("and", ",") else words[start:i]
-            if (prev in ("and", ",") or prev.endswith(",")) and starts_command(words[i:]) \
-                    and len(said) >= 2:  # a verb and something after it
-                out.append(" ".join(words[start:i]).rstrip(" ,").removesuffix(" and"))
-                start = i
-        out.append(" ".join(words[start:]))
-    return [o.strip(" ,") for o in out if o.strip(" ,")]
-
-
-def _combine(steps: list[GoalIntent | ActionsIntent]) -> Intent:
-    """One goal when every clause is a placement; otherwise actions, each goal an `achieve`."""
-    if len(steps) == 1:
-        return steps[0]
-    if all(isinstance(s, GoalIntent) for s in steps):
-        lits: list[Literal] = []
-        for s in steps:
-            assert isinstance(s, GoalIntent)
-            lits += [lit for lit in s.goal.literals if lit not in lits]
-        placed = {lit.args[0] for lit in lits if lit.predicate in ("on", "in") and lit.args}
-        # "grab the glass and put it on the shelf": holding it is a step, not the goal
-        lits = [lit for lit in lits if not (lit.predicate == "holding" and lit.args[0] in placed)]
-        return GoalIntent(Goal(tuple(lits)))
-    actions: list[Action] = []
-    for i, s in enumerate(steps):
-        if isinstance(s, GoalIntent):
-            nxt = steps[i + 1] if i + 1 < len(steps) else None
-            held = [lit.args[0] for lit in s.goal.literals if lit.predicate == "holding"]
-            if held and isinstance(nxt, ActionsIntent) and nxt.actions and \
-                    nxt.actions[0] == Action("pick", held[0]):
-                continue  # "grab the sponge and wipe the table": the wipe picks it
-            actions.append(Action("achieve", goal=s.goal))
-        else:
-            actions += s.actions
-    return ActionsIntent(tuple(actions))
-
-
-def _split_source(rest: str) -> tuple[str, str] | None:
-    """ "A off B" / "A from B" → (A, B)."""
-    m = re.match(r"^(?P<a>.+?) (?:off of|off|from|out of|away from)(?: the top of)? (?P<b>.+)$",
-                 rest)
-    return None if m is None else (m.group("a"), m.group("b"))
-
-
-def _source_as_relation(text: str, resolver: Resolver, keep_destination: bool = False) -> str:
-    """ "the block from the yellow one to the table" → "the block on the yellow one to ...":
-    a source phrase identifies the object, as a support relation."""
-    m = re.match(r"^(?P<a>.+?) (?:from|off of|off|out of) (?P<b>.+?)(?: and)?(?P<dest> (?:on|in|"
-                 r"to|at) .+)?$", text)
-    if m is None or (keep_destination and not m.group("dest")):
-        return text
-    b = m.group("b")
-    if b in ("me", "you", "us", "the robot", "yourself", "here", "there"):
-        return text
-    places = resolver.places(b)
-    rel = "in" if places and (places[0] in resolver.graph.zones) else "on"
-    return f"{m.group('a')} {rel} {b}{m.group('dest') or ''}"
-
-
-def _with_relation(what: str, rel: str, other: str) -> str:
-    if what in ("it", "that", "this", "them"):
-        return what
-    return f"{what} {rel} {other}"
-
-
-def _has_relation(clause: str) -> bool:
-    return re.search(r"\s(on|in|to)\s", f" {clause} ") is not None
-
-
-def _head(text: str) -> str:
-    words = [w for w in text.split() if w not in ("the", "a", "an", "this", "that", "my")]
-    return " ".join(words) or "place"
-
-
-def _plain(text: str) -> str:
-    words = [w for w in text.lower().split() if w not in ("the", "a", "an", "all", "every",
-                                                           "each", "both", "of")]
-    return " ".join(words) or "object"
-
-
-def _plural(text: str) -> bool:
-    words = text.lower().split()
-    return any(w in ("all", "every", "both", "each", "everything", "anything") for w in words) \
-        or any(w.endswith("s") and w[:-1] in ("block", "box", "cup", "bottle", "sponge",
-                                              "cylinder", "object", "thing", "item", "can",
-                                              "one", "brick", "cube", "mug", "snack")
-               for w in words) or any(w.endswith("es") and w[:-2] in ("box",) for w in words)

@@ -8,8 +8,8 @@ the rules sandbox before it is shown.
 from __future__ import annotations
 
 from marcer.errors import ErrorCode
+from marcer.language.failures import ParseError
 from marcer.language.intents import RuleDraftIntent
-from marcer.language.parser import ParseError
 from marcer.language.reference import Resolver
 from marcer.language.rulegen.describe import describe
 from marcer.language.rulegen.program import (

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode
+from marcer.language.failures import ParseError
 from marcer.language.intents import ActionsIntent, GoalIntent
-from marcer.language.parser import CommandParser, ParseError
+from marcer.language.parser import CommandParser
 from marcer.language.reference import Resolver
 from marcer.planning.goals import Goal
 from marcer.rules.model import Trigger, ZoneTimeTrigger, ZoneTrigger

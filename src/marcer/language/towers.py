@@ -1,0 +1,70 @@
+"""Towers: "build a tower of red, green and blue", bottom first, with "X at the bottom", "X on
+top", "X in the middle", "from the top down"."""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING
+
+from marcer.errors import ErrorCode
+from marcer.language.failures import ParseError
+from marcer.language.intents import GoalIntent
+from marcer.planning.goals import Goal, Literal
+
+if TYPE_CHECKING:
+    from marcer.language.parser import CommandParser
+
+
+def tower_sentence(parser: CommandParser, t: str) -> GoalIntent | None:
+    """A whole sentence that builds a tower ("build a tower of red, green and blue")."""
+    m = re.match(r"^(?:(?:i )?(?:want|would like|need) |(?:build|make|stack|construct|"
+                 r"create|assemble|put together|stack up|pile up) )(?:me |us )?(?:one |a |"
+                 r"an )?(?:tall |big |little |small |single )?(?:tower|stack|pile|column)"
+                 r"\b(?P<rest>.*)$", t)
+    if m is None:
+        return None
+    rest = re.sub(r"^\s*(?:out of|of|with|from|using|:)\s*", "", m.group("rest").strip(" ,:"))
+    return tower(parser, rest)
+
+def tower(parser: CommandParser, listing: str) -> GoalIntent:
+    """Objects listed bottom first, with "X at the bottom", "X on top", "in the middle"."""
+    text = listing.strip(" ,:")
+    text = re.sub(r",? (?:in that order|from the bottom up|from bottom to top|bottom up|"
+                  r"in this order)\b", "", text)
+    reverse = bool(re.search(r"\bfrom (?:the )?top (?:to (?:the )?bottom|down)\b", text))
+    text = re.sub(r",? from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
+    slots: dict[str, str] = {}
+    parts: list[str] = []
+    for part in re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text):
+        p = re.sub(r"^(?:the |then |and )", "", part.strip())
+        if not p or p == "the":
+            continue
+        m = re.fullmatch(r"(?P<x>.+?) (?P<role>at the bottom|as the base|as the bottom|"
+                         r"on the bottom|at the base|on top|at the top|as the top|"
+                         r"in the middle)", p)
+        if m is None:
+            parts.append(p)
+            continue
+        role = m.group("role")
+        slots["top" if "top" in role else "middle" if "middle" in role else "bottom"] = \
+            m.group("x")
+    kind = None
+    names: list[str] = []
+    fixed = {k: parser.one(v, inherit="block") for k, v in slots.items()}
+    for p in parts:
+        if re.fullmatch(r"(?:all |the )*(?:four |three |two )?(?:blocks|of them)", p):
+            continue
+        name = parser.one(p, inherit=kind or "block")
+        kind = parser.g.object(name).kind
+        if name not in fixed.values():
+            names.append(name)
+    names = [fixed[k] for k in ("bottom",) if k in fixed] + names + \
+        [fixed[k] for k in ("middle", "top") if k in fixed]
+    if reverse:
+        names.reverse()
+    if len(names) < 2:
+        raise ParseError(ErrorCode.NOT_UNDERSTOOD, listing)
+    if len(set(names)) < len(names):
+        raise ParseError(ErrorCode.SAME_OBJECT, names[0])
+    lits = [Literal("on", (top, below)) for below, top in zip(names, names[1:], strict=False)]
+    return GoalIntent(Goal(tuple(lits)))
