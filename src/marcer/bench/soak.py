@@ -140,8 +140,9 @@ class SoakReport:
     ticks: dict[str, float]
     counts: dict[str, int]
 
-    def problems(self) -> list[str]:
-        """The targets missed (empty: the soak passed)."""
+    def problems(self, timing: bool = True) -> list[str]:
+        """The targets missed (empty: the soak passed); without `timing`, all but the tick-time
+        target (a benchmark figure: too noisy on a shared machine for a test to assert)."""
         out = []
         if self.due != self.triggered:
             out.append(f"firings due {self.due} but triggered {self.triggered}")
@@ -154,7 +155,7 @@ class SoakReport:
         if self.recordings_max > RECORDINGS_CAP:
             out.append(f"{self.recordings_max} recordings on disk (cap {RECORDINGS_CAP})")
         start, end = self.ticks["idle_cpu_p99_start_ms"], self.ticks["idle_cpu_p99_end_ms"]
-        if not end <= 1.2 * start:  # NaN (an empty window) fails too
+        if timing and not end <= 1.2 * start:  # NaN (an empty window) fails too
             out.append(f"idle tick p99 rose from {start:.3f} to {end:.3f} ms")
         return out
 
