@@ -149,7 +149,7 @@ class Interpreter:
         if t in candidates:
             return t
         if not any(c in self.graph.objects() for c in candidates):
-            return _choose_place(t, candidates)
+            return _choose_place(Resolver(self.graph).places(t), t, candidates)
         phrase = parse_phrase(t, self.graph)
         resolver = Resolver(self.graph, Context())
         fits = [c for c in resolver.candidates(phrase, self.graph.object(candidates[0]).kind)
@@ -218,14 +218,13 @@ def _said(what: str, raw: str, graph: SceneGraph) -> str | None:
     return None if extra else what
 
 
-def _choose_place(text: str, candidates: list[str]) -> str | None:
-    """ "the right one", "top", "zone 2" among place candidates, by the words of their names."""
-    words = set(text.split()) - {"the", "one", "a"}
-    words = {{"upper": "top", "lower": "bottom"}.get(w, w) for w in words}
-    hits = [c for c in candidates if words and words <= set(c.split())]
+def _choose_place(named: list[str], text: str, candidates: list[str]) -> str | None:
+    """ "the right one", "top", "zone 2": the one candidate among the places the words name
+    (read as any place phrase is), or the middle of three."""
+    hits = [c for c in named if c in candidates]
     if len(hits) == 1:
         return hits[0]
-    if "middle" in words and len(candidates) == 3:
+    if "middle" in text.split() and len(candidates) == 3:
         return sorted(candidates)[1]
     return None
 
