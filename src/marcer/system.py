@@ -25,7 +25,7 @@ from marcer.language.backends import rule_parser_for
 from marcer.language.intents import Interpretation
 from marcer.language.interpreter import Interpreter
 from marcer.manipulation.manipulator import Manipulator
-from marcer.manipulation.node import ManipulationNode
+from marcer.manipulation.sim_motion import SimMotion
 from marcer.perception import Tracker, create_mode
 from marcer.planning.goals import Goal
 from marcer.rules import RuleMonitor, RuleStore
@@ -114,7 +114,7 @@ class System:
         self.perception = create_mode(self.settings.perception, self.world, rate_hz=rate)
         self.tracker = Tracker()
         self.tracker.seed(self.graph.detections())
-        self.motion = ManipulationNode(self.world, Manipulator(spec, self.layout,
+        self.motion = SimMotion(self.world, Manipulator(spec, self.layout,
                                                                seed=self.settings.seed))
         self.dispatcher = ActionDispatcher(DispatchPorts(
             self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback))

@@ -6,7 +6,15 @@ import pybullet as p
 import pytest
 
 from marcer.errors import ErrorCode
-from marcer.manipulation import ExecStatus, Executor, Manipulator, Solution, TaskRequest
+from marcer.execution import ExecStatus
+from marcer.manipulation import (
+    Executor,
+    FailureKind,
+    Manipulator,
+    Solution,
+    TaskFailure,
+    TaskRequest,
+)
 from marcer.sim.world import World
 from tests.manipulation.conftest import block, scene
 
@@ -34,8 +42,11 @@ def test_something_put_in_the_way_is_an_unexpected_contact() -> None:
             if ex.report.segment == approach - 1 and blue_y > 0:
                 # Someone sets a block on top of the red one, right under the descending hand.
                 world.teleport("blue block", (0.5, -0.1, 0.076))
-        assert ex.status is ExecStatus.FAILED and ex.report.failure is not None
-        assert "unexpected contact with blue block" in ex.report.failure.detail
+        assert ex.status is ExecStatus.FAILED and isinstance(ex.report.failure, TaskFailure)
+        reason = ex.report.failure.reason  # asserted by kind now, no longer by its wording
+        assert reason.kind is FailureKind.UNEXPECTED_CONTACT and reason.touches == ("blue block",)
+        assert reason.stage == plan.segments[approach].label
+        assert ex.report.failure.code is ErrorCode.GRASP_FAILED  # a pick's own code
         assert progress == sorted(progress) and 0.0 < progress[-1] < 1.0
         manip.close()
 
@@ -54,9 +65,11 @@ def test_an_object_that_drops_out_of_the_hand_is_detected() -> None:
         world.teleport("red block", (0.7, 0.3, 0.025))  # knocked out of the fingers
         while ex.step() is ExecStatus.RUNNING:
             world.step(1)
-        assert ex.report.failure is not None
+        assert isinstance(ex.report.failure, TaskFailure)
         assert ex.report.failure.code is ErrorCode.PLACE_FAILED
-        assert "slipped" in ex.report.failure.detail
+        # Asserted by kind now, no longer by its wording.
+        assert ex.report.failure.reason.kind is FailureKind.OBJECT_SLIPPED
+        assert ex.report.failure.reason.object == "red block"
         assert ex.report.failure.what == "red block"
         manip.close()
 
@@ -75,6 +88,8 @@ def test_an_arm_that_cannot_follow_is_a_tracking_error() -> None:
         ex = Executor(world, plan)
         while ex.step() is ExecStatus.RUNNING:
             world.step(1)
-        assert ex.status is ExecStatus.FAILED and ex.report.failure is not None
-        assert "tracking error" in ex.report.failure.detail
+        assert ex.status is ExecStatus.FAILED and isinstance(ex.report.failure, TaskFailure)
+        # Asserted by kind now, no longer by its wording.
+        assert ex.report.failure.reason.kind is FailureKind.TRACKING_ERROR
+        assert ex.report.failure.code is ErrorCode.MOTION_PLANNING_FAILED  # move_to's code
         manip.close()

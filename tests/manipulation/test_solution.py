@@ -7,7 +7,7 @@ import json
 import numpy as np
 
 from marcer.errors import ErrorCode
-from marcer.manipulation import Event, Solution
+from marcer.manipulation import HandEvent, Solution
 from marcer.manipulation.motion import densify
 from marcer.manipulation.solution import arm_segment, gripper_segment, time_parameterize
 from marcer.sim.robots import PANDA
@@ -50,7 +50,7 @@ def test_solution_round_trips_through_json() -> None:
         segments=[arm_segment("free", "move", NAMES, [q0, q1], PANDA.velocity_limits),
                   gripper_segment("grasp", NAMES, q1, 0.0, 40.0, grasp="red block",
                                   min_width_m=0.04, allowed=["red block"])],
-        events=[Event("attach", "red block", 1)], failure_code=ErrorCode.GRASP_FAILED)
+        events=[HandEvent("attach", "red block", 1)], failure_code=ErrorCode.GRASP_FAILED)
     text = json.dumps(sol.to_json())
     back = Solution.from_json(json.loads(text))
     assert back == sol
@@ -60,8 +60,8 @@ def test_solution_round_trips_through_json() -> None:
 
 def test_held_after_follows_attach_and_detach_events() -> None:
     sol = Solution(task="x", target="", segments=[],
-                   events=[Event("detach", "a", 0), Event("attach", "b", 2)])
+                   events=[HandEvent("detach", "a", 0), HandEvent("attach", "b", 2)])
     assert sol.held_after("a") == "b"
     assert Solution(task="x", target="", segments=[]).held_after("a") == "a"
     assert Solution(task="x", target="", segments=[],
-                    events=[Event("detach", "a", 1)]).held_after("a") is None
+                    events=[HandEvent("detach", "a", 1)]).held_after("a") is None

@@ -9,7 +9,15 @@ import time
 import pytest
 
 from marcer.errors import ErrorCode
-from marcer.manipulation import ExecStatus, Executor, Manipulator, Solution, TaskRequest
+from marcer.execution import ExecStatus
+from marcer.manipulation import (
+    Executor,
+    FailureKind,
+    Manipulator,
+    Solution,
+    TaskFailure,
+    TaskRequest,
+)
 from marcer.scene.layout import footprint_half_extents
 from marcer.scene.spec import SceneSpec
 from marcer.sim.world import World
@@ -108,8 +116,9 @@ def test_a_missed_grasp_is_detected() -> None:
                 moved = True
         assert moved
         assert ex.status is ExecStatus.FAILED
-        assert ex.report.failure is not None
+        assert isinstance(ex.report.failure, TaskFailure)
         assert ex.report.failure.code is ErrorCode.GRASP_FAILED
+        assert ex.report.failure.reason.kind is FailureKind.GRASP_MISSED
         assert ex.report.failure.what == "red block"
         assert ex.report.holding is None
         manip.close()
@@ -130,8 +139,10 @@ def test_preempt_stops_the_arm_and_keeps_holding() -> None:
             ex.step()
             world.step(1)
         ex.preempt()
-        assert ex.status is ExecStatus.PREEMPTED and ex.report.failure is not None
+        assert ex.status is ExecStatus.PREEMPTED and isinstance(ex.report.failure, TaskFailure)
         assert ex.report.failure.code is ErrorCode.PREEMPTED
+        assert ex.report.failure.reason.kind is FailureKind.STOPPED
+        assert ex.report.failure.reason.object == "red block"
         q_stop = robot.joint_positions()
         for _ in range(240):
             assert ex.step() is ExecStatus.PREEMPTED

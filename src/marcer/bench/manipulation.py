@@ -14,7 +14,7 @@ import statistics
 from typing import Any
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
-from marcer.manipulation import Manipulator, RunResult, Solution, TaskRequest
+from marcer.manipulation import Manipulator, Solution, TaskRequest, TaskRun
 from marcer.manipulation.verify import planned_penetration_mm
 from marcer.scene.relations import Relations
 from marcer.scene.spec import NAMED_COLORS, SceneSpec, parse_scene
@@ -81,7 +81,7 @@ class _Tally:
         self.planned_penetration_mm = 0.0
         self.failures: list[str] = []
 
-    def add(self, r: RunResult) -> None:
+    def add(self, r: TaskRun) -> None:
         if isinstance(r.plan, Solution):
             self.free_moves.extend(r.plan.free_move_seconds)
             self.rrt_moves.extend(t for t, rrt in zip(r.plan.free_move_seconds,
@@ -95,7 +95,7 @@ class _Tally:
 
 
 def _run_checked(m: Manipulator, world: World, request: TaskRequest,
-                 tally: _Tally) -> RunResult:
+                 tally: _Tally) -> TaskRun:
     """Run a request, and re-check the executed plan densely in the planning copy."""
     state, width, held = world.state(), world.robot.gripper_width(), m.memory.held
     result = m.run(world, request)
@@ -189,7 +189,7 @@ def clutter_free_moves(seed: int, n: int) -> tuple[list[float], list[bool]]:
             result = motion.connect(qs[0], qs[1])
             if motion.stats.free_move_rrt[-1]:
                 times.append(motion.stats.free_move_seconds[-1])
-                solved.append(not isinstance(result, str))
+                solved.append(result.failure is None)
     finally:
         m.close()
     return times, solved

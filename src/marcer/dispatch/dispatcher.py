@@ -6,7 +6,7 @@ VERIFYING (a fresh perception must show the expected effect, the Baxter system's
 check) → the next action. A goal (`achieve`) is first task-planned with PDDL into
 primitive actions. On failure, RECOVERY: place again elsewhere if the object is still
 held, re-plan a goal from the perceived state (at most 3 times), or go to the ready pose
-and report. It knows nothing of the simulator: the manipulation node and perception
+and report. It knows nothing of the simulator: motion (a MotionPort) and perception
 are ports given by system.py.
 """
 
@@ -21,6 +21,7 @@ from typing import Protocol
 from marcer.actions import Action
 from marcer.dispatch.feedback import Feedback, State, progress_sentence
 from marcer.errors import ErrorCode, Failure
+from marcer.execution import ExecStatus
 from marcer.planning.belief import goal_holds, literal_holds, planning_input
 from marcer.planning.engines import DEFAULT_ENGINE
 from marcer.planning.goals import Goal, Literal
@@ -29,10 +30,10 @@ from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import CONTAINER_KINDS
 
 
-class Motion(Protocol):
-    """The manipulation node as the dispatcher uses it."""
+class MotionPort(Protocol):
+    """Motion planning and execution as the dispatcher uses them (SimMotion, RemoteMotion)."""
 
-    def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
+    def plan(self, action: Action, graph: SceneGraph) -> object | Failure:
         """A motion plan (opaque Solution) for an action over the belief, or a Failure."""
 
     def show(self, solution: object) -> None:
@@ -41,8 +42,8 @@ class Motion(Protocol):
     def start(self, solution: object) -> None:
         """Begin executing a plan; progress comes from step()."""
 
-    def step(self) -> str:
-        """Advance execution one tick: "running", "succeeded", "failed" or "preempted"."""
+    def step(self) -> ExecStatus:
+        """Advance execution one tick and say where it stands."""
 
     def failure(self) -> Failure | None:
         """Why the last execution failed."""
@@ -61,7 +62,7 @@ class Motion(Protocol):
 class DispatchPorts:
     """What system.py gives the dispatcher."""
 
-    motion: Motion
+    motion: MotionPort
     graph: SceneGraph
     perceive: Callable[[], None]
     """Take a fresh perception into the scene graph now."""
@@ -255,7 +256,7 @@ class ActionDispatcher:
 
     def _plan_motion(self) -> None:
         assert self.action is not None
-        result = self.ports.motion.plan(self.action, self.ports.graph, self._attempt)
+        result = self.ports.motion.plan(self.action, self.ports.graph)
         if isinstance(result, Failure):
             self._attempt += 1
             if self._attempt > self.plan_retries:
@@ -278,12 +279,12 @@ class ActionDispatcher:
 
     def _execute(self) -> None:
         status = self.ports.motion.step()
-        if status == "running":
+        if status is ExecStatus.RUNNING:
             return
-        if status == "preempted":
+        if status is ExecStatus.PREEMPTED:
             self.jobs.clear()
             self._finish(Failure(ErrorCode.PREEMPTED, self._label()))
-        elif status == "succeeded":
+        elif status is ExecStatus.SUCCEEDED:
             self._timer = self.settle_s
             self._publish(State.VERIFYING)
         else:

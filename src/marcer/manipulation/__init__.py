@@ -4,20 +4,23 @@ Public surface:
 
 | name | what |
 |---|---|
-| `Manipulator` | the Manipulation node: `plan(request, state, q, width)`, `commit`, `reset` |
+| `Manipulator`, `TaskRun` | the Task Factory's host: `plan`, `commit`, `reset`; `run` |
 | `TaskRequest`, `TaskFactory`, `TaskBase` | requests, the task registry, the task base |
-| `Solution`, `Segment`, `Event` | the JSON-serialisable plan |
-| `Executor`, `ExecStatus`, `ExecReport`, `execute` | running a plan in physics |
+| `Solution`, `Segment`, `HandEvent` | the JSON-serialisable plan |
+| `Executor`, `ExecReport`, `execute` | running a plan in physics (`marcer.execution.ExecStatus`) |
+| `FailureKind`, `Reason`, `TaskFailure` | why planning or execution failed, as data |
+| `sim_motion.SimMotion` | the dispatcher's MotionPort over the simulated world |
 """
 
-from marcer.manipulation.executor import ExecReport, ExecStatus, Executor, execute
-from marcer.manipulation.manipulator import DONE, Manipulator, RunResult
-from marcer.manipulation.solution import Event, SceneInfo, Segment, Solution
+from marcer.manipulation.executor import ExecReport, Executor, execute
+from marcer.manipulation.manipulator import DONE, Manipulator, TaskRun
+from marcer.manipulation.reasons import FailureKind, Reason, TaskFailure
+from marcer.manipulation.solution import HandEvent, SceneInfo, Segment, Solution
 from marcer.manipulation.tasks import TaskBase, TaskContext, TaskFactory, TaskRequest, TaskState
 
 __all__ = [
-    "DONE", "Event", "ExecReport", "ExecStatus", "Executor", "Manipulator", "RunResult",
-    "SceneInfo", "Segment", "Solution", "TaskBase", "TaskContext", "TaskFactory", "TaskRequest",
-    "TaskState",
+    "DONE", "ExecReport", "Executor", "FailureKind", "HandEvent", "Manipulator", "Reason",
+    "SceneInfo", "Segment", "Solution", "TaskBase", "TaskContext", "TaskFactory", "TaskFailure",
+    "TaskRequest", "TaskRun", "TaskState",
     "execute",
 ]

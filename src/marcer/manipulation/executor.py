@@ -6,17 +6,19 @@ controlled along the timed waypoints; the gripper closes with a bounded force, s
 grasp holds by friction only. The executor reads the robot's own senses (joint angles,
 finger width, finger and link contacts) to detect: a grasp closed on nothing, a held
 object that slipped or dropped, contact with anything not allowed, joint tracking error.
+Each is a TaskFailure with its kind, the segment and the object, logged at INFO.
 """
 
 from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass, field
-from enum import StrEnum
 
 import pybullet as p
 
-from marcer.errors import ErrorCode, Failure
+from marcer.errors import Failure
+from marcer.execution import ExecStatus
+from marcer.manipulation.reasons import FailureKind, Reason, log_failure, task_failure
 from marcer.manipulation.solution import Segment, Solution
 from marcer.sim.world import TIME_STEP_S, World
 
@@ -27,15 +29,6 @@ SETTLE_MAX_S = 0.6
 LOST_TICKS = 24
 CONTACT_DEPTH_M = 0.0005
 """Overlap below which a reported contact point is only proximity."""
-
-
-class ExecStatus(StrEnum):
-    """Where an execution stands."""
-
-    RUNNING = "running"
-    SUCCEEDED = "succeeded"
-    FAILED = "failed"
-    PREEMPTED = "preempted"
 
 
 @dataclass
@@ -98,7 +91,10 @@ class Executor:
         if self.report.status is ExecStatus.RUNNING:
             self.robot.command_arm(self.robot.joint_positions(), [0.0] * len(self.robot.arm))
             self.report.status = ExecStatus.PREEMPTED
-            self.report.failure = Failure(ErrorCode.PREEMPTED, self.solution.target, "stopped")
+            self.report.failure = task_failure(
+                Reason(FailureKind.STOPPED, self._label(), self.report.holding or ""),
+                self.solution.target, self.solution.failure_code)
+            log_failure(self.solution.task, self.report.failure, "execution")
 
     def step(self) -> ExecStatus:
         """Check the last tick's outcome, then command this tick; the caller steps physics."""
@@ -135,8 +131,7 @@ class Executor:
         self._settle += 1
         if err < SETTLE_TOL_RAD or self._settle * TIME_STEP_S >= SETTLE_MAX_S:
             if err > 5 * SETTLE_TOL_RAD:
-                self._fail(self.solution.failure_code, f"the arm did not reach the end of "
-                           f"'{seg.label}' (off by {err:.3f} rad)")
+                self._fail(FailureKind.END_NOT_REACHED, seg, detail=f"off by {err:.3f} rad")
                 return
             self._next()
 
@@ -152,8 +147,8 @@ class Executor:
             both = self._finger_contacts()
             if width < seg.min_width_m or seg.grasp not in both:
                 what = "closed on nothing" if width < seg.min_width_m else "not between the fingers"
-                self._fail(ErrorCode.GRASP_FAILED, f"the hand {what} (width {width * 1000:.1f} mm)",
-                           what=seg.grasp)
+                self._fail(FailureKind.GRASP_MISSED, seg, obj=seg.grasp,
+                           detail=f"{what}, width {width * 1000:.1f} mm")
                 return
             self.report.holding = seg.grasp
             self._hold_width = width
@@ -181,8 +176,7 @@ class Executor:
             err = _max_err(self.robot.joint_positions(), _sample(seg, t)[0])
             self._bad_tracking = self._bad_tracking + 1 if err > TRACKING_TOL_RAD else 0
             if self._bad_tracking >= TRACKING_TICKS:
-                self._fail(self.solution.failure_code,
-                           f"joint tracking error {err:.2f} rad during '{seg.label}'")
+                self._fail(FailureKind.TRACKING_ERROR, seg, detail=f"{err:.2f} rad")
 
     def _finger_contacts(self) -> frozenset[str]:
         left = self.world.touching(self.robot.fingers[0])
@@ -209,8 +203,8 @@ class Executor:
         r = self.report
         r.max_penetration_mm = max(r.max_penetration_mm, worst * 1000)
         if worst > CONTACT_DEPTH_M:
-            self._fail(self.solution.failure_code,
-                       f"unexpected contact with {worst_name} during '{seg.label}'")
+            self._fail(FailureKind.UNEXPECTED_CONTACT, seg, touches=(worst_name,),
+                       detail=f"{worst * 1000:.1f} mm deep")
 
     def _check_holding(self, seg: Segment) -> None:
         held = self.report.holding
@@ -223,16 +217,25 @@ class Executor:
                     | self.world.touching(self.robot.fingers[1]))
         self._lost = 0 if held in touching else self._lost + 1
         if width < self._hold_width - 0.01 or self._lost >= LOST_TICKS:
-            code = (ErrorCode.GRASP_FAILED if self.solution.task == "pick"
-                    else self.solution.failure_code)
-            self._fail(code, f"{held} slipped out of the hand during '{seg.label}'", what=held)
+            # A pick's own code is GRASP_FAILED, a place's PLACE_FAILED.
+            self._fail(FailureKind.OBJECT_SLIPPED, seg, obj=held, what=held)
 
-    def _fail(self, code: ErrorCode, detail: str, what: str | None = None) -> None:
+    def _label(self) -> str:
+        segs = self.solution.segments
+        return segs[min(self.report.segment, len(segs) - 1)].label if segs else ""
+
+    def _fail(self, kind: FailureKind, seg: Segment, *, obj: str | None = None,
+              what: str | None = None, touches: tuple[str, ...] = (), detail: str = "") -> None:
+        """Stop the arm and report the failure: the object handled, unless named (obj)."""
         r = self.report
         self.robot.command_arm(self.robot.joint_positions(), [0.0] * len(self.robot.arm))
         r.status = ExecStatus.FAILED
-        r.failure = Failure(code, what or self.solution.target, detail)
-        r.log.append(detail)
+        reason = Reason(kind, seg.label, obj if obj is not None else r.holding or "", touches,
+                        detail)
+        r.failure = task_failure(reason, what or obj or self.solution.target,
+                                 self.solution.failure_code)
+        r.log.append(str(reason))
+        log_failure(self.solution.task, r.failure, "execution")
 
 
 def _sample(seg: Segment, t: float) -> tuple[list[float], list[float]]:

@@ -1,8 +1,10 @@
-"""The Manipulation node: one planning copy, task memory, and plan / commit / reset.
+"""The Manipulator: task requests planned on one planning copy, with the task memory.
 
-The dispatcher calls `plan(request, state, q, width)` with perceived object poses and
-the robot's joint readings, runs the Solution with an Executor, and calls `commit()`
-once it succeeded (or `reset()` after a failure, or on a DONE request).
+It hosts MARCER's Task Factory: `plan(request, state, q, width)` takes perceived object
+poses and the robot's joint readings and returns a Solution or a Failure; whoever runs
+the Solution (SimMotion, a test, a benchmark) calls `commit()` once it succeeded, or
+`set_held()` after a failure; a DONE request resets. It never touches the simulator
+except in `run`, the plan-and-execute shortcut for tests and benchmarks.
 """
 
 from __future__ import annotations
@@ -10,8 +12,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marcer.errors import ErrorCode, Failure
-from marcer.manipulation.executor import ExecReport, ExecStatus, execute
-from marcer.manipulation.motion import Motion, seed_planner
+from marcer.execution import ExecStatus
+from marcer.manipulation.executor import ExecReport, execute
+from marcer.manipulation.motion import MotionPlanner, seed_planner
 from marcer.manipulation.scene import PlanningScene
 from marcer.manipulation.solution import Solution
 from marcer.manipulation.tasks.base import TaskContext, TaskFactory, TaskRequest, TaskState
@@ -24,7 +27,7 @@ DONE = "DONE"
 
 
 @dataclass
-class RunResult:
+class TaskRun:
     """A request planned and executed: the plan (or why not) and what execution reported."""
 
     plan: Solution | Failure
@@ -51,7 +54,7 @@ class Manipulator:
         seed_planner(seed)
         self.scene = PlanningScene(spec, layout)
         self.layout = self.scene.layout
-        self.motion = Motion(self.scene, timeout_s=timeout_s)
+        self.motion = MotionPlanner(self.scene, timeout_s=timeout_s)
         self.memory = TaskState()
 
     def plan(self, request: TaskRequest, state: WorldState, q: list[float],
@@ -71,18 +74,18 @@ class Manipulator:
                           self.memory)
         return task.plan(ctx, request)
 
-    def run(self, world: World, request: TaskRequest) -> RunResult:
+    def run(self, world: World, request: TaskRequest) -> TaskRun:
         """Plan from the world's true state and execute to the end (tests, benchmarks, scripts)."""
         robot = world.robot
         plan = self.plan(request, world.state(), robot.joint_positions(), robot.gripper_width())
         if isinstance(plan, Failure):
-            return RunResult(plan)
+            return TaskRun(plan)
         report = execute(world, plan, held=self.memory.held)
         if report.status is ExecStatus.SUCCEEDED:
             self.commit(plan)
         else:
             self.set_held(report.holding)
-        return RunResult(plan, report)
+        return TaskRun(plan, report)
 
     def commit(self, solution: Solution) -> None:
         """Record the effect of a solution that executed successfully (what the hand holds)."""

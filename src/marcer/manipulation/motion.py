@@ -19,6 +19,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from marcer.manipulation.geometry import Transform, angle_between, slerp
+from marcer.manipulation.reasons import FailureKind, Reason
 from marcer.manipulation.scene import MARGIN_M, PlanningScene
 
 IK_POS_TOL_M = 0.002
@@ -52,6 +53,24 @@ class MotionStats:
 
 
 @dataclass(frozen=True)
+class PathResult:
+    """A planner call's answer: a joint path, or what failed (a kind, what it touches, where)."""
+
+    path: list[list[float]] = field(default_factory=list)
+    failure: FailureKind | None = None
+    touches: tuple[str, ...] = ()
+    """For a collision: what the arm or the held object would touch."""
+    detail: str = ""
+    seconds: float = 0.0
+    """Planning time."""
+
+    def reason(self, stage: str, obj: str) -> Reason:
+        """This failure as a stage's reason."""
+        assert self.failure is not None, "a path that was found has no reason"
+        return Reason(self.failure, stage, obj, self.touches, self.detail)
+
+
+@dataclass(frozen=True)
 class Limits:
     """Joint limits of the arm (rad)."""
 
@@ -63,7 +82,7 @@ class Limits:
         return all(lo <= v <= hi for v, lo, hi in zip(q, self.lower, self.upper, strict=True))
 
 
-class Motion:
+class MotionPlanner:
     """IK, Cartesian moves and OMPL connections for one planning scene."""
 
     def __init__(self, scene: PlanningScene, timeout_s: float = 1.0):
@@ -139,8 +158,9 @@ class Motion:
     # -- Cartesian --------------------------------------------------------------------
     def cartesian(self, q_start: list[float], target: Transform, *, step_m: float = 0.01,
                   margin_m: float = MARGIN_M, ignore_robot: set[int] = frozenset(),  # type: ignore[assignment]
-                  ignore_held: set[int] = frozenset()) -> list[list[float]] | str:  # type: ignore[assignment]
-        """A straight-line move of the grasp frame from q_start's pose to target, or a reason."""
+                  ignore_held: set[int] = frozenset()) -> PathResult:  # type: ignore[assignment]
+        """A straight-line move of the grasp frame from q_start's pose to target, or why not."""
+        t0 = time.perf_counter()
         s = self.scene
         s.set_q(q_start)
         start = s.ee_pose()
@@ -148,28 +168,38 @@ class Motion:
         turn = angle_between(start.orientation, target.orientation)
         n = max(1, math.ceil(max(dist / step_m, turn / 0.05)))
         path = [list(q_start)]
+
+        def failed(kind: FailureKind, why: str, touches: tuple[str, ...] = ()) -> PathResult:
+            return PathResult(failure=kind, touches=touches, detail=f"{why} at step {i}/{n}",
+                              seconds=time.perf_counter() - t0)
+
         for i in range(1, n + 1):
             pose = slerp(start, target, i / n)
             q = self.ik(pose, [path[-1]])
             if q is None:
-                return f"no IK at step {i}/{n} of a straight move"
+                return failed(FailureKind.CARTESIAN_INCOMPLETE, "no IK")
             if max(abs(a - b) for a, b in zip(q, path[-1], strict=True)) > MAX_CARTESIAN_JUMP_RAD:
-                return f"the arm would jump at step {i}/{n} of a straight move"
+                return failed(FailureKind.CARTESIAN_INCOMPLETE, "the arm would jump")
             if not s.valid(q, margin_m=margin_m, ignore_robot=ignore_robot,
                            ignore_held=ignore_held):
-                hits = ", ".join(s.colliding(q, margin_m=margin_m, ignore_robot=ignore_robot,
-                                             ignore_held=ignore_held))
-                return f"collision with {hits} at step {i}/{n} of a straight move"
+                hits = s.colliding(q, margin_m=margin_m, ignore_robot=ignore_robot,
+                                   ignore_held=ignore_held)
+                return failed(FailureKind.CARTESIAN_COLLISION, "collision", tuple(hits))
             path.append(q)
-        return path
+        return PathResult(path, seconds=time.perf_counter() - t0)
 
     # -- free moves -------------------------------------------------------------------
-    def connect(self, q_start: list[float], q_goal: list[float],
-                attempts: int = 3) -> list[list[float]] | str:
-        """A collision-free joint path from q_start to q_goal (OMPL RRTConnect), or a reason."""
+    def connect(self, q_start: list[float], q_goal: list[float], attempts: int = 3) -> PathResult:
+        """A collision-free joint path from q_start to q_goal (OMPL RRTConnect), or why not."""
         t0 = time.perf_counter()
         checks0 = self.scene.checks
         used_rrt = False
+
+        def answer(path: list[list[float]] | None = None, kind: FailureKind | None = None,
+                   touches: list[str] | None = None, detail: str = "") -> PathResult:
+            return PathResult(path or [], kind, tuple(touches or ()), detail,
+                              time.perf_counter() - t0)
+
         try:
             self._keep_upright(q_start, q_goal)
             margin = MARGIN_M
@@ -178,20 +208,22 @@ class Motion:
                 # Start or goal sits close to something (a lifted object near its support):
                 # plan with a hair of clearance rather than not at all.
                 margin = 0.001
-                if not self.scene.valid(q_start, margin_m=margin):
-                    return "the start of the free move is in collision"
-                if not self.scene.valid(q_goal, margin_m=margin):
-                    return "the goal of the free move is in collision"
+                for q, kind in ((q_start, FailureKind.START_IN_COLLISION),
+                                (q_goal, FailureKind.GOAL_IN_COLLISION)):
+                    if not self.scene.valid(q, margin_m=margin):
+                        return answer(kind=kind, touches=self.scene.colliding(q, margin_m=margin))
             # The straight joint line, checked as densely as any RRT path, is the best
             # answer when it is free: RRTConnect would find it too, only slower and bent.
             if self.dense_ok([q_start, q_goal], margin):
-                return densify([q_start, q_goal], WAYPOINT_STEP_RAD)
+                return answer(densify([q_start, q_goal], WAYPOINT_STEP_RAD),
+                              detail="straight joint line")
             used_rrt = True
             for _ in range(attempts):
                 path = self._rrt(q_start, q_goal, margin)
                 if path is not None and self.dense_ok(path, margin):
-                    return densify(path, WAYPOINT_STEP_RAD)
-            return "no collision-free path found"
+                    return answer(densify(path, WAYPOINT_STEP_RAD), detail="RRTConnect")
+            return answer(kind=FailureKind.NO_PATH,
+                          detail=f"RRTConnect, {attempts} tries of {self.timeout_s:g} s")
         finally:
             self.scene.upright_cos = None
             self.stats.free_move_seconds.append(time.perf_counter() - t0)

@@ -49,7 +49,7 @@ class Segment:
 
 
 @dataclass
-class Event:
+class HandEvent:
     """An object attached to or detached from the hand after a segment completes."""
 
     kind: Literal["attach", "detach"]
@@ -76,7 +76,7 @@ class Solution:
     target: str
     """What the task concerns (an object or a place), for error sentences."""
     segments: list[Segment]
-    events: list[Event] = field(default_factory=list)
+    events: list[HandEvent] = field(default_factory=list)
     scene: SceneInfo = field(default_factory=SceneInfo)
     failure_code: ErrorCode = ErrorCode.MOTION_PLANNING_FAILED
     """The code reported if execution goes wrong (GRASP_FAILED for a pick, ...)."""
@@ -119,7 +119,7 @@ class Solution:
         """Rebuild a solution from to_json()'s output."""
         d = dict(data)
         d["segments"] = [Segment(**s) for s in d["segments"]]
-        d["events"] = [Event(**e) for e in d["events"]]
+        d["events"] = [HandEvent(**e) for e in d["events"]]
         d["scene"] = SceneInfo(**d["scene"])
         d["failure_code"] = ErrorCode(d["failure_code"])
         return cls(**d)

@@ -2,40 +2,37 @@
 
 A task composes stages in series (`Serial`) and tries alternatives in order
 (`Fallbacks`, one per generated grasp or place candidate). Each stage extends the
-plan under construction or returns a reason; a fallback rolls the plan back before
-trying the next alternative. Stages keep the planning copy in step with the plan.
+plan under construction or returns a Reason (`reasons.py`); a fallback rolls the plan
+back before trying the next alternative and, when none succeeds, reports the most
+telling reason. Stages keep the planning copy in step with the plan. Every motion
+planned is logged at DEBUG, every rejected alternative too.
 """
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 from marcer.manipulation.geometry import Transform
-from marcer.manipulation.motion import Motion
+from marcer.manipulation.motion import MotionPlanner, PathResult
+from marcer.manipulation.reasons import FailureKind, Reason, worst
 from marcer.manipulation.scene import MARGIN_M, Attached, PlanningScene
 from marcer.manipulation.solution import (
-    Event,
+    HandEvent,
     Segment,
     SegmentKind,
     arm_segment,
     gripper_segment,
 )
 
+log = logging.getLogger("marcer.manipulation")
+
 APPROACH_SPEED = 0.15
 """Fraction of joint speed limits used near objects (slow, as a careful robot moves)."""
 FREE_SPEED = 0.5
-
-
-@dataclass
-class Reason:
-    """Why a stage failed: which stage, and a short explanation."""
-
-    stage: str
-    text: str
-
-    def __str__(self) -> str:
-        return f"{self.stage}: {self.text}"
+MAX_CONNECT_FAILURES = 3
+"""Free moves that may fail in one task before it stops trying further candidates."""
 
 
 @dataclass(frozen=True)
@@ -55,12 +52,19 @@ class PlanBuilder:
     """The plan under construction: segments, events, and where the arm and hand end up."""
 
     scene: PlanningScene
-    motion: Motion
+    motion: MotionPlanner
     q: list[float]
     width_m: float
     segments: list[Segment] = field(default_factory=list)
-    events: list[Event] = field(default_factory=list)
+    events: list[HandEvent] = field(default_factory=list)
     attached: Attached | None = None
+    subject: str = ""
+    """The object the task reaches for (a pick's object), named in reasons and logs."""
+
+    @property
+    def handled(self) -> str:
+        """The object a stage now moves or reaches for: the held one, else the subject."""
+        return self.attached.name if self.attached is not None else self.subject
 
     @property
     def joint_names(self) -> list[str]:
@@ -137,17 +141,51 @@ class Fallbacks(Stage):
         self.reasons: list[Reason] = []
 
     def run(self, b: PlanBuilder) -> Reason | None:
-        """Try each alternative until one succeeds."""
+        """Try each alternative until one succeeds; else the most telling reason."""
         mark = b.mark()
+        self.reasons = []
         for alt in self.alternatives:
             reason = alt.run(b)
             if reason is None:
                 return None
+            log.debug("rejected one of the %s: %s", self.label, reason, extra={"reason": reason})
             self.reasons.append(reason)
             b.restore(mark)
-        if not self.reasons:
-            return Reason(self.label, "no candidates")
-        return self.reasons[-1]
+        return worst(self.reasons) or Reason(FailureKind.NO_CANDIDATES, self.label, b.handled)
+
+
+class ConnectBudget:
+    """How many free moves a task's alternatives may fail before the rest are not tried.
+
+    A free move that OMPL cannot plan costs its full time limit; after a few, further
+    grasps or spots of the same object rarely fare better.
+    """
+
+    def __init__(self, limit: int = MAX_CONNECT_FAILURES):
+        self.limit, self.failures = limit, 0
+
+    def refuse(self, stage: str, obj: str) -> Reason | None:
+        """The reason not to try another alternative, once the budget is spent."""
+        if self.failures < self.limit:
+            return None
+        return Reason(FailureKind.BUDGET_SPENT, stage, obj,
+                      detail=f"{self.failures} free moves failed")
+
+    def record(self, reason: Reason | None) -> Reason | None:
+        """Count a failed free move; returns the reason unchanged."""
+        if reason is not None and reason.kind.free_move:
+            self.failures += 1
+        return reason
+
+
+def checked(result: PathResult, stage: str, obj: str) -> list[list[float]] | Reason:
+    """A planner's path (logged at DEBUG), or the stage's reason for its failure."""
+    if result.failure is not None:
+        return result.reason(stage, obj)
+    log.debug("planned '%s' (%s): %d waypoints in %.1f ms%s", stage, obj or "arm",
+              len(result.path), result.seconds * 1000,
+              f", {result.detail}" if result.detail else "", extra={"plan": result})
+    return result.path
 
 
 class Connect(Stage):
@@ -160,9 +198,9 @@ class Connect(Stage):
 
     def run(self, b: PlanBuilder) -> Reason | None:
         """Plan the free move."""
-        path = b.motion.connect(b.q, self.goal)
-        if isinstance(path, str):
-            return Reason(f"connect ({self.label})", path)
+        path = checked(b.motion.connect(b.q, self.goal), self.label, b.handled)
+        if isinstance(path, Reason):
+            return path
         b.add_arm("free", self.label, path, FREE_SPEED)
         return None
 
@@ -180,7 +218,7 @@ class FollowPath(Stage):
     def run(self, b: PlanBuilder) -> Reason | None:
         """Append the path if it starts where the plan is."""
         if max(abs(x - y) for x, y in zip(self.path[0], b.q, strict=True)) > 1e-3:
-            return Reason(self.label, "the path does not start where the arm is")
+            return Reason(FailureKind.PATH_MISMATCH, self.label, b.handled)
         b.add_arm(self.kind, self.label, self.path, self.speed, self.allowed)
         return None
 
@@ -202,11 +240,12 @@ class Cartesian(Stage):
         """Move in a straight line, checked at every centimetre."""
         b.scene.set_q(b.q, b.width_m)
         goal = self.target(b.scene.ee_pose())
-        path = b.motion.cartesian(b.q, goal, margin_m=self.margin_m,
-                                  ignore_robot=b.scene.bodies_of(self.ignore_robot),
-                                  ignore_held=b.scene.bodies_of(self.ignore_held))
-        if isinstance(path, str):
-            return Reason(self.label, path)
+        path = checked(b.motion.cartesian(b.q, goal, margin_m=self.margin_m,
+                                          ignore_robot=b.scene.bodies_of(self.ignore_robot),
+                                          ignore_held=b.scene.bodies_of(self.ignore_held)),
+                       self.label, b.handled)
+        if isinstance(path, Reason):
+            return path
         b.add_arm(self.kind, self.label, path, self.speed, self.allowed)
         return None
 
@@ -234,9 +273,9 @@ class Gripper(Stage):
             b.scene.attach(self.grasp, self.min_width_m)
             b.attached = b.scene.attached
             b.width_m = self.min_width_m
-            b.events.append(Event("attach", self.grasp, index))
+            b.events.append(HandEvent("attach", self.grasp, index))
         elif self.release and b.attached is not None:
-            b.events.append(Event("detach", b.attached.name, index))
+            b.events.append(HandEvent("detach", b.attached.name, index))
             b.scene.detach()
             b.attached = None
             b.width_m = self.width_m

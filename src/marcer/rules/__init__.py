@@ -14,13 +14,13 @@ from marcer.rules.model import (
     trigger_from_json,
 )
 from marcer.rules.monitor import Firing, RuleMonitor
-from marcer.rules.program import RunResult, condition_holds, run
+from marcer.rules.program import ProgramResult, condition_holds, run
 from marcer.rules.sandbox import API, Program, UnsafeRuleError, check, validate
 from marcer.rules.store import RuleStore, StoreError, default_path
 from marcer.rules.timers import RuleState, day_seconds
 
 __all__ = ["API", "EventKind", "Firing", "NoTrigger", "Program", "Repeat", "Rule", "RuleEvent",
-           "RuleMonitor", "RuleState", "RuleStore", "RunResult", "StoreError", "TimeTrigger",
+           "RuleMonitor", "RuleState", "RuleStore", "ProgramResult", "StoreError", "TimeTrigger",
            "Trigger", "UnsafeRuleError", "ZoneTimeTrigger", "ZoneTrigger", "check",
            "condition_holds", "day_seconds", "default_path", "default_repeat", "run",
            "trigger_from_json", "validate"]

@@ -40,7 +40,7 @@ _COMPARE: dict[type[ast.cmpop], Callable[[Any, Any], bool]] = {
 
 
 @dataclass(frozen=True)
-class RunResult:
+class ProgramResult:
     """What running a rule program gave: the action list, or the failure that stopped it."""
 
     actions: tuple[Action, ...]
@@ -73,7 +73,7 @@ class _Fail(Exception):
 
 
 def run(program: Program, graph: SceneGraph, trigger: Trigger | None = None, *,
-        max_steps: int = MAX_STEPS) -> RunResult:
+        max_steps: int = MAX_STEPS) -> ProgramResult:
     """Run a validated program against the scene graph; never moves the robot itself."""
     interp = _Interpreter(graph, trigger, max_steps)
     failure: Failure | None = None
@@ -87,7 +87,7 @@ def run(program: Program, graph: SceneGraph, trigger: Trigger | None = None, *,
         # Comparing a str with an int and the like: the program is wrong, not dangerous.
         failure = Failure(ErrorCode.UNSAFE_RULE, "the program failed",
                           f"{type(exc).__name__}: {exc}")
-    return RunResult(tuple(interp.actions), failure, interp.steps)
+    return ProgramResult(tuple(interp.actions), failure, interp.steps)
 
 
 def condition_holds(trigger: Trigger | None, graph: SceneGraph) -> bool:

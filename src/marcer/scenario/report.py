@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from rich.console import Console
 
-from marcer.scenario.runner import RunResult
+from marcer.scenario.runner import ScenarioResult
 
 _console = Console()
 
 
-def print_result(result: RunResult) -> None:
+def print_result(result: ScenarioResult) -> None:
     """Print each step with a mark and its detail, then the verdict."""
     _console.print(f"[bold]{result.scenario}[/bold]", highlight=False)
     for step in result.steps:

@@ -30,7 +30,7 @@ class StepResult:
 
 
 @dataclass
-class RunResult:
+class ScenarioResult:
     """One scenario run (the JSON object `marcer scenario run --json` prints)."""
 
     scenario: str
@@ -59,7 +59,7 @@ class Runner:
         self.system = System(scenario.scene, self.settings, realtime=realtime)
         self._actions_mark = 0
 
-    def run(self) -> RunResult:
+    def run(self) -> ScenarioResult:
         """Run every step in order (a failed step does not stop the run)."""
         t0 = time.perf_counter()
         try:
@@ -67,7 +67,7 @@ class Runner:
         finally:
             sim_s = self.system.clock.sim_s
             self.system.close()
-        return RunResult(self.scenario.path, all(r.passed for r in results), round(sim_s, 3),
+        return ScenarioResult(self.scenario.path, all(r.passed for r in results), round(sim_s, 3),
                          round(time.perf_counter() - t0, 3), results)
 
     def run_step(self, step: Step) -> StepResult:
@@ -194,6 +194,6 @@ def _actions_match(expected: list[list[str]], executed: list[list[str]]) -> bool
         got[:len(want)] == want for want, got in zip(expected, executed, strict=True))
 
 
-def run_scenario(scenario: Scenario, settings: Settings | None = None) -> RunResult:
+def run_scenario(scenario: Scenario, settings: Settings | None = None) -> ScenarioResult:
     """Run one parsed scenario headless and return its result."""
     return Runner(scenario, settings).run()

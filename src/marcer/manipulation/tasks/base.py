@@ -2,24 +2,29 @@
 
 Task types map to classes as in MARCER's Task Factory; `TaskFactory.create("pick")`
 gives a fresh task. A task reads the context (planning copy, perceived objects, what
-the hand holds) and returns a Solution, or a Failure naming the object or place.
+the hand holds) and returns a Solution, or a Failure naming the object or place (a
+TaskFailure, with its typed reason, when a stage failed). Each outcome is logged.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import ClassVar, Literal, TypeVar
 
 from marcer.errors import ErrorCode, Failure
-from marcer.manipulation.motion import Motion
+from marcer.manipulation.motion import MotionPlanner
+from marcer.manipulation.reasons import Reason, TaskFailure, log_failure, task_failure
 from marcer.manipulation.scene import PlanningScene
 from marcer.manipulation.solution import SceneInfo, Solution
-from marcer.manipulation.stages import PlanBuilder, Reason
+from marcer.manipulation.stages import PlanBuilder
 from marcer.registry import Registry
 from marcer.scene.layout import Layout
 from marcer.scene.state import ObjectState, WorldState
+
+log = logging.getLogger("marcer.manipulation")
 
 GraspPreference = Literal["auto", "top", "side"]
 
@@ -57,7 +62,7 @@ class TaskContext:
     """Everything a task plans with."""
 
     scene: PlanningScene
-    motion: Motion
+    motion: MotionPlanner
     layout: Layout
     state: WorldState
     """Perceived (or true) object poses, synced into the planning copy."""
@@ -88,21 +93,31 @@ class TaskBase:
         t0 = time.perf_counter()
         checks0 = ctx.scene.checks
         moves0 = len(ctx.motion.stats.free_move_seconds)
+        ctx.builder.subject = request.object or ""
         result = self.build(ctx, request)
         if isinstance(result, Failure):
+            log_failure(self.type, result, "planning")
             return result
         b = ctx.builder
-        return Solution(
+        solution = Solution(
             task=self.type, target=result, segments=list(b.segments), events=list(b.events),
             scene=scene_info(ctx), failure_code=self.failure_code,
             planning_seconds=time.perf_counter() - t0,
             free_move_seconds=list(ctx.motion.stats.free_move_seconds[moves0:]),
             free_move_rrt=list(ctx.motion.stats.free_move_rrt[moves0:]),
             collision_checks=ctx.scene.checks - checks0)
+        log.debug("planned %s %s: %d segments, %.1f s of motion, in %.0f ms", self.type,
+                  result, len(solution.segments), solution.duration_s,
+                  solution.planning_seconds * 1000)
+        return solution
 
     def build(self, ctx: TaskContext, request: TaskRequest) -> str | Failure:
         """Add the task's stages to ctx.builder; return what it concerns, or a Failure."""
         raise NotImplementedError
+
+    def failed(self, reason: Reason, what: str) -> TaskFailure:
+        """The failure to report for a stage's reason (its code follows from the kind)."""
+        return task_failure(reason, what, self.failure_code)
 
 
 def scene_info(ctx: TaskContext) -> SceneInfo:
@@ -111,14 +126,6 @@ def scene_info(ctx: TaskContext) -> SceneInfo:
     surfaces = {n: [r.center[0], r.center[1], r.size[0], r.size[1], r.top]
                 for n, r in ctx.layout.regions.items()}
     return SceneInfo(objects, surfaces)
-
-
-def motion_failure(reason: Reason | None, what: str) -> Failure:
-    """The failure for a plan that could not be completed."""
-    text = str(reason) if reason else "no plan"
-    code = (ErrorCode.MOTION_PLANNING_FAILED if reason and reason.stage.startswith("connect")
-            else ErrorCode.UNREACHABLE)
-    return Failure(code, what, text)
 
 
 T = TypeVar("T", bound=type[TaskBase])

@@ -4,14 +4,9 @@ from __future__ import annotations
 
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import top_down
+from marcer.manipulation.reasons import FailureKind, Reason
 from marcer.manipulation.stages import Connect
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 
 @TaskFactory.register("move_to")
@@ -25,10 +20,12 @@ class MoveTo(TaskBase):
         what = "({:.2f}, {:.2f}, {:.2f})".format(*request.position)
         pose = top_down(request.position, (request.yaw_deg or 0.0) + 90.0)
         b = ctx.builder
+        label = f"move to {what}"
         q = ctx.motion.ik(pose, ctx.motion.seeds_for(pose, b.q))
         if q is None:
-            return Failure(ErrorCode.UNREACHABLE, what, "no IK for the pose")
+            return self.failed(Reason(FailureKind.NO_IK, label, b.handled), what)
         if not ctx.scene.valid(q):
-            return Failure(ErrorCode.UNREACHABLE, what, "the pose is in collision")
-        reason = Connect(q, f"move to {what}").run(b)
-        return what if reason is None else motion_failure(reason, what)
+            return self.failed(Reason(FailureKind.POSE_IN_COLLISION, label, b.handled,
+                                      tuple(ctx.scene.colliding(q))), what)
+        reason = Connect(q, label).run(b)
+        return what if reason is None else self.failed(reason, what)

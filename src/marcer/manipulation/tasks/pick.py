@@ -14,33 +14,28 @@ from marcer.manipulation.grasps import (
     support_name,
     support_top,
 )
+from marcer.manipulation.reasons import FailureKind, Reason
 from marcer.manipulation.scene import MARGIN_M
 from marcer.manipulation.stages import (
     Cartesian,
     Connect,
+    ConnectBudget,
     Fallbacks,
     FollowPath,
     Gripper,
     PlanBuilder,
-    Reason,
     Serial,
     Stage,
     along_approach,
+    checked,
     up,
 )
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 APPROACH_M = 0.08
 LIFT_M = 0.08
 SIDE_RETREAT_M = 0.10
 MAX_CANDIDATES = 24
-MAX_CONNECT_FAILURES = 3
 
 
 def open_width(width_m: float, opening_m: float) -> float:
@@ -54,33 +49,36 @@ class GraspAlternative(Stage):
     name = "grasp"
 
     def __init__(self, ctx: TaskContext, obj: str, grasp: Grasp, support: str | None,
-                 lift_m: float, budget: dict[str, int]):
+                 lift_m: float, budget: ConnectBudget):
         self.ctx, self.obj, self.grasp, self.support = ctx, obj, grasp, support
         self.lift_m, self.budget = lift_m, budget
 
     def run(self, b: PlanBuilder) -> Reason | None:
         """Try this grasp."""
         ctx, g = self.ctx, self.grasp
-        if self.budget["connect_failures"] >= MAX_CONNECT_FAILURES:
-            return Reason("connect (budget)", "gave up after repeated planning failures")
+        label = f"grasp {g.label}"
+        refused = self.budget.refuse(label, self.obj)
+        if refused is not None:
+            return refused
         scene, motion = ctx.scene, ctx.motion
         width = open_width(g.width_m, scene.robot.model.gripper_opening_m)
         target = scene.bodies_of([self.obj])
         scene.set_q(b.q, width)
         q_grasp = motion.ik(g.pose, motion.seeds_for(g.pose, b.q))
         if q_grasp is None:
-            return Reason("ik", f"no IK for grasp {g.label}")
+            return Reason(FailureKind.NO_IK, label, self.obj)
         if not scene.valid(q_grasp, ignore_robot=target):
             q_guess = q_grasp
             q_grasp = motion.ik_valid(g.pose, b.q,
                                       lambda q: scene.valid(q, ignore_robot=target))
             if q_grasp is None:
-                hits = ", ".join(scene.colliding(q_guess, ignore_robot=target))
-                return Reason("collision", f"grasp {g.label} would touch {hits}")
+                return Reason(FailureKind.POSE_IN_COLLISION, label, self.obj,
+                              tuple(scene.colliding(q_guess, ignore_robot=target)))
         pre = g.pose.translated(-np.asarray(g.approach) * APPROACH_M)
-        back = motion.cartesian(q_grasp, pre, ignore_robot=target)
-        if isinstance(back, str):
-            return Reason("approach", f"grasp {g.label}: {back}")
+        back = checked(motion.cartesian(q_grasp, pre, ignore_robot=target),
+                       f"approach {self.obj} ({g.label})", self.obj)
+        if isinstance(back, Reason):
+            return back
         approach = back[::-1]
         below = [body_label(ctx.layout, self.support)] if self.support else []
         steps: list[Stage] = [
@@ -95,10 +93,7 @@ class GraspAlternative(Stage):
         if g.kind == "side":
             steps.append(Cartesian(along_approach(-SIDE_RETREAT_M), "retreat",
                                    f"pull {self.obj} out", allowed=[self.obj]))
-        reason = Serial(*steps).run(b)
-        if reason is not None and reason.stage.startswith("connect"):
-            self.budget["connect_failures"] += 1
-        return reason
+        return self.budget.record(Serial(*steps).run(b))
 
 
 @TaskFactory.register("pick")
@@ -125,13 +120,11 @@ class Pick(TaskBase):
         top = obj.position[2] + obj.dims[2] / 2
         lift = LIFT_M if math.isinf(clearance) else max(0.01, min(
             LIFT_M, base + clearance - top - 0.02))
-        budget = {"connect_failures": 0}
+        budget = ConnectBudget()
         alts = Fallbacks((GraspAlternative(ctx, name, g, support, lift, budget)
                           for g in grasps[:MAX_CANDIDATES]), label=f"grasps of {name}")
         reason = alts.run(ctx.builder)
-        if reason is None:
-            return name
-        return motion_failure(_worst(alts.reasons), name)
+        return name if reason is None else self.failed(reason, name)
 
     @staticmethod
     def _room(ctx: TaskContext, support: str | None, x: float,
@@ -149,11 +142,3 @@ class Pick(TaskBase):
             extra.append(math.degrees(math.atan2(into[1], into[0])))
         return clearance, extra
 
-
-def _worst(reasons: list[Reason]) -> Reason | None:
-    """The most telling reason: a planning failure beats collisions beats missing IK."""
-    for prefix in ("connect", "approach", "collision", "retreat", "lift", "pull"):
-        for r in reasons:
-            if r.stage.startswith(prefix) or r.text.startswith(prefix):
-                return r
-    return reasons[-1] if reasons else None

@@ -16,27 +16,23 @@ from marcer.manipulation.grasps import (
     region_spots,
     yaw_options,
 )
+from marcer.manipulation.reasons import FailureKind, Reason
 from marcer.manipulation.scene import Attached
 from marcer.manipulation.stages import (
     Cartesian,
     Connect,
+    ConnectBudget,
     Fallbacks,
     FollowPath,
     Gripper,
     PlanBuilder,
-    Reason,
     Serial,
     Stage,
     along_approach,
+    checked,
     up,
 )
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 from marcer.scene.layout import Region
 from marcer.scene.relations import world_aabb
 from marcer.scene.spec import BOX_KINDS, NOT_SUPPORTING_KINDS
@@ -46,7 +42,6 @@ PRE_PLACE_M = 0.06
 BACK_OFF_M = 0.10
 RETREAT_M = 0.08
 MAX_CANDIDATES = 40
-MAX_CONNECT_FAILURES = 3
 
 
 class PlaceAlternative(Stage):
@@ -55,41 +50,44 @@ class PlaceAlternative(Stage):
     name = "place"
 
     def __init__(self, ctx: TaskContext, spot: PlaceSpot, support: list[str], up_m: float,
-                 label: str, budget: dict[str, int]):
+                 label: str, budget: ConnectBudget):
         self.ctx, self.spot, self.support, self.up_m = ctx, spot, support, up_m
         self.label, self.budget = label, budget
 
     def run(self, b: PlanBuilder) -> Reason | None:
         """Try this spot."""
-        if self.budget["connect_failures"] >= MAX_CONNECT_FAILURES:
-            return Reason("connect (budget)", "gave up after repeated planning failures")
         scene, motion = self.ctx.scene, self.ctx.motion
         held = b.attached
         assert held is not None
+        where = f"set {held.name} down at {self._where()}"
+        refused = self.budget.refuse(where, held.name)
+        if refused is not None:
+            return refused
         ee = self.spot.pose().compose(held.ee_T_obj.inverse())
         ignore_held = scene.bodies_of(self.support)
         q_place = motion.ik(ee, motion.seeds_for(ee, b.q))
         if q_place is None:
-            return Reason("ik", f"no IK to set {held.name} down at {self._where()}")
+            return Reason(FailureKind.NO_IK, where, held.name)
         q_guess = q_place
         if not scene.valid(q_place, ignore_held=ignore_held):
             q_place = motion.ik_valid(ee, b.q, lambda q: scene.valid(q, ignore_held=ignore_held))
         if q_place is None:
-            hits = ", ".join(scene.colliding(q_guess, ignore_held=ignore_held))
-            return Reason("collision", f"setting {held.name} down at {self._where()} "
-                                       f"would touch {hits}")
+            return Reason(FailureKind.POSE_IN_COLLISION, where, held.name,
+                          tuple(scene.colliding(q_guess, ignore_held=ignore_held)))
         pre = ee.translated((0.0, 0.0, self.up_m))
-        down = motion.cartesian(q_place, pre, ignore_held=ignore_held)
-        if isinstance(down, str):
-            return Reason("approach", f"lowering onto {self.label}: {down}")
+        down = checked(motion.cartesian(q_place, pre, ignore_held=ignore_held),
+                       f"lower {held.name} onto {self.label}", held.name)
+        if isinstance(down, Reason):
+            return down
         path = down[::-1]
         horizontal = ee.axis(2) * np.array([1.0, 1.0, 0.0])
         if float(np.linalg.norm(horizontal)) > 0.5:
             # A side grasp: come in level from the front, then lower.
             start = pre.translated(-horizontal / np.linalg.norm(horizontal) * BACK_OFF_M)
-            back = motion.cartesian(path[0], start)
-            if isinstance(back, str):
-                return Reason("approach", f"reaching into {self.label}: {back}")
+            back = checked(motion.cartesian(path[0], start),
+                           f"reach into {self.label} with {held.name}", held.name)
+            if isinstance(back, Reason):
+                return back
             path = back[::-1] + path[1:]
         allowed = [held.name, *self.support]
         reason = Serial(
@@ -106,9 +104,7 @@ class PlaceAlternative(Stage):
                           allowed=allowed, ignore_robot=[held.name]),
             ], label="retreat"),
         ).run(b)
-        if reason is not None and reason.stage.startswith("connect"):
-            self.budget["connect_failures"] += 1
-        return reason
+        return self.budget.record(reason)
 
     def _where(self) -> str:
         x, y, _ = self.spot.position
@@ -142,15 +138,12 @@ class Place(TaskBase):
         # Natural wrist poses first; the generator's order (requested spot, centre, ...)
         # breaks ties, so a stable sort keeps it.
         spots.sort(key=lambda c: _twist_deg(c[0], held) > 40.0)
-        budget = {"connect_failures": 0}
+        budget = ConnectBudget()
         alts = Fallbacks((PlaceAlternative(ctx, spot, support, up_m, target, budget)
                           for spot, support, up_m in spots[:MAX_CANDIDATES]),
                          label=f"spots on {target}")
         reason = alts.run(ctx.builder)
-        if reason is None:
-            return target
-        return motion_failure(_first(alts.reasons, "connect") or _first(alts.reasons, ""),
-                              target)
+        return target if reason is None else self.failed(reason, target)
 
     def _spots(self, ctx: TaskContext, request: TaskRequest,
                obj: ObjectState) -> list[tuple[PlaceSpot, list[str], float]] | Failure:
@@ -215,6 +208,3 @@ def _twist_deg(spot: PlaceSpot, held: Attached) -> float:
     """How far the hand would be turned from pointing along the arm's reach to the spot."""
     return hand_twist_deg(spot.pose().compose(held.ee_T_obj.inverse()))
 
-
-def _first(reasons: list[Reason], prefix: str) -> Reason | None:
-    return next((r for r in reasons if r.stage.startswith(prefix)), None)

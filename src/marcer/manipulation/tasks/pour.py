@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import Transform, yaw_quat
 from marcer.manipulation.grasps import hand_twist_deg
+from marcer.manipulation.reasons import FailureKind, Reason
 from marcer.manipulation.scene import Attached
 from marcer.manipulation.solution import arm_segment
 from marcer.manipulation.stages import (
@@ -17,18 +18,11 @@ from marcer.manipulation.stages import (
     Connect,
     Fallbacks,
     PlanBuilder,
-    Reason,
     Serial,
     Stage,
     to,
 )
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 from marcer.scene.relations import world_aabb
 
 TILT_DEG = 100.0
@@ -102,8 +96,8 @@ class PourFrom(Stage):
             q0 = b.motion.ik_valid(ee0, b.q, lambda q: b.scene.valid(q))
             if q0 is not None:
                 return q0, ee0, axis
-        return Reason("ik", f"cannot hold {held.name} beside {self.container} from "
-                            f"{self.direction_deg:.0f} deg")
+        return Reason(FailureKind.NO_IK, f"hold {held.name} beside {self.container}", held.name,
+                      detail=f"from {self.direction_deg:.0f} deg, collision-free")
 
 
 @TaskFactory.register("pour")
@@ -122,6 +116,4 @@ class Pour(TaskBase):
         sides = [toward + k for k in (0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0)]
         alts = Fallbacks((PourFrom(ctx, container, s) for s in sides), label="pour sides")
         reason = alts.run(ctx.builder)
-        if reason is None:
-            return container
-        return motion_failure(reason, container)
+        return container if reason is None else self.failed(reason, container)

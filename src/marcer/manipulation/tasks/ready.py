@@ -4,13 +4,7 @@ from __future__ import annotations
 
 from marcer.errors import Failure
 from marcer.manipulation.stages import Connect
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 
 @TaskFactory.register("ready")
@@ -21,4 +15,4 @@ class Ready(TaskBase):
         """One connector to home."""
         reason = Connect(list(ctx.scene.robot.model.home), "move to the ready pose").run(
             ctx.builder)
-        return "the ready pose" if reason is None else motion_failure(reason, "the ready pose")
+        return "the ready pose" if reason is None else self.failed(reason, "the ready pose")

@@ -4,14 +4,9 @@ from __future__ import annotations
 
 from marcer.errors import Failure
 from marcer.manipulation.motion import densify
-from marcer.manipulation.stages import Connect, PlanBuilder, Reason, Serial, Stage
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.reasons import FailureKind, Reason
+from marcer.manipulation.stages import Connect, PlanBuilder, Serial, Stage
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 WAVE_POSE = (0.0, -0.25, 0.0, -1.3, 0.0, 1.6, 0.785)
 WAVE_JOINT = 4
@@ -35,7 +30,7 @@ class WaveMotion(Stage):
                 keys.append(q)
         keys.append(start)
         if not b.motion.dense_ok(keys):
-            return Reason("wave", "waving would hit something")
+            return Reason(FailureKind.SCRIPTED_COLLISION, "wave", b.handled)
         b.add_arm("motion", "wave", densify(keys, 0.05), speed=0.35)
         return None
 
@@ -49,4 +44,4 @@ class Wave(TaskBase):
         reason = Serial(Connect(list(WAVE_POSE), "raise the arm to wave"), WaveMotion(),
                         Connect(list(ctx.scene.robot.model.home), "back to ready")).run(
             ctx.builder)
-        return "waving" if reason is None else motion_failure(reason, "wave")
+        return "waving" if reason is None else self.failed(reason, "wave")

@@ -5,24 +5,18 @@ from __future__ import annotations
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import Transform, yaw_quat
 from marcer.manipulation.grasps import body_label, occupied
+from marcer.manipulation.reasons import FailureKind, Reason
 from marcer.manipulation.stages import (
     Cartesian,
     Connect,
     Fallbacks,
     PlanBuilder,
-    Reason,
     Serial,
     Stage,
     to,
     up,
 )
-from marcer.manipulation.tasks.base import (
-    TaskBase,
-    TaskContext,
-    TaskFactory,
-    TaskRequest,
-    motion_failure,
-)
+from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 from marcer.scene.placement import free_spot
 
 PATCH_M = (0.14, 0.10)
@@ -57,8 +51,12 @@ class WipeAt(Stage):
 
         above = ee_at(0.0, 0.0, ABOVE_M)
         q = b.motion.ik(above, b.motion.seeds_for(above, b.q))
-        if q is None or not b.scene.valid(q):
-            return Reason("ik", f"cannot hold the sponge over {self.label}")
+        where = f"hold {held.name} over {self.label}"
+        if q is None:
+            return Reason(FailureKind.NO_IK, where, held.name)
+        if not b.scene.valid(q):
+            return Reason(FailureKind.POSE_IN_COLLISION, where, held.name,
+                          tuple(b.scene.colliding(q)))
         touch = [held.name, self.support]
         stages: list[Stage] = [
             Connect(q, f"bring {held.name} over {self.label}"),
@@ -95,4 +93,4 @@ class Wipe(TaskBase):
                           for xy in spots if xy is not None for y in (yaw, yaw + 90.0)),
                          label=f"patches of {target}")
         reason = alts.run(ctx.builder)
-        return target if reason is None else motion_failure(reason, target)
+        return target if reason is None else self.failed(reason, target)

@@ -15,7 +15,8 @@ from typing import Any
 from marcer.actions import Action
 from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
 from marcer.errors import ErrorCode, Failure
-from marcer.manipulation.node import belief_state
+from marcer.execution import ExecStatus
+from marcer.manipulation.sim_motion import belief_state
 from marcer.ros import names
 from marcer.ros.codec import (
     action_from_wire,
@@ -35,7 +36,7 @@ SIM_SILENT_S = 5.0
 
 
 class RemoteMotion:
-    """The dispatcher's Motion port over the sim node's services and state topic."""
+    """The dispatcher's MotionPort over the sim node's services and state topic."""
 
     def __init__(self) -> None:
         self.sim: dict[str, Any] | None = None
@@ -47,10 +48,10 @@ class RemoteMotion:
         """Keep one /sim/state message."""
         self.sim, self._heard = d, time.monotonic()
 
-    def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
+    def plan(self, action: Action, graph: SceneGraph) -> object | Failure:
         """Ask the sim node to plan over our belief."""
         try:
-            r = call(names.SIM_PLAN, "plan", {"action": action_to_wire(action), "attempt": attempt,
+            r = call(names.SIM_PLAN, "plan", {"action": action_to_wire(action),
                                               "belief": state_to_wire(belief_state(graph))},
                      timeout_s=60.0)
         except CallError as exc:
@@ -74,16 +75,16 @@ class RemoteMotion:
         ex = (self.sim or {}).get("execution")
         return ex if ex and ex.get("plan") == self.current else None
 
-    def step(self) -> str:
-        """running / succeeded / failed / preempted, from the sim's latest state."""
+    def step(self) -> ExecStatus:
+        """Where execution stands, from the sim's latest state."""
         if self._failure is not None:
-            return "failed"
+            return ExecStatus.FAILED
         if time.monotonic() - self._heard > SIM_SILENT_S:
             self._failure = Failure(ErrorCode.MOTION_PLANNING_FAILED, "",
                                     f"no {names.SIM_STATE} for {SIM_SILENT_S:.0f} s")
-            return "failed"
+            return ExecStatus.FAILED
         ex = self._execution()
-        return str(ex["status"]) if ex else "running"
+        return ExecStatus(ex["status"]) if ex else ExecStatus.RUNNING
 
     def failure(self) -> Failure | None:
         """Why the last execution failed."""

@@ -16,7 +16,7 @@ from typing import Any
 from marcer.config import Settings
 from marcer.errors import Failure
 from marcer.manipulation.manipulator import Manipulator
-from marcer.manipulation.node import ManipulationNode
+from marcer.manipulation.sim_motion import SimMotion
 from marcer.manipulation.solution import Solution
 from marcer.ros import names, visual
 from marcer.ros.codec import (
@@ -46,7 +46,7 @@ the camera's frames (only while subscribed)."""
 
 
 class SimPart(Part):
-    """World + ManipulationNode behind /sim/* services and the robot's state topics."""
+    """World + SimMotion behind /sim/* services and the robot's state topics."""
 
     name = "sim"
     rate_hz = 60.0
@@ -55,7 +55,7 @@ class SimPart(Part):
         settings = settings or Settings()
         self.layout = Layout(spec)
         self.world = World(spec, layout=self.layout)
-        self.motion = ManipulationNode(self.world, Manipulator(spec, self.layout,
+        self.motion = SimMotion(self.world, Manipulator(spec, self.layout,
                                                                seed=settings.seed))
         self.lock = threading.Lock()
         """PyBullet and the planning copy are touched by the loop and by service threads."""
@@ -113,7 +113,7 @@ class SimPart(Part):
     def _physics_step(self) -> None:
         ex = self.execution
         if ex is not None and ex["status"] == "running":
-            ex["status"] = self.motion.step()
+            ex["status"] = self.motion.step().value  # the wire carries the plain string
             ex["progress"] = round(self.motion.progress(), 3)
             if ex["status"] != "running":
                 ex["failure"] = failure_to_wire(self.motion.failure())

@@ -1,7 +1,9 @@
-"""The Manipulation node: the dispatcher's motion port over the Task Factory and the executor.
+"""SimMotion: the dispatcher's MotionPort served in this process by the simulated world.
 
-Plans on the belief (the scene graph's perceived poses, the robot's own joint state) and
-executes in the simulated world. This is the edge where the core meets the simulator.
+Plans with a Manipulator on the belief (the scene graph's perceived poses, the robot's own
+joint state) and executes each Solution with an Executor in the World, one step per tick.
+This is the edge where the core meets the simulator; over ROS, the sim node serves it and
+the dispatcher's node reaches it through `ros.parts.dispatcher.RemoteMotion`.
 """
 
 from __future__ import annotations
@@ -10,7 +12,8 @@ import math
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode, Failure
-from marcer.manipulation.executor import ExecStatus, Executor
+from marcer.execution import ExecStatus
+from marcer.manipulation.executor import Executor
 from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.solution import Solution
 from marcer.manipulation.tasks import TaskRequest
@@ -41,8 +44,8 @@ def task_request(action: Action) -> TaskRequest:
     return TaskRequest(action.op, target=action.target)
 
 
-class ManipulationNode:
-    """Plans with a Manipulator, runs with an Executor, one executor step per tick."""
+class SimMotion:
+    """The MotionPort over the simulated World: plans with a Manipulator, runs an Executor."""
 
     def __init__(self, world: World, manipulator: Manipulator):
         self.world, self.manipulator = world, manipulator
@@ -50,7 +53,7 @@ class ManipulationNode:
         self.last_solution: Solution | None = None
         """The plan being executed, for the UI's preview."""
 
-    def plan(self, action: Action, graph: SceneGraph, attempt: int) -> object | Failure:
+    def plan(self, action: Action, graph: SceneGraph) -> object | Failure:
         """Plan one action over the belief from the robot's current joint state."""
         return self.plan_state(action, belief_state(graph))
 
@@ -76,18 +79,18 @@ class ManipulationNode:
         self.last_solution = solution
         self.executor = Executor(self.world, solution, held=self.manipulator.memory.held)
 
-    def step(self) -> str:
+    def step(self) -> ExecStatus:
         """One executor step; commit what the hand holds when it ends."""
         ex = self.executor
         if ex is None:
-            return ExecStatus.FAILED.value
+            return ExecStatus.FAILED
         status = ex.step()
         if status is ExecStatus.SUCCEEDED:
             assert self.last_solution is not None
             self.manipulator.commit(self.last_solution)
         elif status is not ExecStatus.RUNNING:
             self.manipulator.set_held(ex.report.holding)
-        return status.value
+        return status
 
     def failure(self) -> Failure | None:
         """Why the last execution failed."""
