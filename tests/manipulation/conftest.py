@@ -32,6 +32,16 @@ def block(name: str, at: tuple[float, float] | None = None, on: str = "table",
     return entry
 
 
+def behind_wall() -> SceneSpec:
+    """A red block on a far table behind a wall as high as a person (a shelf of one level)."""
+    return scene(
+        [block("red block", (0.76, 0.0), on="far table")],
+        surfaces=[{"name": "far table", "kind": "table", "center": [0.78, 0.0],
+                   "size": [0.2, 0.5]},
+                  {"name": "wall", "kind": "shelf", "center": [0.55, 0.0], "size": [0.16, 1.2],
+                   "levels": [{"name": "wall top", "top": 1.0}]}])
+
+
 def relations(world: World) -> Relations:
     """Physical relations after letting the world settle."""
     world.settle(max_s=2.0)

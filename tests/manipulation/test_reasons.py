@@ -14,7 +14,7 @@ from marcer.manipulation.reasons import worst
 from marcer.manipulation.stages import ConnectBudget
 from marcer.scene.spec import SceneSpec
 from marcer.sim.world import World
-from tests.manipulation.conftest import block, scene
+from tests.manipulation.conftest import behind_wall, block, scene
 
 K = FailureKind
 
@@ -119,12 +119,7 @@ def test_a_hand_pose_beyond_reach_or_inside_the_table(rig: tuple[World, Manipula
 
 
 def test_a_grasp_blocked_by_a_wall_is_a_pose_in_collision() -> None:
-    spec = scene(
-        [block("red block", (0.76, 0.0), on="far table")],
-        surfaces=[{"name": "far table", "kind": "table", "center": [0.78, 0.0],
-                   "size": [0.2, 0.5]},
-                  {"name": "wall", "kind": "shelf", "center": [0.55, 0.0], "size": [0.16, 1.2],
-                   "levels": [{"name": "wall top", "top": 1.0}]}])
+    spec = behind_wall()
     with World(spec, settle_s=0.2) as world:
         manip = Manipulator(spec)
         try:

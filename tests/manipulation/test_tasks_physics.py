@@ -21,7 +21,7 @@ from marcer.manipulation import (
 from marcer.scene.layout import footprint_half_extents
 from marcer.scene.spec import SceneSpec
 from marcer.sim.world import World
-from tests.manipulation.conftest import block, relations, scene
+from tests.manipulation.conftest import behind_wall, block, relations, scene
 
 
 def _positions(world: World) -> dict[str, tuple[float, float, float]]:
@@ -79,12 +79,7 @@ def test_place_beside_an_obstacle_without_touching_it() -> None:
 
 @pytest.mark.slow
 def test_object_behind_a_wall_is_refused_fast() -> None:
-    spec = scene(
-        [block("red block", (0.76, 0.0), on="far table")],
-        surfaces=[{"name": "far table", "kind": "table", "center": [0.78, 0.0],
-                   "size": [0.2, 0.5]},
-                  {"name": "wall", "kind": "shelf", "center": [0.55, 0.0], "size": [0.16, 1.2],
-                   "levels": [{"name": "wall top", "top": 1.0}]}])
+    spec = behind_wall()
     with World(spec) as world:
         manip = Manipulator(spec)
         t0 = time.perf_counter()
