@@ -59,7 +59,7 @@ class PlanBuilder:
     events: list[HandEvent] = field(default_factory=list)
     attached: Attached | None = None
     subject: str = ""
-    """The object the task reaches for (a pick's object), named in reasons and logs."""
+    """The object the task concerns (a pick's object, a place's held one), for reasons and logs."""
 
     @property
     def handled(self) -> str:

@@ -93,7 +93,8 @@ class TaskBase:
         t0 = time.perf_counter()
         checks0 = ctx.scene.checks
         moves0 = len(ctx.motion.stats.free_move_seconds)
-        ctx.builder.subject = request.object or ""
+        held = ctx.builder.attached
+        ctx.builder.subject = request.object or (held.name if held else "")
         result = self.build(ctx, request)
         if isinstance(result, Failure):
             log_failure(self.type, result, "planning")
