@@ -28,6 +28,11 @@ class ErrorCode(StrEnum):
     LLM_UNAVAILABLE = "LLM_UNAVAILABLE"
     NO_AUDIO_DEVICE = "NO_AUDIO_DEVICE"
     STORAGE_FAILED = "STORAGE_FAILED"
+    HAND_FULL = "HAND_FULL"
+    """An action that needs an empty hand while it holds something (what: the held object)."""
+    NOT_HOLDING = "NOT_HOLDING"
+    """An action that needs something, a sponge or a container in the hand without it (what:
+    what it needs)."""
 
 
 # {what} is the object, place or words involved; sentences stay short enough to speak.
@@ -52,6 +57,8 @@ _SENTENCES: dict[ErrorCode, str] = {
     ErrorCode.NO_AUDIO_DEVICE: "There is no microphone: {what}.",
     ErrorCode.STORAGE_FAILED: ("I cannot save rules right now: the data folder is {what}. "
                                "Your rules keep running; I will save them when I can."),
+    ErrorCode.HAND_FULL: "I am already holding {what}.",
+    ErrorCode.NOT_HOLDING: "I need to hold {what} first.",
 }
 
 _DEFAULT_WHAT: dict[ErrorCode, str] = {
@@ -74,6 +81,8 @@ _DEFAULT_WHAT: dict[ErrorCode, str] = {
     ErrorCode.LLM_UNAVAILABLE: "the built-in grammar",
     ErrorCode.NO_AUDIO_DEVICE: "check that one is connected",
     ErrorCode.STORAGE_FAILED: "not writable",
+    ErrorCode.HAND_FULL: "something",
+    ErrorCode.NOT_HOLDING: "something",
 }
 
 

@@ -134,7 +134,8 @@ def test_preemption_stops_the_arm_within_half_a_second(blocks: System) -> None:
 def test_constraints_are_checked_before_execution(blocks: System) -> None:
     blocks.do([Action("place", "table")])
     assert blocks.run_until_idle(30.0)
-    assert blocks.outcome.error is ErrorCode.PLACE_FAILED
+    # place's hand precondition: the spec's one code (the dispatcher said PLACE_FAILED before).
+    assert blocks.outcome.error is ErrorCode.NOT_HOLDING
     assert blocks.action_log == []
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from marcer.actions import pick, specs
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation import DONE, Manipulator, Solution, TaskBase, TaskFactory, TaskRequest
 from marcer.manipulation.stages import Serial
@@ -16,6 +17,8 @@ ALL_TASKS = ["close_hand", "move_to", "open_hand", "pick", "place", "pour", "rea
 
 def test_every_task_type_is_registered() -> None:
     assert TaskFactory.types() == ALL_TASKS
+    # Every action type but goal planning (the dispatcher's) is carried out by a task.
+    assert ALL_TASKS == sorted(s.name for s in specs() if not s.plans_goal)
     for name in ALL_TASKS:
         task = TaskFactory.create(name)
         assert isinstance(task, TaskBase) and task.type == name
@@ -23,7 +26,7 @@ def test_every_task_type_is_registered() -> None:
 
 def test_factory_refuses_duplicates_and_names_known_types() -> None:
     with pytest.raises(ValueError, match="already registered"):
-        @TaskFactory.register("pick")
+        @TaskFactory.register(pick.SPEC)
         class Again(TaskBase):
             pass
     with pytest.raises(KeyError, match="known: close_hand"):
@@ -83,7 +86,8 @@ def test_done_resets_task_state_and_unknown_types_are_failures(kitchen: SceneSpe
         bad = manip.plan(TaskRequest("juggle"), *args)
         assert isinstance(bad, Failure) and bad.code is ErrorCode.NOT_UNDERSTOOD
         nothing = manip.plan(TaskRequest("place", target="right table"), *args)
-        assert isinstance(nothing, Failure) and nothing.code is ErrorCode.PLACE_FAILED
+        # place's hand precondition has one code everywhere (was PLACE_FAILED in this task).
+        assert isinstance(nothing, Failure) and nothing.code is ErrorCode.NOT_HOLDING
         unknown = manip.plan(TaskRequest("pick", object="unicorn"), *args)
         assert isinstance(unknown, Failure) and unknown.code is ErrorCode.UNKNOWN_OBJECT
         manip.close()

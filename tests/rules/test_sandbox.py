@@ -68,12 +68,16 @@ def test_check_condition_reads_the_rule_trigger(kitchen: SceneGraph) -> None:
     assert run(validate(src), kitchen, trig).actions == (Action("wave"),)
 
 
+# The hand preconditions give their action spec's one code (HAND_FULL, NOT_HOLDING), the
+# same code the dispatcher and the tasks give; they were UNSAFE_RULE here before the specs.
 @pytest.mark.parametrize(("body", "code", "reason"), [
-    ("self.place('top shelf')", ErrorCode.UNSAFE_RULE, "place needs a prior pick"),
-    ("self.pick('cheezit')\n    self.pick('pringles')", ErrorCode.UNSAFE_RULE, "empty hand"),
-    ("self.pick('cheezit')\n    self.pour('glass')", ErrorCode.UNSAFE_RULE, "held container"),
-    ("self.pour('glass')", ErrorCode.UNSAFE_RULE, "held container"),
-    ("self.wipe('left table')", ErrorCode.UNSAFE_RULE, "held sponge"),
+    ("self.place('top shelf')", ErrorCode.NOT_HOLDING, "place needs something in the hand"),
+    ("self.pick('cheezit')\n    self.pick('pringles')", ErrorCode.HAND_FULL, "empty hand"),
+    ("self.pick('cheezit')\n    self.pour('glass')", ErrorCode.NOT_HOLDING,
+     "a container in the hand; it holds the cheezit"),
+    ("self.pour('glass')", ErrorCode.NOT_HOLDING, "a container in the hand; it holds nothing"),
+    ("self.wipe('left table')", ErrorCode.NOT_HOLDING, "a sponge in the hand"),
+    ("self.pour('left table')", ErrorCode.UNKNOWN_OBJECT, "not an object"),
     ("self.pick('unicorn')", ErrorCode.UNKNOWN_OBJECT, "unicorn"),
     ("self.pick('cheezit')\n    self.place('the moon')", ErrorCode.UNKNOWN_PLACE, "the moon"),
     ("self.pick('cheezit')\n    self.place('cheezit')", ErrorCode.SAME_OBJECT, "cheezit"),

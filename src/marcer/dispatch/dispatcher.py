@@ -18,15 +18,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from marcer.actions import Action
-from marcer.dispatch.feedback import Feedback, State, progress_sentence
+from marcer.actions import Action, Effect
+from marcer.dispatch.feedback import Feedback, State
 from marcer.errors import ErrorCode, Failure
 from marcer.planning.belief import goal_holds, literal_holds, planning_input
 from marcer.planning.engines import DEFAULT_ENGINE
 from marcer.planning.goals import Goal, Literal
 from marcer.planning.planner import DEFAULT_TIMEOUT_S, PlanStep, plan_goal
 from marcer.scene.graph import SceneGraph
-from marcer.scene.spec import CONTAINER_KINDS
 
 
 class Motion(Protocol):
@@ -110,6 +109,8 @@ class ActionDispatcher:
         self.require_execute = False
         """Show each motion plan and wait for execute() before moving (MARCER's AR preview)."""
         self._planned: object | None = None
+        self._held_at_start: str | None = None
+        """What the hand held when the current action began to move (KEEPS_HOLD checks it)."""
 
     # -- inputs ---------------------------------------------------------------------------
     def submit(self, actions: list[Action], source: str = "command") -> int:
@@ -176,8 +177,7 @@ class ActionDispatcher:
             return
         self.action = job.pending.popleft()
         self._attempt = 0
-        if self.action.op == "achieve":
-            assert self.action.goal is not None
+        if self.action.goal is not None:
             job.goal = self.action.goal
             self._plan_goal(job)
             return
@@ -185,8 +185,7 @@ class ActionDispatcher:
         if problem:
             self._fail(problem)
             return
-        self._publish(State.PLANNING, message=progress_sentence(self.action.op,
-                                                                self.action.target))
+        self._publish(State.PLANNING, message=self.action.progress_sentence())
 
     def _end_of_list(self, job: Job) -> None:
         if job.failure is not None:
@@ -216,7 +215,8 @@ class ActionDispatcher:
     # -- goals ----------------------------------------------------------------------------
     def _plan_goal(self, job: Job) -> None:
         assert job.goal is not None
-        self._publish(State.TASK_PLANNING, message=progress_sentence("achieve", None))
+        self._publish(State.TASK_PLANNING,
+                      message=Action("achieve", goal=job.goal).progress_sentence())
         plan = plan_goal(planning_input(self.ports.graph), job.goal, engine=self.ports.engine,
                          timeout_s=self.ports.plan_timeout_s)
         if plan.failure is not None:
@@ -240,18 +240,11 @@ class ActionDispatcher:
 
     # -- one action -----------------------------------------------------------------------
     def _constraint_violation(self, action: Action) -> Failure | None:
+        """The action's hand precondition, checked on what the hand senses it holds."""
         held = self.ports.motion.holding()
         graph = self.ports.graph
-        if action.op == "pick" and held is not None:
-            return Failure(ErrorCode.GRASP_FAILED, action.target or "",
-                           f"the hand already holds the {held}")
-        if action.op in ("place", "pour", "wipe") and held is None:
-            code = ErrorCode.PLACE_FAILED if action.op == "place" else ErrorCode.GRASP_FAILED
-            return Failure(code, action.target or "", f"{action.op} needs a held object")
-        if action.op == "pour" and held is not None and graph.object(held).kind not in \
-                CONTAINER_KINDS:
-            return Failure(ErrorCode.NOT_GRASPABLE, held, f"the {held} is not a container")
-        return None
+        kind = graph.object(held).kind if held is not None and held in graph.objects() else None
+        return action.spec.unmet(held, kind)
 
     def _plan_motion(self) -> None:
         assert self.action is not None
@@ -273,8 +266,8 @@ class ActionDispatcher:
         assert self.action is not None and self.job is not None
         self.ports.motion.start(solution)
         self.job.moved = True
-        self._publish(State.EXECUTING, message=progress_sentence(self.action.op,
-                                                                 self.action.target))
+        self._held_at_start = self.ports.motion.holding()
+        self._publish(State.EXECUTING, message=self.action.progress_sentence())
 
     def _execute(self) -> None:
         status = self.ports.motion.step()
@@ -305,24 +298,31 @@ class ActionDispatcher:
         self._next_action()
 
     def _effect_missing(self, action: Action) -> Failure | None:
+        """The action's declared effect, checked on a fresh perception and the hand's sense."""
         graph, held = self.ports.graph, self.ports.motion.holding()
-        if action.op == "pick" and (held != action.target or graph.held() != action.target):
-            return Failure(ErrorCode.GRASP_FAILED, action.target or "",
-                           f"after the pick the hand holds {held or 'nothing'}")
-        if action.op == "place":
+        effect, target = action.spec.effect, action.target or ""
+        if effect is Effect.HOLDS_TARGET and (held != target or graph.held() != target):
+            return Failure(ErrorCode.GRASP_FAILED, target,
+                           f"after {action} the hand holds {held or 'nothing'}")
+        if effect is Effect.ON_TARGET:
             obj = self._placed_object()
             if held is not None or obj is None:
-                return Failure(ErrorCode.PLACE_FAILED, action.target or "", "still holding")
-            target = action.target or ""
+                return Failure(ErrorCode.PLACE_FAILED, target, "still holding")
             if target and obj in graph.objects() and not _placed(graph, obj, target):
                 return Failure(ErrorCode.VERIFY_FAILED, obj,
                                f"the {obj} is not on the {target} after placing")
+        if effect is Effect.HAND_EMPTY and held is not None:
+            return Failure(ErrorCode.VERIFY_FAILED, held, f"after {action} the hand holds {held}")
+        was = self._held_at_start
+        if effect is Effect.KEEPS_HOLD and was is not None and held != was:
+            return Failure(ErrorCode.VERIFY_FAILED, was, f"the {was} left the hand during {action}")
         return None
 
     def _placed_object(self) -> str | None:
+        """What the last action that took hold of its target holds (the object being placed)."""
         job = self.job
         assert job is not None
-        picks = [a.target for a in job.executed if a.op == "pick"]
+        picks = [a.target for a in job.executed if a.spec.effect is Effect.HOLDS_TARGET]
         return picks[-1] if picks else None
 
     # -- failures -------------------------------------------------------------------------
@@ -330,14 +330,15 @@ class ActionDispatcher:
         job, action = self.job, self.action
         assert job is not None
         held = self.ports.motion.holding()
-        if action is not None and action.op == "place" and held is not None and \
+        effect = action.spec.effect if action is not None else Effect.NONE
+        if effect is Effect.ON_TARGET and held is not None and \
                 self._attempt < self.plan_retries and failure.code is not ErrorCode.VERIFY_FAILED:
             # Still holding it: try to place again, at another free spot.
             self._attempt += 1
             self._publish(State.RECOVERY, error=failure.code, what=failure.what)
             self.state = State.PLANNING
             return
-        if action is not None and action.op == "pick" and failure.code is ErrorCode.GRASP_FAILED \
+        if effect is Effect.HOLDS_TARGET and failure.code is ErrorCode.GRASP_FAILED \
                 and held is None and self._exec_attempts + 1 < self.pick_attempts:
             self._exec_attempts += 1
             self.ports.perceive()

@@ -21,18 +21,6 @@ class State(StrEnum):
     """A motion plan is shown and waits for the person's Execute (when that is required)."""
 
 
-_VERBS = {"pick": "Picking up the {t}.", "place": "Putting it on the {t}.",
-          "pour": "Pouring into the {t}.", "wipe": "Wiping the {t}.", "wave": "Waving.",
-          "ready": "Going to the ready pose.", "open_hand": "Opening my hand.",
-          "close_hand": "Closing my hand.", "move_to": "Moving to the {t}.",
-          "achieve": "Working out how to do that."}
-
-
-def progress_sentence(op: str, target: str | None) -> str:
-    """The progress message spoken when an action starts ("Picking up the red block.")."""
-    return _VERBS.get(op, "Working.").format(t=target or "place")
-
-
 @dataclass(frozen=True)
 class Feedback:
     """One state change or progress report of the dispatcher."""

@@ -199,8 +199,8 @@ class LlmRuleGenerator:
             source = str(d["source"])
             program = validate(source)
             result = run(program, graph, trigger)
-            if result.failure is not None and result.failure.code is ErrorCode.UNSAFE_RULE:
-                raise ValueError(result.failure.detail)
+            if result.refusal is not None:
+                raise ValueError(result.refusal.detail)
             return source, program
 
         (source, program), _ = self.client.best(prompts.program(utterance, trig_json),

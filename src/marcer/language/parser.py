@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from marcer.actions import Action
+from marcer.actions import HOLDING_CONTAINER, HOLDING_SPONGE, Action, Precondition
 from marcer.errors import ErrorCode
 from marcer.language.clauses import OPENERS, combine, split_clauses
 from marcer.language.failures import ParseError
@@ -48,6 +48,7 @@ from marcer.language.reference import Phrase, ReferenceError_, Resolver, parse_p
 from marcer.language.towers import tower, tower_sentence
 from marcer.language.verbs import PARTICLES, Frame, starts_command, verb_at
 from marcer.planning.goals import Goal, Literal
+from marcer.scene.spec import CONTAINER_KINDS
 
 _PICK_TOO = frozenset({"take", "get", "bring", "fetch", "lift", "carry", "grab"})
 """Placement verbs that mean a pick when no destination fits ("take the one on top")."""
@@ -281,9 +282,8 @@ class CommandParser:
                 src_text = re.sub(r"^(?:some of |some |a little of |a bit of )", "", src_text)
         src_text = re.sub(r"^(?:the )?(?:water|liquid|juice|milk) (?:from|in|out of) ", "",
                           src_text.strip())
-        target = self.one(dst, kinds=("cup", "bottle"))  # first: "pour the juice into it"
-        source = self.one(src_text, kinds=("bottle", "cup")) if src_text \
-            else self._liquid()
+        target = self.one(dst, kinds=CONTAINER_KINDS)  # first: "pour the juice into it"
+        source = self.held_for(src_text, HOLDING_CONTAINER) if src_text else self._liquid()
         if source == target:
             raise ParseError(ErrorCode.SAME_OBJECT, source)
         home = self.g.support_of(source) or self._main_table()
@@ -311,7 +311,7 @@ class CommandParser:
         surface = self.place(surface_text)
         if surface is None:
             raise ParseError(ErrorCode.UNKNOWN_PLACE, surface_text)
-        tool = self.one(tool_text or "the sponge", kinds=("sponge",))
+        tool = self.held_for(tool_text or "the sponge", HOLDING_SPONGE)
         actions = [] if self.g.held() == tool else [Action("pick", tool)]
         return ActionsIntent((*actions, Action("wipe", surface)))
 
@@ -404,15 +404,24 @@ class CommandParser:
             raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE, head(text), found, words=text)
         return found[0] if len(found) == 1 else None
 
-    def one(self, text: str, kinds: tuple[str, ...] = (), inherit: str | None = None) -> str:
+    def one(self, text: str, kinds: frozenset[str] = frozenset(),
+            inherit: str | None = None) -> str:
+        """The one object the words name (of one of `kinds`, when given)."""
         phrase = self._phrase(text)
         try:
             name = self.r.one(phrase, inherit_kind=inherit or self.r.context.last_kind)
         except ReferenceError_ as exc:
             raise ParseError(exc.code, exc.what, exc.candidates, words=text) from None
         if kinds and self.g.object(name).kind not in kinds:
-            raise ParseError(ErrorCode.NOT_GRASPABLE if kinds == ("sponge",) else
-                             ErrorCode.UNKNOWN_OBJECT, f"the {name}")
+            raise ParseError(ErrorCode.UNKNOWN_OBJECT, f"the {name}")
+        return name
+
+    def held_for(self, text: str, need: Precondition) -> str:
+        """The object the words name as what an action will hold: one the action's hand
+        precondition accepts, else that precondition's code ("wipe it with the cup")."""
+        name = self.one(text)
+        if self.g.object(name).kind not in need.kinds:
+            raise ParseError(need.code, need.thing, words=text)
         return name
 
     def _many(self, text: str) -> list[str]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 from marcer.actions import Action
-from marcer.errors import ErrorCode, Failure
+from marcer.errors import Failure
 from marcer.manipulation.executor import ExecStatus, Executor
 from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.solution import Solution
@@ -31,14 +31,12 @@ def belief_state(graph: SceneGraph) -> WorldState:
 
 
 def task_request(action: Action) -> TaskRequest:
-    """The Task Factory request for a primitive action."""
-    if action.op == "pick":
-        return TaskRequest("pick", object=action.target)
-    if action.op == "pour":
-        return TaskRequest("pour", object=action.target)
-    if action.op in ("place", "wipe"):
-        return TaskRequest(action.op, target=action.target, xy=action.xy)
-    return TaskRequest(action.op, target=action.target)
+    """The Task Factory request for a primitive action: an argument that must name an object
+    (what the hand acts on) is the request's object, any other its target."""
+    arg = action.spec.target
+    if arg is not None and arg.kind.object_only is not None:
+        return TaskRequest(action.op, object=action.target)
+    return TaskRequest(action.op, target=action.target, xy=action.xy)
 
 
 class ManipulationNode:
@@ -57,12 +55,8 @@ class ManipulationNode:
     def plan_state(self, action: Action, belief: WorldState) -> Solution | Failure:
         """Plan one action over a belief snapshot (how the ROS sim node is asked)."""
         robot = self.world.robot
-        try:
-            request = task_request(action)
-        except ValueError as exc:
-            return Failure(ErrorCode.NOT_UNDERSTOOD, action.op, str(exc))
         self.manipulator.set_held(self.holding())
-        return self.manipulator.plan(request, belief, robot.joint_positions(),
+        return self.manipulator.plan(task_request(action), belief, robot.joint_positions(),
                                      robot.gripper_width())
 
     def show(self, solution: object) -> None:

@@ -14,11 +14,19 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from marcer.actions import Action
+from marcer.actions import (
+    OBJECT,
+    PLACE,
+    PRECONDITION_CODES,
+    XY,
+    Action,
+    ActionSpec,
+    ArgKind,
+    specs,
+)
 from marcer.errors import ErrorCode, Failure
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger
 from marcer.rules.sandbox import Program
-from marcer.scene.spec import CONTAINER_KINDS
 
 if TYPE_CHECKING:
     from marcer.scene.graph import SceneGraph
@@ -52,6 +60,15 @@ class RunResult:
     def ok(self) -> bool:
         """True when the program ran to the end (or to done()) without a failure."""
         return self.failure is None
+
+    @property
+    def refusal(self) -> Failure | None:
+        """The failure when the program itself is wrong: outside the sandbox's limits, or an
+        action's hand precondition fails along it (a second pick, a wipe with no sponge)."""
+        f = self.failure
+        if f is not None and (f.code is ErrorCode.UNSAFE_RULE or f.code in PRECONDITION_CODES):
+            return f
+        return None
 
 
 class _Stop(Exception):
@@ -135,10 +152,8 @@ class _Interpreter:
         self.actions: list[Action] = []
         self.hand: str | None = graph.held()
         self.api: dict[str, Callable[..., Value]] = {
-            "pick": self.pick, "place": self.place, "pour": self.pour, "wipe": self.wipe,
-            "wave": self._simple("wave"), "open_hand": self.open_hand,
-            "close_hand": self._simple("close_hand"), "move_to": self.move_to,
-            "ready": self._simple("ready"), "stack": self.stack, "done": self.done,
+            **{spec.name: self._action_call(spec) for spec in specs() if spec.rule_call},
+            "stack": self.stack, "done": self.done,
             "check_condition": self.check_condition, "objects_in": self.objects_in,
             "objects": self.objects, "is_on": self.is_on, "holding": self.holding,
             "is_category": self.is_category}
@@ -275,90 +290,60 @@ class _Interpreter:
         return self.api[c.func.attr](*args, **kwargs)
 
     # -- the rule API ---------------------------------------------------------------------
-    def _name(self, v: Value, code: ErrorCode) -> str:
-        if not isinstance(v, str):
-            raise _Fail(code, str(v), f"expected a name, got {type(v).__name__}")
-        node = self.graph.resolve(v)
-        if node is None:
-            raise _Fail(code, v)
-        return node
-
-    def _object(self, v: Value) -> str:
-        name = self._name(v, ErrorCode.UNKNOWN_OBJECT)
-        try:
-            self.graph.object(name)
-        except KeyError:
-            raise _Fail(ErrorCode.NOT_GRASPABLE, name, f"{name} is not an object") from None
-        return name
-
     def _emit(self, action: Action) -> None:
         if len(self.actions) >= MAX_ACTIONS:
             raise _Fail(ErrorCode.UNSAFE_RULE, "it makes too many actions",
                         f"more than {MAX_ACTIONS} actions")
         self.actions.append(action)
 
-    def _simple(self, op: str) -> Callable[[], None]:
-        def do() -> None:
-            self._emit(Action(op))
-        return do
+    def _action_call(self, spec: ActionSpec) -> Callable[..., None]:
+        def call(*args: Value, **kwargs: Value) -> None:
+            self.act(spec, *args, **kwargs)
+        return call
 
-    def pick(self, obj: Value) -> None:
-        """Pick an object; the hand must be empty."""
-        name = self._object(obj)
-        if self.hand is not None:
-            raise _Fail(ErrorCode.UNSAFE_RULE, f"pick {name} while holding {self.hand}",
-                        "pick needs an empty hand")
-        self._emit(Action("pick", name))
-        self.hand = name
+    def act(self, spec: ActionSpec, *args: Value, **kwargs: Value) -> None:
+        """Add one action: its arguments resolved by kind, then its hand precondition checked
+        against what the program has left in the hand (the one code the spec declares)."""
+        arg = spec.target
+        target = self._arg(arg.kind, args[0]) if arg is not None and args else None
+        xy = kwargs.get("xy")
+        spot = self._xy(xy) if xy is not None else None
+        held_kind = self.graph.object(self.hand).kind if self.hand is not None else None
+        unmet = spec.unmet(self.hand, held_kind)
+        if unmet is not None:
+            raise _Fail(unmet.code, unmet.what, unmet.detail)
+        if arg is not None and arg.kind.not_held and target == self.hand:
+            raise _Fail(ErrorCode.SAME_OBJECT, str(target))
+        self._emit(Action(spec.name, target, xy=spot))
+        self.hand = spec.effect.hand_after(self.hand, target)
 
-    def place(self, target: Value, xy: Value = None) -> None:
-        """Place the held object on a place or object; needs a prior pick."""
-        name = self._name(target, ErrorCode.UNKNOWN_PLACE)
-        if self.hand is None:
-            raise _Fail(ErrorCode.UNSAFE_RULE, f"place on {name} with an empty hand",
-                        "place needs a prior pick")
-        if name == self.hand:
-            raise _Fail(ErrorCode.SAME_OBJECT, name)
-        spot: tuple[float, float] | None = None
-        if xy is not None:
-            if not (isinstance(xy, tuple) and len(xy) == 2
-                    and all(isinstance(v, int | float) for v in xy)):
-                raise _Fail(ErrorCode.UNKNOWN_PLACE, str(xy), "xy must be [x, y] in metres")
-            spot = (float(xy[0]), float(xy[1]))
-        self._emit(Action("place", name, xy=spot))
-        self.hand = None
+    def _arg(self, kind: ArgKind, v: Value) -> str:
+        """A name resolved in the scene graph, or the argument kind's code when it does not fit."""
+        if not isinstance(v, str) or not v:
+            raise _Fail(kind.unknown, str(v), f"expected a name, got {type(v).__name__}")
+        node = self.graph.resolve(v)
+        if node is None:
+            if kind.words_ok:
+                return v
+            raise _Fail(kind.unknown, v)
+        if kind.object_only is not None:
+            try:
+                self.graph.object(node)
+            except KeyError:
+                raise _Fail(kind.object_only, node, f"{node} is not an object") from None
+        return node
 
-    def pour(self, target: Value) -> None:
-        """Pour the held container into a target."""
-        name = self._name(target, ErrorCode.UNKNOWN_OBJECT)
-        if self.hand is None or self.graph.object(self.hand).kind not in CONTAINER_KINDS:
-            raise _Fail(ErrorCode.UNSAFE_RULE, f"pour into {name} without a container",
-                        "pour needs a held container")
-        self._emit(Action("pour", name))
-
-    def wipe(self, surface: Value) -> None:
-        """Wipe a surface with the held sponge."""
-        name = self._name(surface, ErrorCode.UNKNOWN_PLACE)
-        if self.hand is None or self.graph.object(self.hand).kind != "sponge":
-            raise _Fail(ErrorCode.UNSAFE_RULE, f"wipe {name} without a sponge",
-                        "wipe needs a held sponge")
-        self._emit(Action("wipe", name))
-
-    def open_hand(self) -> None:
-        """Open the gripper (letting go of anything held)."""
-        self._emit(Action("open_hand"))
-        self.hand = None
-
-    def move_to(self, target: Value) -> None:
-        """Move the hand to a named pose or place."""
-        if not isinstance(target, str) or not target:
-            raise _Fail(ErrorCode.UNKNOWN_PLACE, str(target))
-        self._emit(Action("move_to", self.graph.resolve(target) or target))
+    @staticmethod
+    def _xy(v: Value) -> tuple[float, float]:
+        if not (isinstance(v, tuple) and len(v) == 2
+                and all(isinstance(c, int | float) and not isinstance(c, bool) for c in v)):
+            raise _Fail(XY.unknown, str(v), "xy must be [x, y] in metres")
+        return float(v[0]), float(v[1])
 
     def stack(self, a: Value, b: Value) -> None:
         """Put a on b: pick a, then place it on b."""
-        self.pick(a)
-        self.place(b)
+        self.api["pick"](a)
+        self.api["place"](b)
 
     def done(self) -> None:
         """End the program here."""
@@ -371,7 +356,7 @@ class _Interpreter:
         if not isinstance(what, str) or not isinstance(where, str):
             raise _Fail(ErrorCode.NOT_UNDERSTOOD, "the condition",
                         "check_condition(what, where) takes two names")
-        place = self._name(where, ErrorCode.UNKNOWN_PLACE)
+        place = self._arg(PLACE, where)
         if what.lower() in ANYTHING:
             return bool(matching_in(self.graph, place, None, None))
         if self.graph.resolve(what) is not None:
@@ -380,7 +365,7 @@ class _Interpreter:
 
     def objects_in(self, place: Value) -> tuple[str, ...]:
         """Objects inside a zone or area, or stacked on a surface."""
-        name = self._name(place, ErrorCode.UNKNOWN_PLACE)
+        name = self._arg(PLACE, place)
         held = self.graph.held()
         found = tuple(o for o in self.graph.objects_in(name) if o != held)
         self.steps += len(found)
@@ -400,8 +385,8 @@ class _Interpreter:
 
     def is_on(self, a: Value, b: Value) -> bool:
         """a rests on b, or is inside / stacked on it."""
-        obj = self._object(a)
-        place = self._name(b, ErrorCode.UNKNOWN_PLACE)
+        obj = self._arg(OBJECT, a)
+        place = self._arg(PLACE, b)
         return self.graph.support_of(obj) == place or obj in self.graph.objects_in(place)
 
     def holding(self, obj: Value = None) -> bool:
@@ -414,4 +399,4 @@ class _Interpreter:
         """The object has this category, kind or colour."""
         if not isinstance(category, str):
             raise _Fail(ErrorCode.NOT_UNDERSTOOD, str(category), "a category is a word")
-        return is_category(self.graph, self._object(obj), category)
+        return is_category(self.graph, self._arg(OBJECT, obj), category)

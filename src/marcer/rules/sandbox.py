@@ -18,22 +18,25 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from marcer.actions import ActionSpec, specs
 from marcer.errors import ErrorCode, Failure
 
-ACTION_API: dict[str, tuple[int, int, frozenset[str]]] = {
-    "pick": (1, 1, frozenset()),
-    "place": (1, 1, frozenset({"xy"})),
-    "pour": (1, 1, frozenset()),
-    "wipe": (1, 1, frozenset()),
-    "wave": (0, 0, frozenset()),
-    "open_hand": (0, 0, frozenset()),
-    "close_hand": (0, 0, frozenset()),
-    "move_to": (1, 1, frozenset()),
-    "ready": (0, 0, frozenset()),
+PROGRAM_API: dict[str, tuple[int, int, frozenset[str]]] = {
     "stack": (2, 2, frozenset()),
     "done": (0, 0, frozenset()),
 }
-"""Calls that add actions (or end the program): statements only. (min args, max args, keywords)."""
+"""Statement calls that are not action types: stack(a, b) is pick a, place on b; done() ends."""
+
+
+def _call_shape(spec: ActionSpec) -> tuple[int, int, frozenset[str]]:
+    n = 0 if spec.target is None else 1
+    return n, n, spec.keywords
+
+
+ACTION_API: dict[str, tuple[int, int, frozenset[str]]] = {
+    **{spec.name: _call_shape(spec) for spec in specs() if spec.rule_call}, **PROGRAM_API}
+"""Calls that add actions (or end the program): statements only. (min args, max args,
+keywords), read from each action type's spec."""
 QUERY_API: dict[str, tuple[int, int, frozenset[str]]] = {
     "check_condition": (0, 2, frozenset()),
     "objects_in": (1, 1, frozenset()),

@@ -43,8 +43,8 @@ def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
     except UnsafeRuleError as exc:
         raise ParseError(ErrorCode.UNSAFE_RULE, exc.reason) from None
     preview = run(checked, graph, parse.trigger)
-    if preview.failure is not None and preview.failure.code is ErrorCode.UNSAFE_RULE:
-        raise ParseError(ErrorCode.UNSAFE_RULE, preview.failure.detail)
+    if preview.refusal is not None:
+        raise ParseError(ErrorCode.UNSAFE_RULE, preview.refusal.detail)
     where = getattr(parse.trigger, "where", "")
     on_surface = where in graph.layout.shelves or (
         where in graph.regions and graph.regions[where].kind != "area")

@@ -63,16 +63,12 @@ def describe_actions(actions: tuple[Action, ...], subject: str | None,
     while i < len(actions):
         a = actions[i]
         nxt = actions[i + 1] if i + 1 < len(actions) else None
-        obj = (them or "it") if a.target in ("it", subject) else f"the {a.target}"
+        words = (them or "it") if a.target in ("it", subject) else _the(a.target or "")
         if a.op == "pick" and nxt is not None and nxt.op == "place":
-            parts.append(f"move {obj} to {_the(nxt.target or '')}")
+            parts.append(f"move {words} to {_the(nxt.target or '')}")
             i += 2
             continue
-        parts.append({"pick": f"pick up {obj}", "place": f"put it on {_the(a.target or '')}",
-                      "pour": f"pour into the {a.target}", "wipe": f"wipe the {a.target}",
-                      "wave": "wave", "ready": "go to the ready pose",
-                      "open_hand": "open my hand", "close_hand": "close my hand",
-                      "move_to": f"move to {_the(a.target or '')}"}.get(a.op, a.op))
+        parts.append(a.spec.phrase.format(t=words if a.goal is None else str(a.goal)))
         i += 1
     return " and ".join(parts) if len(parts) < 3 else ", ".join(parts[:-1]) + " and " + parts[-1]
 

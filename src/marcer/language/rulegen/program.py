@@ -115,7 +115,7 @@ def rule_name(trigger: Trigger, actions: list[Action], subject: str | None) -> s
 
 
 def _call(action: Action, stand_in: str | None, per_object: bool) -> str:
-    if action.op in ("wave", "ready", "open_hand", "close_hand"):
+    if action.target is None:
         return f"self.{action.op}()"
     target = action.target or ""
     if per_object and target == stand_in:

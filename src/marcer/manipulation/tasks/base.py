@@ -1,8 +1,10 @@
 """TaskBase, the request and context every task receives, and the TaskFactory registry.
 
-Task types map to classes as in MARCER's Task Factory; `TaskFactory.create("pick")`
-gives a fresh task. A task reads the context (planning copy, perceived objects, what
-the hand holds) and returns a Solution, or a Failure naming the object or place.
+Task types map to classes as in MARCER's Task Factory: each task class registers with the
+action type it carries out (`@TaskFactory.register(pick.SPEC)`), and
+`TaskFactory.create(name)` gives a fresh task. A task reads the context (planning copy,
+perceived objects, what the hand holds) and returns a Solution, or a Failure naming the
+object or place.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import ClassVar, Literal, TypeVar
 
+from marcer.actions import ActionSpec
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.motion import Motion
 from marcer.manipulation.scene import PlanningScene
@@ -29,8 +32,8 @@ class TaskRequest:
     """What to do: a task type and its arguments."""
 
     type: str
-    """A registered task type: pick, place, pour, wipe, wave, open_hand, close_hand,
-    move_to, ready, or DONE (reset all task state)."""
+    """A registered task type (the name of the action type it carries out), or DONE (reset
+    all task state)."""
     object: str | None = None
     """The object to pick, or the container to pour into."""
     target: str | None = None
@@ -77,14 +80,24 @@ class TaskContext:
 
 
 class TaskBase:
-    """A manipulation task: implement `build` (stages into the builder); `plan` wraps it."""
+    """A manipulation task: implement `build` (stages into the builder); `plan` wraps it.
 
+    `plan` first checks the action type's hand precondition (its spec's one code), so
+    `build` may assume it holds.
+    """
+
+    spec: ClassVar[ActionSpec]
+    """The action type this task carries out (set by `TaskFactory.register`)."""
     type: ClassVar[str] = ""
     failure_code: ClassVar[ErrorCode] = ErrorCode.MOTION_PLANNING_FAILED
     """Code reported when execution of this task's solution goes wrong."""
 
     def plan(self, ctx: TaskContext, request: TaskRequest) -> Solution | Failure:
         """Plan the task from the context's state; a Solution or a Failure (never raises)."""
+        held = ctx.builder.attached.name if ctx.builder.attached is not None else None
+        unmet = self.spec.unmet(held, ctx.objects[held].kind if held is not None else None)
+        if unmet is not None:
+            return unmet
         t0 = time.perf_counter()
         checks0 = ctx.scene.checks
         moves0 = len(ctx.motion.stats.free_move_seconds)
@@ -130,11 +143,12 @@ class TaskFactory:
     _tasks: ClassVar[Registry[type[TaskBase]]] = Registry("task type")
 
     @classmethod
-    def register(cls, name: str) -> Callable[[T], T]:
-        """Class decorator: register a task class under a type name (once)."""
+    def register(cls, spec: ActionSpec) -> Callable[[T], T]:
+        """Class decorator: register a task class as the one that carries out an action type."""
         def deco(task_cls: T) -> T:
-            cls._tasks.add(name, task_cls)
-            task_cls.type = name
+            cls._tasks.add(spec.name, task_cls)
+            task_cls.spec = spec
+            task_cls.type = spec.name
             return task_cls
         return deco
 

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from marcer.actions.close_hand import SPEC
 from marcer.errors import Failure
 from marcer.manipulation.stages import Gripper
 from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 
-@TaskFactory.register("close_hand")
+@TaskFactory.register(SPEC)
 class CloseHand(TaskBase):
     """Close the hand; nothing is attached (use pick to grasp an object)."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from marcer.actions.move_to import SPEC
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import top_down
 from marcer.manipulation.stages import Connect
@@ -14,7 +15,7 @@ from marcer.manipulation.tasks.base import (
 )
 
 
-@TaskFactory.register("move_to")
+@TaskFactory.register(SPEC)
 class MoveTo(TaskBase):
     """Move the hand to request.position (m) with a top-down hand turned by request.yaw_deg."""
 

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from marcer.actions.open_hand import SPEC
 from marcer.errors import Failure
 from marcer.manipulation.stages import Gripper
 from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 
-@TaskFactory.register("open_hand")
+@TaskFactory.register(SPEC)
 class OpenHand(TaskBase):
     """Open the hand; a held object is released where it is."""
 

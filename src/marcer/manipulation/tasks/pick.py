@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from marcer.actions.pick import SPEC
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.grasps import (
     Grasp,
@@ -101,7 +102,7 @@ class GraspAlternative(Stage):
         return reason
 
 
-@TaskFactory.register("pick")
+@TaskFactory.register(SPEC)
 class Pick(TaskBase):
     """Grasp an object and lift it clear of its support; the hand then holds it."""
 
@@ -112,9 +113,6 @@ class Pick(TaskBase):
         name = request.object
         if not name or name not in ctx.objects:
             return Failure(ErrorCode.UNKNOWN_OBJECT, name or "", "no such object is seen")
-        if ctx.memory.held is not None:
-            return Failure(ErrorCode.NOT_GRASPABLE, name,
-                           f"the hand already holds {ctx.memory.held}")
         obj = ctx.objects[name]
         support = support_name(ctx.layout, ctx.state, name)
         base = support_top(ctx.layout, ctx.objects, support)

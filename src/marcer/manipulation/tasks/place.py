@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from marcer.actions.place import SPEC
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import Transform
 from marcer.manipulation.grasps import (
@@ -119,7 +120,7 @@ def _release_width(held: Attached, opening_m: float) -> float:
     return min(opening_m, held.width_m + 0.025)
 
 
-@TaskFactory.register("place")
+@TaskFactory.register(SPEC)
 class Place(TaskBase):
     """Set the held object down on a surface, board, shelf, area, zone or another object."""
 
@@ -128,12 +129,9 @@ class Place(TaskBase):
     def build(self, ctx: TaskContext, request: TaskRequest) -> str | Failure:
         """Find free spots on the target, then plan the first reachable one."""
         held = ctx.builder.attached
+        assert held is not None  # the precondition: the planning copy carries the held object
         target = request.target or ""
-        if held is None or ctx.memory.held is None:
-            return Failure(ErrorCode.PLACE_FAILED, target, "the hand holds nothing")
-        obj = ctx.objects.get(held.name)
-        if obj is None:
-            return Failure(ErrorCode.PLACE_FAILED, target, f"{held.name} is not seen")
+        obj = ctx.objects[held.name]
         spots = self._spots(ctx, request, obj)
         if isinstance(spots, Failure):
             return spots

@@ -7,6 +7,7 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from marcer.actions.pour import SPEC
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import Transform, yaw_quat
 from marcer.manipulation.grasps import hand_twist_deg
@@ -106,7 +107,7 @@ class PourFrom(Stage):
                             f"{self.direction_deg:.0f} deg")
 
 
-@TaskFactory.register("pour")
+@TaskFactory.register(SPEC)
 class Pour(TaskBase):
     """Pour the held object's contents into a container (a cup, bottle or other object)."""
 
@@ -115,8 +116,6 @@ class Pour(TaskBase):
         container = request.object or request.target or ""
         if container not in ctx.objects:
             return Failure(ErrorCode.UNKNOWN_OBJECT, container, "no such container is seen")
-        if ctx.builder.attached is None:
-            return Failure(ErrorCode.GRASP_FAILED, container, "the hand holds nothing to pour")
         cx, cy, _ = ctx.objects[container].position
         toward = math.degrees(math.atan2(-cy, -cx))
         sides = [toward + k for k in (0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0)]

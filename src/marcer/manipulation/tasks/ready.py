@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from marcer.actions.ready import SPEC
 from marcer.errors import Failure
 from marcer.manipulation.stages import Connect
 from marcer.manipulation.tasks.base import (
@@ -13,7 +14,7 @@ from marcer.manipulation.tasks.base import (
 )
 
 
-@TaskFactory.register("ready")
+@TaskFactory.register(SPEC)
 class Ready(TaskBase):
     """Go to the home pose, holding whatever the hand holds."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from marcer.actions.wave import SPEC
 from marcer.errors import Failure
 from marcer.manipulation.motion import densify
 from marcer.manipulation.stages import Connect, PlanBuilder, Reason, Serial, Stage
@@ -40,7 +41,7 @@ class WaveMotion(Stage):
         return None
 
 
-@TaskFactory.register("wave")
+@TaskFactory.register(SPEC)
 class Wave(TaskBase):
     """Wave at the person."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from marcer.actions.wipe import SPEC
 from marcer.errors import ErrorCode, Failure
 from marcer.manipulation.geometry import Transform, yaw_quat
 from marcer.manipulation.grasps import body_label, occupied
@@ -72,7 +73,7 @@ class WipeAt(Stage):
         return Serial(*stages).run(b)
 
 
-@TaskFactory.register("wipe")
+@TaskFactory.register(SPEC)
 class Wipe(TaskBase):
     """Wipe a surface with the held object (the sponge)."""
 
@@ -83,8 +84,7 @@ class Wipe(TaskBase):
         if region is None:
             return Failure(ErrorCode.UNKNOWN_PLACE, target, "no such surface to wipe")
         held = ctx.builder.attached
-        if held is None:
-            return Failure(ErrorCode.GRASP_FAILED, target, "the hand holds no sponge")
+        assert held is not None  # the precondition: a sponge in the hand
         others = occupied(region, ctx.objects, {held.name})
         dims = (PATCH_M[0] + 0.06, PATCH_M[1] + 0.05, 0.03)
         yaw = ctx.scene.object_pose(held.name).yaw_deg
