@@ -76,3 +76,15 @@ def test_first_cannot_move_up_and_last_cannot_move_down(system: System,
     disabled = sorted((b.label, b.disabled) for b in buttons)
     assert disabled.count(("Move up", True)) == 1 and disabled.count(("Move down", True)) == 1
     assert len(buttons) == 2 * len(NAMES)
+
+
+def test_the_panel_lists_every_rule_action_from_its_spec(panel: RulesPanel) -> None:
+    from marcer.actions import specs
+    from marcer.rules.sandbox import ACTION_API
+
+    text = panel.api.content
+    for spec in specs():
+        listed = f"`self.{spec.signature}`: {spec.summary}" in text
+        assert listed is spec.rule_call
+        assert listed is (spec.name in ACTION_API)
+    assert "`self.pick(obj)`: pick up an object (needs an empty hand)" in text

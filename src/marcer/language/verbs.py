@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 
+from marcer.actions import close_hand, open_hand, ready, wave
+
 
 class Frame(StrEnum):
     """The kinds of verb frame a command clause can have."""
@@ -27,10 +29,11 @@ class Frame(StrEnum):
     """A tower of the listed objects, first at the bottom."""
     POUR = "pour"
     WIPE = "wipe"
-    WAVE = "wave"
-    READY = "ready"
-    OPEN_HAND = "open_hand"
-    CLOSE_HAND = "close_hand"
+    # A bare gesture's frame is the action type it commands (the parser makes that action).
+    WAVE = wave.SPEC.name
+    READY = ready.SPEC.name
+    OPEN_HAND = open_hand.SPEC.name
+    CLOSE_HAND = close_hand.SPEC.name
     STOP = "stop"
 
 

@@ -223,9 +223,8 @@ class Executor:
                     | self.world.touching(self.robot.fingers[1]))
         self._lost = 0 if held in touching else self._lost + 1
         if width < self._hold_width - 0.01 or self._lost >= LOST_TICKS:
-            code = (ErrorCode.GRASP_FAILED if self.solution.task == "pick"
-                    else self.solution.failure_code)
-            self._fail(code, f"{held} slipped out of the hand during '{seg.label}'", what=held)
+            self._fail(self.solution.failure_code,
+                       f"{held} slipped out of the hand during '{seg.label}'", what=held)
 
     def _fail(self, code: ErrorCode, detail: str, what: str | None = None) -> None:
         r = self.report

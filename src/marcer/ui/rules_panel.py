@@ -1,5 +1,6 @@
 """The rules panel: every rule with its description and trigger, its Python source on demand,
-and enable / disable, move up, move down and delete.
+and enable / disable, move up, move down and delete; below them, what a rule program can ask
+the robot to do (read from the action specs).
 
 Each button says the matching sentence ("disable rule 2") through System.say on the loop's
 thread, so the browser and the voice share one validated path.
@@ -12,6 +13,7 @@ from typing import Any
 
 import viser
 
+from marcer.actions import specs
 from marcer.rules.model import Rule
 from marcer.system import System
 from marcer.ui.panels import Call
@@ -28,6 +30,10 @@ class RulesPanel:
         self.folder = server.gui.add_folder("Rules", order=20)
         with self.folder:
             self.summary = server.gui.add_markdown("*No rules yet.*")
+            # Below every rule's folder (those take orders from 100 up).
+            with server.gui.add_folder("What a rule can do", order=1e9,
+                                       expand_by_default=False):
+                self.api = server.gui.add_markdown(rule_actions_markdown())
         self._handles: list[Any] = []
         self._details: dict[str, viser.GuiMarkdownHandle] = {}
         self._shown: dict[str, str] = {}
@@ -112,6 +118,16 @@ class RulesPanel:
                 self.system.say(text)
 
         self.call(run)
+
+
+def rule_actions_markdown() -> str:
+    """One line per action a rule program may call: its call, summary and hand precondition."""
+    lines = []
+    for spec in specs():
+        if spec.rule_call:
+            needs = f" (needs {spec.precondition.needs})" if spec.precondition else ""
+            lines.append(f"- `self.{spec.signature}`: {spec.summary}{needs}")
+    return "\n".join(lines)
 
 
 def _details(rule: Rule) -> str:
