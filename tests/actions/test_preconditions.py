@@ -10,8 +10,10 @@ import pytest
 
 from marcer.actions import Action
 from marcer.errors import ErrorCode, Failure
+from marcer.language.interpreter import Interpreter
 from marcer.rules.program import run
 from marcer.rules.sandbox import validate
+from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import load_scene
 from marcer.system import System
 from tests.conftest import SCENES
@@ -77,3 +79,13 @@ def test_the_wrong_thing_in_the_hand_gives_one_code(holding: System, action: Act
     assert action.spec.precondition is not None and action.spec.precondition.code is code
     what = HELD if code is ErrorCode.HAND_FULL else action.spec.precondition.thing
     assert holding.outcome.reply == Failure(code, what).sentence
+
+
+@pytest.mark.parametrize(("text", "thing"), [
+    ("wipe the right table with the glass", "a sponge"),
+    ("pour the water from the cheezit into the glass", "a container"),
+])
+def test_a_tool_of_the_wrong_kind_is_the_same_code_in_the_parser(text: str, thing: str) -> None:
+    it = Interpreter(SceneGraph(load_scene(SCENES / "kitchen.yaml")))
+    r = it.interpret(text)
+    assert r.error == Failure(ErrorCode.NOT_HOLDING, thing) and r.reply == r.error.sentence, r

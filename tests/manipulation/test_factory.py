@@ -18,7 +18,7 @@ ALL_TASKS = ["close_hand", "move_to", "open_hand", "pick", "place", "pour", "rea
 def test_every_task_type_is_registered() -> None:
     assert TaskFactory.types() == ALL_TASKS
     # Every action type but goal planning (the dispatcher's) is carried out by a task.
-    assert ALL_TASKS == sorted(s.name for s in specs() if not s.plans_goal)
+    assert sorted(s.name for s in specs() if not s.plans_goal) == ALL_TASKS
     for name in ALL_TASKS:
         task = TaskFactory.create(name)
         assert isinstance(task, TaskBase) and task.type == name

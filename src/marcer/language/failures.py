@@ -10,6 +10,9 @@ class ParseError(ValueError):
     """An utterance the grammar does not cover, or whose words name nothing known."""
 
     def __init__(self, code: ErrorCode, what: str, candidates: list[str] | None = None,
-                 words: str = ""):
+                 words: str = "", fixed: bool = False):
         self.code, self.what, self.candidates, self.words = code, what, candidates or [], words
+        self.fixed = fixed
+        """`what` is the system's own fixed phrase ("a sponge"), not words from the utterance,
+        so the reply may quote it."""
         super().__init__(f"{code.value}: {what}")

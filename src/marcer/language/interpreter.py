@@ -185,7 +185,7 @@ class Interpreter:
             out.reply = question
             out.error = Failure(exc.code, exc.what)
             return out
-        what = _said(exc.what, raw or out.text, self.graph)
+        what = exc.what if exc.fixed else _said(exc.what, raw or out.text, self.graph)
         if exc.code is ErrorCode.NOT_UNDERSTOOD:
             quoted = " ".join(raw.split()).strip(" ,.!?")
             what = f"'{quoted}'" if quoted else "that"

@@ -421,7 +421,7 @@ class CommandParser:
         precondition accepts, else that precondition's code ("wipe it with the cup")."""
         name = self.one(text)
         if self.g.object(name).kind not in need.kinds:
-            raise ParseError(need.code, need.thing, words=text)
+            raise ParseError(need.code, need.thing, words=text, fixed=True)
         return name
 
     def _many(self, text: str) -> list[str]:
