@@ -181,7 +181,7 @@ class ActionDispatcher:
             job.goal = self.action.goal
             self._plan_goal(job)
             return
-        problem = self._constraint_violation(self.action)
+        problem = self._unmet_precondition(self.action)
         if problem:
             self._fail(problem)
             return
@@ -239,7 +239,7 @@ class ActionDispatcher:
         self._recover(failure)
 
     # -- one action -----------------------------------------------------------------------
-    def _constraint_violation(self, action: Action) -> Failure | None:
+    def _unmet_precondition(self, action: Action) -> Failure | None:
         """The action's hand precondition, checked on what the hand senses it holds."""
         held = self.ports.motion.holding()
         graph = self.ports.graph
@@ -319,7 +319,7 @@ class ActionDispatcher:
         return None
 
     def _placed_object(self) -> str | None:
-        """What the last action that took hold of its target holds (the object being placed)."""
+        """The object being placed: the target of the last executed action that took hold of it."""
         job = self.job
         assert job is not None
         picks = [a.target for a in job.executed if a.spec.effect is Effect.HOLDS_TARGET]

@@ -115,9 +115,9 @@ def rule_name(trigger: Trigger, actions: list[Action], subject: str | None) -> s
 
 
 def _call(action: Action, stand_in: str | None, per_object: bool) -> str:
-    if action.target is None:
+    target = action.target
+    if target is None:
         return f"self.{action.op}()"
-    target = action.target or ""
     if per_object and target == stand_in:
         return f"self.{action.op}({LOOP_VAR})"
     return f"self.{action.op}({target!r})"
