@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import StrEnum
+from functools import cached_property
 
 from marcer.errors import ErrorCode, Failure
 from marcer.registry import Registry
@@ -151,27 +152,27 @@ class ActionSpec:
         if any(a.kind is not XY for a in self.args if a.keyword):
             raise ValueError(f"action {self.name!r}: the only keyword argument kind is xy")
 
-    @property
+    @cached_property
     def target(self) -> Arg | None:
         """The positional argument (Action.target, or Action.goal for a goal), if any."""
         return next((a for a in self.args if not a.keyword), None)
 
-    @property
+    @cached_property
     def keywords(self) -> frozenset[str]:
         """Names of the optional keyword arguments."""
         return frozenset(a.name for a in self.args if a.keyword)
 
-    @property
+    @cached_property
     def plans_goal(self) -> bool:
         """Whether it carries a goal for the task planner instead of a target."""
         return self.target is not None and self.target.kind is GOAL
 
-    @property
+    @cached_property
     def rule_call(self) -> bool:
         """Whether rule programs may call it (every argument can be written in one)."""
         return not self.plans_goal
 
-    @property
+    @cached_property
     def signature(self) -> str:
         """The rule API call: "place(place, xy=None)"."""
         args = [a.name if not a.keyword else f"{a.name}=None" for a in self.args]

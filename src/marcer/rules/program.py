@@ -36,6 +36,8 @@ MAX_STEPS = 20_000
 QUERY_STEPS = 20
 """Extra steps charged per rule API call."""
 MAX_ACTIONS = 64
+RULE_ACTIONS: dict[str, ActionSpec] = {s.name: s for s in specs() if s.rule_call}
+"""The action types a rule program may call, by name (the sandbox allows the same)."""
 ANYTHING = frozenset({"anything", "something", "everything", "any object", "an object"})
 
 Value = str | int | float | bool | None | tuple[Any, ...]
@@ -152,7 +154,6 @@ class _Interpreter:
         self.actions: list[Action] = []
         self.hand: str | None = graph.held()
         self.api: dict[str, Callable[..., Value]] = {
-            **{spec.name: self._action_call(spec) for spec in specs() if spec.rule_call},
             "stack": self.stack, "done": self.done,
             "check_condition": self.check_condition, "objects_in": self.objects_in,
             "objects": self.objects, "is_on": self.is_on, "holding": self.holding,
@@ -287,6 +288,10 @@ class _Interpreter:
         self.steps += QUERY_STEPS
         args = [self.expr(a, env) for a in c.args]
         kwargs = {str(k.arg): self.expr(k.value, env) for k in c.keywords}
+        spec = RULE_ACTIONS.get(c.func.attr)
+        if spec is not None:
+            self.act(spec, *args, **kwargs)
+            return None
         return self.api[c.func.attr](*args, **kwargs)
 
     # -- the rule API ---------------------------------------------------------------------
@@ -295,11 +300,6 @@ class _Interpreter:
             raise _Fail(ErrorCode.UNSAFE_RULE, "it makes too many actions",
                         f"more than {MAX_ACTIONS} actions")
         self.actions.append(action)
-
-    def _action_call(self, spec: ActionSpec) -> Callable[..., None]:
-        def call(*args: Value, **kwargs: Value) -> None:
-            self.act(spec, *args, **kwargs)
-        return call
 
     def act(self, spec: ActionSpec, *args: Value, **kwargs: Value) -> None:
         """Add one action: its arguments resolved by kind, then its hand precondition checked
@@ -342,8 +342,8 @@ class _Interpreter:
 
     def stack(self, a: Value, b: Value) -> None:
         """Put a on b: pick a, then place it on b."""
-        self.api["pick"](a)
-        self.api["place"](b)
+        self.act(RULE_ACTIONS["pick"], a)
+        self.act(RULE_ACTIONS["place"], b)
 
     def done(self) -> None:
         """End the program here."""
