@@ -305,10 +305,11 @@ def test_validation_is_fast() -> None:
 
 
 def test_every_api_name_is_implemented(kitchen: SceneGraph) -> None:
-    from marcer.rules.program import _Interpreter
+    from marcer.rules.program import RULE_ACTIONS, _Interpreter
     from marcer.rules.sandbox import API
 
-    assert set(_Interpreter(kitchen, None, 10).api) == set(API)
+    # Action calls are interpreted from their specs (RULE_ACTIONS), the others by `api`.
+    assert set(_Interpreter(kitchen, None, 10).api) | set(RULE_ACTIONS) == set(API)
 
 
 def test_running_accepted_programs_touches_nothing_outside(kitchen: SceneGraph) -> None:
