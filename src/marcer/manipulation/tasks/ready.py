@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from marcer.actions.ready import SPEC
 from marcer.errors import Failure
 from marcer.manipulation.stages import Connect
 from marcer.manipulation.tasks.base import TaskBase, TaskContext, TaskFactory, TaskRequest
 
 
-@TaskFactory.register("ready")
+@TaskFactory.register(SPEC)
 class Ready(TaskBase):
     """Go to the home pose, holding whatever the hand holds."""
 

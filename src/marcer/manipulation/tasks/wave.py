@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from marcer.actions.wave import SPEC
 from marcer.errors import Failure
 from marcer.manipulation.motion import densify
 from marcer.manipulation.reasons import FailureKind, Reason
@@ -35,7 +36,7 @@ class WaveMotion(Stage):
         return None
 
 
-@TaskFactory.register("wave")
+@TaskFactory.register(SPEC)
 class Wave(TaskBase):
     """Wave at the person."""
 
