@@ -190,7 +190,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from marcer.planning.goals import GoalSyntaxError, parse_goal
     from marcer.planning.planner import input_from_layout, plan_goal
     from marcer.planning.problem import domain_text
-    from marcer.scene.checks import check_scene
+    from marcer.scene.layout import Layout
     from marcer.scene.spec import SceneError, load_scene
 
     if not (args.scene and args.goal):
@@ -202,7 +202,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except (SceneError, GoalSyntaxError) as exc:
         err.print(f"marcer plan: {exc}", highlight=False)
         return EXIT_UNUSABLE
-    plan = plan_goal(input_from_layout(check_scene(spec, file=args.scene)), goal,
+    plan = plan_goal(input_from_layout(Layout(spec)), goal,
                      engine=args.engine, timeout_s=args.timeout)
     if args.pddl_out and plan.problem is not None:
         out_dir = Path(args.pddl_out)
@@ -299,6 +299,7 @@ RULES_HELP = "manage stored rules, check rule programs"
 def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     """The argument parser; given the chosen command, `rules` is only named unless it is chosen."""
     from marcer.bench import SUITES
+    from marcer.plugins import LANGUAGE_BACKENDS, PERCEPTION_MODES, SPEECH_BACKENDS
 
     parser = argparse.ArgumentParser(prog="marcer", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -319,8 +320,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
     def add_run_options(p: argparse.ArgumentParser) -> None:
         p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
-        p.add_argument("--perception", choices=["mocap", "rgbd"])
-        p.add_argument("--language", choices=["grammar", "llm"])
+        p.add_argument("--perception", choices=PERCEPTION_MODES.names(),
+                       help=PERCEPTION_MODES.help())
+        p.add_argument("--language", choices=LANGUAGE_BACKENDS.names(),
+                       help=LANGUAGE_BACKENDS.help())
 
     scenario = sub.add_parser("scenario", help="run scenario files").add_subparsers(
         dest="scenario_command", required=True)
@@ -354,7 +357,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     plan.add_argument("--goal", help='e.g. "on(red block, blue block), clear(green block)"')
     plan.add_argument("--domain")
     plan.add_argument("--problem")
-    plan.add_argument("--engine", choices=sorted(ENGINES), default=DEFAULT_ENGINE)
+    plan.add_argument("--engine", choices=ENGINES.names(), default=DEFAULT_ENGINE)
     plan.add_argument("--timeout", type=float, default=60.0, help="seconds")
     plan.add_argument("--pddl-out", metavar="DIR", help="write domain.pddl and problem.pddl")
     plan.add_argument("--json", action="store_true")
@@ -368,7 +371,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
     listen = sub.add_parser("listen", help="hear a command: wake word, speech to text, meaning")
     listen.add_argument("--wav", help="a recording (default: the microphone)")
-    listen.add_argument("--backend", choices=["pocketsphinx", "whisper"])
+    listen.add_argument("--backend", choices=SPEECH_BACKENDS.names(),
+                        help=SPEECH_BACKENDS.help())
     listen.add_argument("--scene", help="the scene whose vocabulary to expect")
     listen.add_argument("--seconds", type=float, default=6.0, help="microphone recording time")
     listen.add_argument("--json", action="store_true")
@@ -414,6 +418,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     func: Callable[[argparse.Namespace], int] = args.func
     try:
         return func(args)
+    except ValueError as exc:
+        from marcer.config import ConfigError  # only now: pydantic costs ~0.1 s to import
+
+        if not isinstance(exc, ConfigError):
+            raise
+        err.print(f"marcer {command}: {exc}", highlight=False)  # names the file or variable
+        return EXIT_UNUSABLE
     except KeyboardInterrupt:
         err.print("interrupted")
         return 130

@@ -5,9 +5,20 @@ from __future__ import annotations
 import os
 import tomllib
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
+
+from marcer.plugins import LANGUAGE_BACKENDS, PERCEPTION_MODES, SPEECH_BACKENDS
+
+# Names checked against their registries, so a new mode or backend needs no edit here.
+PerceptionName = Annotated[str, AfterValidator(PERCEPTION_MODES.check)]
+LanguageName = Annotated[str, AfterValidator(LANGUAGE_BACKENDS.check)]
+SpeechBackendName = Annotated[str, AfterValidator(SPEECH_BACKENDS.check)]
+
+
+class ConfigError(ValueError):
+    """Settings that cannot be used; names where the value came from and the field."""
 
 
 class SpeechSettings(BaseModel):
@@ -15,8 +26,8 @@ class SpeechSettings(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    backend: str = "pocketsphinx"
-    """Speech-to-text backend: pocketsphinx (grammar, default) or whisper."""
+    backend: SpeechBackendName = SPEECH_BACKENDS.default
+    """Speech-to-text backend, one of `plugins.SPEECH_BACKENDS`."""
     wake_threshold: float = 1e-60
     """Keyphrase-spotting threshold for the wake word (lower finds more, false-alarms more)."""
     tts: Literal["off", "wav", "speaker"] = "off"
@@ -36,10 +47,12 @@ class Settings(BaseModel):
     data_dir: Path = Field(default_factory=lambda: Path(
         os.environ.get("XDG_DATA_HOME", Path.home() / ".local" / "share")) / "marcer")
     """Where the rule store (SQLite) and logs live."""
-    perception: Literal["mocap", "rgbd"] = "mocap"
+    perception: PerceptionName = PERCEPTION_MODES.default
+    """One of `plugins.PERCEPTION_MODES`."""
     perception_rate_hz: float | None = Field(default=None, gt=0)
-    """Frames per simulated second; default 10 for mocap, 5 for rgbd (a render is ~0.1 s)."""
-    language: Literal["grammar", "llm"] = "grammar"
+    """Frames per simulated second; default: the mode's own `default_rate_hz`."""
+    language: LanguageName = LANGUAGE_BACKENDS.default
+    """One of `plugins.LANGUAGE_BACKENDS`."""
     wake_word: str = "hey fetch"
     seed: int = 0
     start_time: str | None = None
@@ -61,8 +74,12 @@ class Settings(BaseModel):
     """The API key is read from MARCER_LLM_API_KEY / OPENAI_API_KEY, never from a file."""
 
     def merged(self, **overrides: object) -> Settings:
-        """A copy with the given fields replaced (None values are ignored)."""
-        return self.model_copy(update={k: v for k, v in overrides.items() if v is not None})
+        """A validated copy with the given fields replaced (None values are ignored)."""
+        values = {**dict(self), **{k: v for k, v in overrides.items() if v is not None}}
+        try:
+            return Settings.model_validate(values)
+        except ValidationError as exc:
+            raise _config_error(exc, "the options given") from None
 
 
 _ENV = {"MARCER_DATA_DIR": "data_dir", "MARCER_PERCEPTION": "perception",
@@ -77,7 +94,22 @@ def load_settings(path: str | Path | None = None) -> Settings:
     if file.is_file():
         with file.open("rb") as fh:
             values.update(tomllib.load(fh))
+    sources = {}
     for env, field in _ENV.items():
         if env in os.environ:
             values[field] = os.environ[env]
-    return Settings.model_validate(values)
+            sources[field] = env
+    try:
+        return Settings.model_validate(values)
+    except ValidationError as exc:
+        field = str(exc.errors()[0]["loc"][0])
+        raise _config_error(exc, sources.get(field, str(file))) from None
+
+
+def _config_error(exc: ValidationError, source: str) -> ConfigError:
+    """The first problem pydantic found, as "source: field: message"."""
+    err = exc.errors()[0]
+    field = ".".join(str(x) for x in err["loc"])
+    msg = "unknown setting" if err["type"] == "extra_forbidden" else \
+        str(err["msg"]).removeprefix("Value error, ")
+    return ConfigError(f"{source}: {field}: {msg}")

@@ -41,8 +41,6 @@ from marcer.sim.world import TIME_STEP_S, World
 __all__ = ["MoveError", "Outcome", "System"]
 log = logging.getLogger("marcer")
 
-DEFAULT_RATES_HZ = {"mocap": 10.0, "rgbd": 5.0}
-"""The belief changes only at perception's rate; 10 Hz keeps zone triggers within 0.1 s."""
 IDLE_SPEED_M_S = 0.01
 """Objects slower than this count as at rest when deciding the system is idle."""
 STALE_AFTER_S = 1.0
@@ -107,11 +105,16 @@ class System:
         self.events: queue.Queue[Event] = queue.Queue()
         self.outcome = Outcome()
         self.replies: list[str] = []
+        """Everything said to the person, in order (the UI shows them; speech speaks them)."""
         self.feedback: list[Feedback] = []
         """Every dispatcher report, in order (the UI and speech read these too)."""
+        from marcer.speech.pipeline import SpeechPart  # the edge: audio in, voice out
+
+        self.speech = SpeechPart(self, self.settings)
+        """Speech through its ports (graph, interpreter, say, report); speaks every reply."""
         self.graph = SceneGraph(spec, self.layout)
-        rate = self.settings.perception_rate_hz or DEFAULT_RATES_HZ[self.settings.perception]
-        self.perception = create_mode(self.settings.perception, self.world, rate_hz=rate)
+        self.perception = create_mode(self.settings.perception, self.world,
+                                      rate_hz=self.settings.perception_rate_hz)
         self.tracker = Tracker()
         self.tracker.seed(self.graph.detections())
         self.motion = ManipulationNode(self.world, Manipulator(spec, self.layout,
@@ -128,12 +131,10 @@ class System:
         self._store_retry_s = 0.0
         if rule_store is not None:
             rule_store.on_fault(self._on_store_fault)
-            self.replies.extend(restore_report(rule_store, self.clock.sim_s))
+            for text in restore_report(rule_store, self.clock.sim_s):
+                self._reply(text)
         self._firings: dict[int, int] = {}
         """Dispatcher job id → the rule firing it carries out."""
-        from marcer.speech.pipeline import SpeechPart  # the edge: audio in, voice out
-
-        self.speech = SpeechPart(self)
         self.realtime = realtime
         """Pace ticks to wall time (demo) instead of running as fast as possible."""
         self._wall_start: float | None = None
@@ -189,12 +190,12 @@ class System:
         self.graph.stale = stale
         log.warning("perception: belief %s at %.2f s", "stale" if stale else "fresh again",
                     self.clock.sim_s)
-        self.replies.append(CAMERA_STOPPED if stale else CAMERA_BACK)
+        self._reply(CAMERA_STOPPED if stale else CAMERA_BACK)
 
     def _on_store_fault(self, fault: StoreFault | None) -> None:
         """Tell the person once when rules stop being saved, and once when they are again."""
-        self.replies.append(STORAGE_BACK if fault is None
-                            else sentence(ErrorCode.STORAGE_FAILED, str(fault.kind)))
+        self._reply(STORAGE_BACK if fault is None
+                    else sentence(ErrorCode.STORAGE_FAILED, str(fault.kind)))
 
     def _retry_store(self) -> None:
         store = self.rules.store
@@ -206,7 +207,7 @@ class System:
     def _on_feedback(self, fb: Feedback) -> None:
         self.feedback.append(fb)
         if fb.message:
-            self.replies.append(fb.message)
+            self._reply(fb.message)
         if fb.done:
             self.outcome = Outcome(error=fb.error, reply=fb.message, intent=self.outcome.intent)
             firing = self._firings.pop(fb.job, None)
@@ -291,9 +292,19 @@ class System:
         """
         r = respond(text, self.interpreter, self, approval=approval)
         self.outcome = Outcome(error=r.error, reply=r.text, intent=r.intent)
-        self.replies.append(r.text)
+        self._reply(r.text)
         self._save_draft()
         return r.interpretation
+
+    def report(self, error: ErrorCode, reply: str) -> None:
+        """Make an error that no utterance carried the outcome, and tell the person."""
+        self.outcome = Outcome(error=error, reply=reply)
+        self._reply(reply)
+
+    def _reply(self, text: str) -> None:
+        """Say something to the person: kept for the UI and spoken."""
+        self.replies.append(text)
+        self.speech.speak(text)
 
     def _save_draft(self) -> None:
         """Note the pending draft's name in the store, so a restart can say it was dropped."""

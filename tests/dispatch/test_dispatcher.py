@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from marcer import robots
 from marcer.actions import Action
 from marcer.dispatch import State
 from marcer.errors import ErrorCode
@@ -12,7 +13,6 @@ from marcer.planning.goals import parse_goal
 from marcer.scenario.runner import Runner
 from marcer.scenario.spec import load_scenario
 from marcer.scene.spec import load_scene
-from marcer.sim import robots
 from marcer.system import System
 from tests.conftest import SCENARIOS, SCENES
 

@@ -10,7 +10,7 @@ from marcer.errors import ErrorCode
 from marcer.manipulation import Event, Solution
 from marcer.manipulation.motion import densify
 from marcer.manipulation.solution import arm_segment, gripper_segment, time_parameterize
-from marcer.sim.robots import PANDA
+from marcer.robots import PANDA
 
 NAMES = list(PANDA.arm_joints)
 

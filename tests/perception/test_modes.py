@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from marcer.bench.perception import match
-from marcer.perception import MODES, MocapPerception, RgbdPerception, create_mode
+from marcer.perception import MocapPerception, RgbdPerception, create_mode
 from marcer.perception.rgbd import classify_kind, head_camera
 from marcer.scene.spec import load_scene
 from marcer.sim.world import World
@@ -24,7 +24,6 @@ def worlds() -> Iterator[dict[str, World]]:
 
 
 def test_registry() -> None:
-    assert {"mocap", "rgbd"} <= set(MODES)
     with pytest.raises(KeyError, match="unknown perception mode"):
         create_mode("sonar")
 

@@ -13,6 +13,7 @@ from typing import Any
 import pybullet as p
 import pytest
 
+from marcer import robots
 from marcer.manipulation import Manipulator, Solution, TaskRequest
 from marcer.manipulation.solution import Segment, gripper_segment
 from marcer.ros import visual
@@ -21,7 +22,6 @@ from marcer.scene.bodies import static_boxes
 from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.spec import NAMED_COLORS, SceneSpec, load_scene, parse_scene
 from marcer.scene.state import ObjectState, WorldState
-from marcer.sim import robots
 from marcer.sim import world as sim_world
 from marcer.sim.world import World
 from tests.conftest import SCENES

@@ -8,6 +8,7 @@ from typing import Any
 
 import pytest
 
+from marcer.scene.checks import RobotFit, check_scene
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneError, load_scene, parse_scene
 from tests.conftest import SCENES
@@ -159,3 +160,15 @@ def test_missing_file_is_named(tmp_path: Path) -> None:
     with pytest.raises(SceneError, match="cannot read") as info:
         load_scene(tmp_path / "nope.yaml")
     assert "nope.yaml" in str(info.value)
+
+
+def test_the_checks_fit_the_scene_to_the_robot_they_are_given() -> None:
+    # The scene layer knows no robot: the gripper and the reach come in as a RobotFit.
+    spec = parse_scene(base())  # fits the Panda: 8 cm opening, 0.85 m reach
+    assert check_scene(spec, RobotFit(reach_m=0.85, gripper_opening_m=0.08)).objects
+    with pytest.raises(SceneError, match="wider than the gripper's 5 cm opening") as narrow:
+        check_scene(spec, RobotFit(reach_m=0.85, gripper_opening_m=0.05), file="s.yaml")
+    assert (narrow.value.entry, narrow.value.field) == ("objects[2] 'cup'", "size")
+    with pytest.raises(SceneError, match="out of the robot's reach") as short:
+        check_scene(spec, RobotFit(reach_m=0.45, gripper_opening_m=0.08))
+    assert short.value.entry == "objects[0] 'red block'" and short.value.field == "at"

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from marcer import robots
 from marcer.scene.layout import ZoneBox
 from marcer.scene.spec import load_scene
-from marcer.sim import robots
 from marcer.sim.camera import CameraSpec
 from marcer.sim.world import World
 from tests.conftest import SCENES

@@ -9,7 +9,6 @@ from marcer.errors import ErrorCode
 from marcer.language.interpreter import Interpreter
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import load_scene
-from marcer.speech.asr import BACKENDS, register
 from marcer.speech.audio import read_wav
 from marcer.speech.pipeline import Listener
 from tests.conftest import SCENES
@@ -55,12 +54,6 @@ def test_grammar_follows_a_scene_change(listener):
         assert "cheezit" in listener.asr._grammar  # noqa: SLF001
     finally:
         listener.refresh(SceneGraph(load_scene(SCENES / "blocks.yaml")))
-
-
-def test_backends_are_registered_once():
-    assert {"pocketsphinx", "whisper"} <= set(BACKENDS)
-    with pytest.raises(ValueError):
-        register("pocketsphinx")(BACKENDS["pocketsphinx"])
 
 
 @pytest.mark.slow

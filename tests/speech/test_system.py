@@ -7,7 +7,7 @@ import shutil
 import pytest
 
 from marcer.config import Settings
-from marcer.errors import ErrorCode
+from marcer.errors import ErrorCode, sentence
 from marcer.events import Audio
 from marcer.scenario.runner import Runner
 from marcer.scenario.spec import load_scenario
@@ -68,13 +68,16 @@ def test_nothing_is_heard_while_the_robot_speaks(system, speak):
     assert system.outcome.intent is None and not system.dispatcher.busy
 
 
-def test_replies_are_spoken_when_tts_is_on(tmp_path, speak):
+def test_every_reply_is_spoken_when_tts_is_on(tmp_path, speak):
+    # Speech speaks what the System tells the person, whichever part the reply came from.
     settings = Settings().model_copy(update={"speech": Settings().speech.model_copy(
         update={"tts": "wav", "tts_dir": tmp_path})})
     s = System(load_scene(SCENES / "blocks.yaml"), settings)
     try:
         s.say("hey fetch, where is the red block")
-        assert s.speech.speaker.spoken == [s.outcome.reply]
-        assert len(list(tmp_path.glob("*.wav"))) == 1
+        s.report(ErrorCode.NOT_UNDERSTOOD, sentence(ErrorCode.NOT_UNDERSTOOD))
+        assert s.speech.speaker.spoken == s.replies and len(s.replies) == 2
+        assert s.outcome.error is ErrorCode.NOT_UNDERSTOOD
+        assert len(list(tmp_path.glob("*.wav"))) == 2
     finally:
         s.close()

@@ -8,7 +8,6 @@ import pytest
 
 from marcer.speech import tts
 from marcer.speech.audio import MicGate, wav_seconds
-from marcer.speech.pipeline import SpokenReplies
 from tests.speech.conftest import needs_espeak
 
 pytestmark = needs_espeak
@@ -44,14 +43,6 @@ def test_microphone_is_muted_while_speaking(tmp_path, monkeypatch):
 def test_off_speaks_nothing(tmp_path):
     speaker = tts.Speaker("off", tmp_path)
     assert speaker.speak("Hello.") is None and not speaker.spoken
-
-
-def test_every_reply_appended_is_spoken(tmp_path):
-    speaker = tts.Speaker("wav", tmp_path)
-    replies = SpokenReplies(["before"], speaker)
-    replies.append("Done.")
-    assert replies == ["before", "Done."] and speaker.spoken == ["Done."]
-    assert len(speaker.files) == 1 and speaker.files[0].is_file()
 
 
 @pytest.mark.parametrize("mode", ["speaker"])

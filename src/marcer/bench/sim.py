@@ -6,7 +6,7 @@ import time
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.bench.scenes import random_block_scene
-from marcer.scene.checks import check_scene
+from marcer.scene.spec import checked_layout
 from marcer.system import System
 
 WARM_UP_STEP_S = 0.5
@@ -39,7 +39,7 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     metrics = []
     for n in sizes:
         spec = random_block_scene(n, seed=opts.seed + n, stack_prob=0.4)
-        layout = check_scene(spec, file=spec.name)
+        layout = checked_layout(spec, file=spec.name)
         t0 = time.perf_counter()
         system = System(spec, layout=layout)
         build_s = time.perf_counter() - t0

@@ -1,20 +1,40 @@
-"""Language backends by name: `grammar` (offline, deterministic) and `llm` (a server)."""
+"""Language backends (declared in `marcer.plugins`): each builds a rule generator from Settings.
+
+`grammar` is offline and deterministic; `llm` asks an OpenAI-compatible server. Commands,
+queries and references stay with the grammar in both.
+"""
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from typing import cast
 
 from marcer.config import Settings
 from marcer.language.interpreter import RuleParser
 from marcer.language.rulegen import draft_rule
+from marcer.plugins import LANGUAGE_BACKENDS
 
-BACKENDS = ("grammar", "llm")
+BackendFactory = Callable[[Settings], RuleParser]
+
+
+def grammar(settings: Settings) -> RuleParser:
+    """The built-in grammar's rule generator."""
+    return draft_rule
+
+
+def llm(settings: Settings) -> RuleParser:
+    """MARCER's three LLM stages on the server the settings name."""
+    if not settings.llm_base_url:
+        raise ValueError("the llm language backend needs llm_base_url (MARCER_LLM_BASE_URL)")
+    from marcer.language.llm import LlmConfig, LlmRuleGenerator
+
+    return LlmRuleGenerator(LlmConfig(settings.llm_base_url, settings.llm_model or "local"))
+
 
 def rule_parser_for(settings: Settings) -> RuleParser:
-    """The rule generator the settings ask for: the grammar, or an LLM server."""
-    if settings.language == "llm":
-        if not settings.llm_base_url:
-            raise ValueError("the llm language backend needs llm_base_url "
-                             "(MARCER_LLM_BASE_URL)")
-        from marcer.language.llm import LlmConfig, LlmRuleGenerator
-
-        return LlmRuleGenerator(LlmConfig(settings.llm_base_url, settings.llm_model or "local"))
-    return draft_rule
+    """The rule generator of the language backend the settings choose."""
+    factory = LANGUAGE_BACKENDS.load(settings.language)
+    if not callable(factory):
+        raise TypeError(f"language backend {settings.language!r}: "
+                        f"{LANGUAGE_BACKENDS[settings.language].target} is not callable")
+    return cast(BackendFactory, factory)(settings)

@@ -3,7 +3,7 @@
 Wiring, once per scene and then at each tick (what `system.py` does)::
 
     graph = SceneGraph(spec, world.layout)          # the belief, from the scene file
-    mode = create_mode("rgbd", world)               # or create_mode("mocap", world, noise_m=...)
+    mode = create_mode("rgbd", world)               # a name in marcer.plugins.PERCEPTION_MODES
     tracker = Tracker()
     tracker.seed(graph.detections())                # ids = the scene's object names
     ...
@@ -13,12 +13,11 @@ Wiring, once per scene and then at each tick (what `system.py` does)::
     graph.set_held(name_or_none)                    # from the robot's own grasp state
 """
 
-from marcer.perception.base import MODES, PerceptionMode, create_mode, register_mode
+from marcer.perception.base import PerceptionMode, create_mode
 from marcer.perception.mocap import MocapPerception
 from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline, head_camera
 from marcer.perception.tracker import Track, Tracker
 from marcer.scene.detection import Detection
 
-__all__ = ["MODES", "Detection", "MocapPerception", "PerceptionMode", "RgbdConfig",
-           "RgbdPerception", "RgbdPipeline", "Track", "Tracker", "create_mode", "head_camera",
-           "register_mode"]
+__all__ = ["Detection", "MocapPerception", "PerceptionMode", "RgbdConfig", "RgbdPerception",
+           "RgbdPipeline", "Track", "Tracker", "create_mode", "head_camera"]

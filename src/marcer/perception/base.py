@@ -3,20 +3,20 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any, ClassVar
 
-from marcer.registry import Registry
+from marcer.plugins import PERCEPTION_MODES
 from marcer.scene.detection import Detection
 
 
 class PerceptionMode(ABC):
     """A sensor pipeline: `detect()` returns what it sees now; `due()` paces it to its rate."""
 
-    name: str = ""
-    """The registry key (mocap, rgbd)."""
+    default_rate_hz: ClassVar[float]
+    """Frames per simulated second unless a setting chooses another."""
 
-    def __init__(self, rate_hz: float = 10.0):
+    def __init__(self, rate_hz: float | None = None):
+        rate_hz = self.default_rate_hz if rate_hz is None else rate_hz
         if rate_hz <= 0:
             raise ValueError("a perception rate must be positive")
         self.rate_hz = rate_hz
@@ -37,20 +37,9 @@ class PerceptionMode(ABC):
         """Release anything the mode holds (hook; nothing by default)."""
 
 
-ModeT = TypeVar("ModeT", bound=type[PerceptionMode])
-MODES: Registry[type[PerceptionMode]] = Registry("perception mode")
-"""Perception modes by name; the CLI and the System choose from these keys."""
-
-
-def register_mode(name: str) -> Callable[[ModeT], ModeT]:
-    """Register a perception mode class under a name (once)."""
-    def deco(cls: ModeT) -> ModeT:
-        MODES.add(name, cls)
-        cls.name = name
-        return cls
-    return deco
-
-
 def create_mode(name: str, *args: Any, **kwargs: Any) -> PerceptionMode:
-    """Build the perception mode registered under name (e.g. create_mode("rgbd", world))."""
-    return MODES.get(name)(*args, **kwargs)
+    """Build the perception mode declared under name in `marcer.plugins.PERCEPTION_MODES`
+    (e.g. create_mode("rgbd", world)); a KeyError names the known ones."""
+    # mypy refuses an abstract class as type[T] (python/mypy#4717); the check is at run time.
+    cls = PERCEPTION_MODES.load_class(name, PerceptionMode)  # type: ignore[type-abstract]
+    return cls(*args, **kwargs)

@@ -7,7 +7,7 @@ from typing import Protocol
 
 import numpy as np
 
-from marcer.perception.base import PerceptionMode, register_mode
+from marcer.perception.base import PerceptionMode
 from marcer.scene.detection import Detection
 from marcer.scene.layout import Layout
 from marcer.scene.state import WorldState
@@ -29,15 +29,17 @@ def _yaw_deg(q: tuple[float, float, float, float]) -> float:
     return math.degrees(math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
 
 
-@register_mode("mocap")
 class MocapPerception(PerceptionMode):
     """Reads every object's true pose from the simulator, then corrupts it like a real tracker.
 
     Markers identify objects, so each detection already carries the object's name as id.
     """
 
+    default_rate_hz = 10.0
+    """The belief changes only at perception's rate; 10 Hz keeps zone triggers within 0.1 s."""
+
     def __init__(self, world: TruthSource, *, noise_m: float = 0.0, yaw_noise_deg: float = 0.0,
-                 dropout: float = 0.0, rate_hz: float = 30.0, seed: int = 0):
+                 dropout: float = 0.0, rate_hz: float | None = None, seed: int = 0):
         super().__init__(rate_hz)
         if not 0.0 <= dropout < 1.0:
             raise ValueError("dropout must be in [0, 1)")

@@ -16,7 +16,7 @@ from typing import Protocol
 import cv2
 import numpy as np
 
-from marcer.perception.base import PerceptionMode, register_mode
+from marcer.perception.base import PerceptionMode
 from marcer.perception.segment import (
     SATURATED_COLORS,
     Plane,
@@ -391,12 +391,14 @@ def _detection(blob: _Blob, timestamp_s: float) -> Detection:
                      min(1.0, blob.n_points / 150.0), timestamp_s)
 
 
-@register_mode("rgbd")
 class RgbdPerception(PerceptionMode):
     """Renders the world's camera and runs the pipeline; detections come without ids."""
 
+    default_rate_hz = 5.0
+    """A render and the pipeline take about 0.1 s of CPU a frame."""
+
     def __init__(self, world: CameraSource, *, config: RgbdConfig | None = None,
-                 rate_hz: float = 5.0):
+                 rate_hz: float | None = None):
         super().__init__(rate_hz)
         self.world = world
         self.pipeline = RgbdPipeline(world.layout, config)

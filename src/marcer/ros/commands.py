@@ -9,6 +9,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from marcer.plugins import PERCEPTION_MODES
+
 NODES = ("speech", "rule_generator", "rule_monitor", "action_dispatcher", "scene_graph",
          "perception", "sim", "all")
 NEEDS_SCENE = {"scene_graph", "perception", "sim", "all"}
@@ -27,10 +29,10 @@ def add_parser(sub: Any, func: Callable[[argparse.Namespace], int]) -> None:
     ros.add_argument("--wav", action="append", default=[], type=Path,
                      help="speech: hear this recording (repeatable)")
     ros.add_argument("--mic", action="store_true", help="speech: listen to the microphone")
-    ros.add_argument("--perception", choices=["mocap", "rgbd"], default=None,
-                     help="perception: true poses with noise (mocap, default) or the camera's "
-                          "images through the RGB-D pipeline (rgbd)")
-    ros.add_argument("--perception-rate", type=float, default=10.0, help="Hz (perception)")
+    ros.add_argument("--perception", choices=PERCEPTION_MODES.names(), default=None,
+                     help=f"perception: {PERCEPTION_MODES.help()}")
+    ros.add_argument("--perception-rate", type=float, default=None,
+                     help="Hz (perception; default: the mode's own)")
     ros.add_argument("--name", help="the ROS node name (default: marcer_<node>)")
     ros.set_defaults(func=func)
 
@@ -54,7 +56,7 @@ def parts_for(args: argparse.Namespace) -> list[Any]:
     if node in ("perception", "all"):
         from marcer.ros.parts.perception import PerceptionPart
         parts.append(PerceptionPart(spec, args.perception or settings.perception,  # type: ignore[arg-type]
-                                    rate_hz=args.perception_rate))
+                                    rate_hz=args.perception_rate or settings.perception_rate_hz))
     if node in ("action_dispatcher", "all"):
         from marcer.ros.parts.dispatcher import DispatcherPart
         parts.append(DispatcherPart())

@@ -9,7 +9,9 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from marcer.config import LanguageName, PerceptionName
 from marcer.errors import ErrorCode
+from marcer.plugins import LANGUAGE_BACKENDS, PERCEPTION_MODES
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneError, SceneSpec, load_scene, parse_scene
 from marcer.yamlio import load_yaml
@@ -32,8 +34,8 @@ class _Model(BaseModel):
 class Options(_Model):
     """Run options; all optional."""
 
-    perception: Literal["mocap", "rgbd"] = "mocap"
-    language: Literal["grammar", "llm"] = "grammar"
+    perception: PerceptionName = PERCEPTION_MODES.default
+    language: LanguageName = LANGUAGE_BACKENDS.default
     start_time: str | None = None
     seed: int = 0
     timeout: float = Field(default=300.0, gt=0)
@@ -183,7 +185,7 @@ def load_scenario(path: str | Path) -> Scenario:
         options = Options.model_validate(raw.get("options") or {})
     except ValidationError as exc:
         err = exc.errors()[0]
-        raise ScenarioError(str(err["msg"]), file=file,
+        raise ScenarioError(str(err["msg"]).removeprefix("Value error, "), file=file,
                             field="options." + ".".join(str(x) for x in err["loc"])) from None
     steps_raw = raw.get("steps")
     if not isinstance(steps_raw, list) or not steps_raw:

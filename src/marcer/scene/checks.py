@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 from marcer.scene.layout import Layout, footprint_half_extents
 from marcer.scene.spec import (
@@ -12,9 +13,18 @@ from marcer.scene.spec import (
     SceneError,
     SceneSpec,
 )
-from marcer.sim import robots
 
 _OVERLAP_TOLERANCE_M = 0.002
+
+
+@dataclass(frozen=True)
+class RobotFit:
+    """What a scene must fit of its robot (the caller reads it from the robot's model)."""
+
+    reach_m: float
+    """Horizontal distance from the base within which objects may be placed."""
+    gripper_opening_m: float
+    """Widest object the open gripper fits around."""
 
 
 def _label(section: str, index: int, name: str) -> str:
@@ -124,8 +134,7 @@ def _check_sizes(o: ObjectSpec, entry: str, file: str, opening: float) -> None:
                          f"{opening * 100:.0f} cm opening", file=file, entry=entry, field="size")
 
 
-def _check_objects(spec: SceneSpec, layout: Layout, file: str) -> None:
-    robot = robots.get(spec.robot)
+def _check_objects(spec: SceneSpec, layout: Layout, robot: RobotFit, file: str) -> None:
     for i, o in enumerate(spec.objects):
         entry = _label("objects", i, o.name)
         p = layout.placements[o.name]
@@ -179,12 +188,9 @@ def _check_overlaps(spec: SceneSpec, layout: Layout, file: str) -> None:
                                  file=file, entry=_label("objects", i, a.name), field="at")
 
 
-def check_scene(spec: SceneSpec, file: str = "<scene>") -> Layout:
-    """Check a parsed scene as a whole and return its layout; raise SceneError if unusable."""
-    try:
-        robots.get(spec.robot)
-    except KeyError as exc:
-        raise SceneError(str(exc.args[0]), file=file, field="robot") from None
+def check_scene(spec: SceneSpec, robot: RobotFit, file: str = "<scene>") -> Layout:
+    """Check a parsed scene as a whole against its robot and return its layout; raise
+    SceneError if unusable."""
     _check_names(spec, file)
     # Surfaces first: areas and zones refer to them; then objects can be placed.
     partial = SceneSpec.model_construct(**{**dict(spec), "objects": []})
@@ -192,9 +198,8 @@ def check_scene(spec: SceneSpec, file: str = "<scene>") -> Layout:
     _check_surfaces(spec, layout, file)
     _check_references(spec, layout, file)
     # Sizes before the layout: it reads every object's extents (a [d] block has no y, z).
-    opening = robots.get(spec.robot).gripper_opening_m
     for i, o in enumerate(spec.objects):
-        _check_sizes(o, _label("objects", i, o.name), file, opening)
+        _check_sizes(o, _label("objects", i, o.name), file, robot.gripper_opening_m)
     layout = Layout(spec)
-    _check_objects(spec, layout, file)
+    _check_objects(spec, layout, robot, file)
     return layout

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from marcer.yamlio import load_yaml
+
+if TYPE_CHECKING:
+    from marcer.scene.layout import Layout
 
 NAMED_COLORS: dict[str, tuple[float, float, float]] = {
     "red": (0.85, 0.1, 0.1),
@@ -224,10 +227,21 @@ def _entry_label(raw: Any, loc: tuple[Any, ...]) -> tuple[str, str]:
     return entry, field
 
 
+def checked_layout(spec: SceneSpec, file: str = "<scene>") -> Layout:
+    """The cross-entry checks of a parsed scene against its robot (from `marcer.robots`);
+    returns the scene's layout, or raises SceneError naming the entry and field."""
+    from marcer import robots
+    from marcer.scene.checks import RobotFit, check_scene  # they need the layout, thus spec
+
+    try:
+        model = robots.get(spec.robot)
+    except KeyError as exc:
+        raise SceneError(str(exc.args[0]), file=file, field="robot") from None
+    return check_scene(spec, RobotFit(model.reach_m, model.gripper_opening_m), file=file)
+
+
 def parse_scene(raw: Any, file: str = "<scene>") -> SceneSpec:
     """Validate a parsed YAML mapping into a SceneSpec (models and cross-checks)."""
-    from marcer.scene.checks import check_scene  # the cross-entry checks need the layout
-
     if not isinstance(raw, dict):
         raise SceneError("a scene must be a mapping with surfaces and objects", file=file)
     try:
@@ -239,7 +253,7 @@ def parse_scene(raw: Any, file: str = "<scene>") -> SceneSpec:
         if err["type"] == "extra_forbidden":
             msg = "unknown field"
         raise SceneError(msg, file=file, entry=entry, field=field) from None
-    check_scene(spec, file=file)
+    checked_layout(spec, file=file)
     return spec
 
 

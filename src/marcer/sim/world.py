@@ -14,11 +14,11 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
+from marcer import robots
 from marcer.scene.bodies import static_boxes
 from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.spec import ROUND_KINDS, ObjectSpec, SceneSpec
 from marcer.scene.state import GripperState, ObjectState, WorldState
-from marcer.sim import robots
 from marcer.sim.camera import CameraImage, CameraSpec, camera_matrices
 
 TIME_STEP_S = 1.0 / 240.0

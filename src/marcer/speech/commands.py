@@ -50,8 +50,7 @@ def listen(args: argparse.Namespace) -> int:
     except (OSError, EOFError) as exc:
         print(f"marcer listen: cannot read {args.wav}: {exc}", file=sys.stderr)
         return EXIT_UNUSABLE
-    backend = args.backend or settings.speech.backend
-    listener = Listener(graph, backend, settings.wake_word, settings.speech.wake_threshold)
+    listener = Listener.for_settings(graph, settings, backend=args.backend)
     interpreter = Interpreter(graph, wake_word=settings.wake_word, rule_parser=draft_rule)
     found = listener.hear(samples, interpreter)
     out: dict[str, Any] = {"woke": False, "heard": "", "n_best": [], "intent": None,
@@ -64,7 +63,7 @@ def listen(args: argparse.Namespace) -> int:
             out["intent"] = result.to_json()["intent"]
             out["reply"] = result.reply
     out["seconds"] = round(time.perf_counter() - t0, 3)
-    out["backend"] = backend
+    out["backend"] = listener.backend
     _emit(out, args.json, _describe(out))
     return EXIT_OK if out["woke"] and out["error"] is None else EXIT_FAILED
 

@@ -1,19 +1,18 @@
 """The speech pipeline: utterances → wake word → command → n-best ASR → best interpretable.
 
 `Listener.hear(samples)` returns one `Heard` per utterance that began with the wake word.
-`SpeechPart` is what the System keeps under parts["speech"]: it runs the listener on an
-Audio event with the current scene's grammar, says the chosen text through System.say, and
-speaks every reply (when text to speech is on) with the microphone muted meanwhile.
+`SpeechPart` is the speech the System wires in: it runs the listener on an Audio event with
+the current scene's grammar, hands the chosen text to its `SpeechPorts`, and speaks every
+reply it is given (when text to speech is on) with the microphone muted meanwhile.
 """
 
 from __future__ import annotations
 
 import copy
 import time
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -22,14 +21,12 @@ from marcer.errors import ErrorCode, Failure, sentence
 from marcer.language.interpreter import Interpreter
 from marcer.language.lexicon import strip_wake_word
 from marcer.language.rulegen import draft_rule
+from marcer.plugins import SPEECH_BACKENDS
 from marcer.scene.graph import SceneGraph
 from marcer.speech.asr import Recognizer, Transcript, create
 from marcer.speech.audio import MicGate, Samples, Segment, read_wav, speech_frames
 from marcer.speech.tts import Speaker
 from marcer.speech.wakeword import WakeWordSpotter
-
-if TYPE_CHECKING:
-    from marcer.system import System
 
 MIN_COVERAGE = 0.5
 """Recognised words must span this share of the command's speech, else it is not understood."""
@@ -72,14 +69,26 @@ def interpretable(text: str, interpreter: Interpreter) -> bool:
 class Listener:
     """Wake word spotting and speech to text over one scene graph."""
 
-    def __init__(self, graph: SceneGraph, backend: str = "pocketsphinx",
+    def __init__(self, graph: SceneGraph, backend: str = SPEECH_BACKENDS.default,
                  wake_word: str = "hey fetch", wake_threshold: float = 1e-60,
                  **backend_options: Any):
         self.graph = graph
+        self.backend = backend
+        """The speech backend's name."""
         self.wake_word = " ".join(wake_word.lower().split())
         self.spotter = WakeWordSpotter(self.wake_word, wake_threshold)
         self.asr: Recognizer = create(backend, graph, wake_word=self.wake_word,
                                       **backend_options)
+
+    @classmethod
+    def for_settings(cls, graph: SceneGraph, settings: Settings,
+                     backend: str | None = None) -> Listener:
+        """The listener the settings describe (backend, wake word, threshold, the backend's
+        own options); `backend` overrides the settings' choice."""
+        sp = settings.speech
+        name = backend or sp.backend
+        options = SPEECH_BACKENDS.load_class(name, Recognizer).options(sp)
+        return cls(graph, name, settings.wake_word, sp.wake_threshold, **options)
 
     def refresh(self, graph: SceneGraph | None = None) -> None:
         """Regenerate the scene's grammar (call when objects, names or zones change)."""
@@ -140,30 +149,34 @@ class Listener:
         return list(transcript.n_best)
 
 
-class SpokenReplies(list[str]):
-    """The System's reply list: every reply appended is also spoken."""
+class SpeechPorts(Protocol):
+    """What speech needs of the system it serves (the System is one)."""
 
-    def __init__(self, items: Iterable[str], speaker: Speaker):
-        super().__init__(items)
-        self.speaker = speaker
+    @property
+    def graph(self) -> SceneGraph:
+        """The belief whose vocabulary the recogniser expects."""
 
-    def append(self, text: str) -> None:
-        """Record the reply and speak it."""
-        super().append(text)
-        self.speaker.speak(text)
+    @property
+    def interpreter(self) -> Interpreter:
+        """Tells which hypothesis is interpretable now, without changing its state."""
+
+    def say(self, text: str) -> object:
+        """Act on the words chosen from what was heard."""
+
+    def report(self, error: ErrorCode, reply: str) -> None:
+        """Tell the person about speech that led to no utterance (it was not understood)."""
 
 
 class SpeechPart:
-    """Speech for one System: Audio events in, System.say out, replies spoken."""
+    """Speech for one system: Audio events in, the chosen words to its ports, replies spoken."""
 
-    def __init__(self, system: System, settings: Settings | None = None):
-        self.system = system
-        self.settings = settings or system.settings
+    def __init__(self, ports: SpeechPorts, settings: Settings):
+        self.ports = ports
+        self.settings = settings
         sp = self.settings.speech
         self.gate = MicGate()
         out_dir = sp.tts_dir or (self.settings.data_dir / "speech")
         self.speaker = Speaker(sp.tts, out_dir, self.gate, voice=sp.voice)
-        system.replies = SpokenReplies(system.replies, self.speaker)
         self._listener: Listener | None = None
         self.heard: list[Heard] = []
         """Every woken utterance so far."""
@@ -174,12 +187,7 @@ class SpeechPart:
     def listener(self) -> Listener:
         """The wake word and recogniser, built on first use."""
         if self._listener is None:
-            sp = self.settings.speech
-            options: dict[str, Any] = {}
-            if sp.backend == "whisper" and sp.whisper_model:
-                options["model_path"] = sp.whisper_model
-            self._listener = Listener(self.system.graph, sp.backend, self.settings.wake_word,
-                                      sp.wake_threshold, **options)
+            self._listener = Listener.for_settings(self.ports.graph, self.settings)
         return self._listener
 
     def on_audio(self, path: str | Path) -> list[Heard]:
@@ -188,18 +196,15 @@ class SpeechPart:
         if self.gate.muted:
             return []  # the robot is speaking: never hear itself
         samples = read_wav(path)
-        found = self.listener.hear(samples, self.system.interpreter)
+        found = self.listener.hear(samples, self.ports.interpreter)
         for heard in found:
             self.heard.append(heard)
             if heard.chosen is not None:
-                self.system.say(heard.chosen)
+                self.ports.say(heard.chosen)
             else:
-                self._not_understood()
+                self.ports.report(ErrorCode.NOT_UNDERSTOOD, sentence(ErrorCode.NOT_UNDERSTOOD))
         return found
 
-    def _not_understood(self) -> None:
-        from marcer.system import Outcome
-
-        reply = sentence(ErrorCode.NOT_UNDERSTOOD)
-        self.system.outcome = Outcome(error=ErrorCode.NOT_UNDERSTOOD, reply=reply)
-        self.system.replies.append(reply)
+    def speak(self, reply: str) -> None:
+        """Speak one reply (nothing when text to speech is off)."""
+        self.speaker.speak(reply)

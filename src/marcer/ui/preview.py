@@ -11,8 +11,8 @@ import viser
 import yourdfpy
 from viser.extras import ViserUrdf
 
+from marcer import robots
 from marcer.manipulation.solution import Solution
-from marcer.sim import robots
 from marcer.system import System
 from marcer.ui.scene_view import load_urdf, urdf_path
 

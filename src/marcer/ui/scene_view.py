@@ -17,9 +17,9 @@ import viser
 import yourdfpy
 from viser.extras import ViserUrdf
 
+from marcer import robots
 from marcer.scene.layout import ZoneBox
 from marcer.scene.spec import ROUND_KINDS
-from marcer.sim import robots
 from marcer.system import System
 
 ZONE_RGB = (50, 115, 255)

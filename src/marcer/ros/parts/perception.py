@@ -13,6 +13,7 @@ import time
 from typing import Any
 
 from marcer.perception import Tracker, create_mode
+from marcer.plugins import PERCEPTION_MODES
 from marcer.ros import names
 from marcer.ros.codec import detection_to_wire, state_from_wire
 from marcer.ros.env import rospy, sensor_msgs
@@ -60,19 +61,22 @@ class PerceptionPart(Part):
 
     name = "perception"
 
-    def __init__(self, spec: SceneSpec, mode: str = "mocap", rate_hz: float = 10.0,
-                 noise_m: float = 0.0):
-        self.rate_hz = rate_hz
+    def __init__(self, spec: SceneSpec, mode: str = PERCEPTION_MODES.default,
+                 rate_hz: float | None = None, noise_m: float = 0.0):
         layout = Layout(spec)
         self.feed = SimFeed(layout)
         self.camera: CameraFeed | None = None
+        # Each mode reads its own feed here: a new mode needs its topics wired in this node.
         if mode == "rgbd":
             self.camera = CameraFeed(layout)
-            self.mode = create_mode("rgbd", self.camera, rate_hz=camera.CAMERA_HZ)
+            self.mode = create_mode(mode, self.camera, rate_hz=camera.CAMERA_HZ)
+            self.rate_hz = 2 * camera.CAMERA_HZ  # look for a new image twice a camera frame
         elif mode == "mocap":
-            self.mode = create_mode("mocap", self.feed, rate_hz=rate_hz, noise_m=noise_m)
+            self.mode = create_mode(mode, self.feed, rate_hz=rate_hz, noise_m=noise_m)
+            self.rate_hz = self.mode.rate_hz  # a frame each step
         else:
-            raise ValueError(f"perception mode {mode!r} does not run over ROS (mocap or rgbd)")
+            PERCEPTION_MODES.check(mode)  # an unknown name: the message lists the known ones
+            raise ValueError(f"perception mode {mode!r} has no feed in the ROS perception node")
         self.tracker = Tracker()
         self.tracker.seed(SceneGraph(spec, layout).detections())
         self.lock = threading.Lock()

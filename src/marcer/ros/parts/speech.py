@@ -94,9 +94,7 @@ class SpeechInputPart(Part):
             from marcer.speech.pipeline import Listener
 
             assert self.mirror.graph is not None
-            s = self.settings
-            self._listener = Listener(self.mirror.graph, s.speech.backend, s.wake_word,
-                                      s.speech.wake_threshold)
+            self._listener = Listener.for_settings(self.mirror.graph, self.settings)
         return self._listener
 
     def _hear(self, listener: Any, samples: Any) -> None:

@@ -1,4 +1,5 @@
-"""Robot models by key: joints, limits, end effector, gripper. Pure data, no simulator."""
+"""Robot models by key: joints, limits, end effector, gripper, reach. Pure data: the scene
+file names one, and the simulator, the interface and ROS build from it."""
 
 from __future__ import annotations
 

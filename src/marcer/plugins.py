@@ -1,0 +1,36 @@
+"""The extension points' names: perception modes, speech backends and language backends.
+
+Each name maps to where its implementation lives ("package.module:attribute"), imported at
+its first use, as ROS pluginlib and Python entry points do. The CLI's choices, the settings,
+ROS options and scenario files check a name here without loading the simulator, the camera
+pipeline or the audio libraries, and the core names an edge's implementation without
+importing it (tests/test_layers.py checks imports; tests/test_plugins.py that every target
+loads and has the right type). Planner engines (`planning.engines.ENGINES`), task types
+(`manipulation.tasks.TaskFactory`) and robots (`robots`) are cheap to build and register
+the objects themselves.
+"""
+
+from __future__ import annotations
+
+from marcer.registry import Plugins
+
+PERCEPTION_MODES = Plugins("perception mode", default="mocap")
+"""`perception.PerceptionMode` subclasses; each class carries its default rate."""
+PERCEPTION_MODES.declare("mocap", "marcer.perception.mocap:MocapPerception",
+                         "true poses with noise (the motion-capture stand-in)")
+PERCEPTION_MODES.declare("rgbd", "marcer.perception.rgbd:RgbdPerception",
+                         "the head camera's images through the RGB-D pipeline")
+
+SPEECH_BACKENDS = Plugins("speech backend", default="pocketsphinx")
+"""`speech.asr.Recognizer` subclasses."""
+SPEECH_BACKENDS.declare("pocketsphinx", "marcer.speech.asr:PocketsphinxRecognizer",
+                        "a grammar of the current scene (offline)")
+SPEECH_BACKENDS.declare("whisper", "marcer.speech.asr:WhisperRecognizer",
+                        "faster-whisper tiny.en with a vocabulary prompt (offline)")
+
+LANGUAGE_BACKENDS = Plugins("language backend", default="grammar")
+"""Rule generators: each target takes the Settings and returns a `RuleParser`."""
+LANGUAGE_BACKENDS.declare("grammar", "marcer.language.backends:grammar",
+                          "the built-in grammar (offline, deterministic)")
+LANGUAGE_BACKENDS.declare("llm", "marcer.language.backends:llm",
+                          "an OpenAI-compatible server (llm_base_url) drafts rules")
