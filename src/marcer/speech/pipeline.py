@@ -164,7 +164,7 @@ class SpeechPorts(Protocol):
         """Act on the words chosen from what was heard."""
 
     def report(self, error: ErrorCode, reply: str) -> None:
-        """Tell the person about speech that led to no utterance (it was not understood)."""
+        """Make an error the outcome and tell the person (speech heard but not understood)."""
 
 
 class SpeechPart:
