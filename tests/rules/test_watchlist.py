@@ -19,7 +19,7 @@ from marcer.rules import (
     ZoneTimeTrigger,
     ZoneTrigger,
 )
-from marcer.rules import monitor as monitor_module
+from marcer.rules import ticking as ticking_module
 from marcer.rules.timers import RuleState, SceneView, Watchlist, day_seconds, due
 from marcer.scene.graph import SceneGraph
 from tests.rules.conftest import put
@@ -96,7 +96,7 @@ def test_a_tick_looks_only_at_rules_that_can_fire(kitchen: SceneGraph,
         looked.append(repr(trig))
         return due(trig, st, t, view)
 
-    monkeypatch.setattr(monitor_module, "due", counting_due)
+    monkeypatch.setattr(ticking_module, "due", counting_due)  # the tick lives in ticking.py
     now = datetime(2026, 12, 14, 8, 0)
     m.tick(0.0, now, kitchen)
     assert len(looked) == 1000  # the first look: every timer is set, every zone baselined

@@ -13,10 +13,11 @@ from marcer.rules.model import (
     default_repeat,
     trigger_from_json,
 )
-from marcer.rules.monitor import Firing, RuleMonitor
+from marcer.rules.monitor import RuleMonitor
 from marcer.rules.program import RunResult, condition_holds, run
 from marcer.rules.sandbox import API, Program, UnsafeRuleError, check, validate
 from marcer.rules.store import RuleStore, StoreError, default_path
+from marcer.rules.ticking import Firing
 from marcer.rules.timers import RuleState, day_seconds
 
 __all__ = ["API", "EventKind", "Firing", "NoTrigger", "Program", "Repeat", "Rule", "RuleEvent",
