@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from marcer.bench.perception import match
+from marcer.language.spatial import PersonView
 from marcer.perception import RgbdPerception, Tracker
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import load_scene
@@ -37,4 +38,4 @@ def test_twins_keep_their_ids_through_100_frames_of_motion() -> None:
         assert graph.object("red block 2").position[1] < -0.2
         assert graph.support_of("red block 1") == "table"
         # Now red block 2 is on the person's left.
-        assert graph.leftmost(graph.objects(color="red")) == "red block 2"
+        assert PersonView(graph).extreme("leftmost", graph.objects(color="red")) == "red block 2"

@@ -122,35 +122,6 @@ def test_zone_height_matters() -> None:
     assert g.objects_in("low") == ["cheezit"]
 
 
-def test_person_relative_relations_on_twins() -> None:
-    g = _graph("twins")
-    # The person stands at +x facing the robot: their left is -y.
-    assert g.left_of("red block 1", "red block 2")
-    assert g.right_of("red block 2", "red block 1")
-    assert not g.left_of("red block 2", "red block 1")
-    assert g.leftmost() == "red block 1"
-    assert g.rightmost() == "red block 2"
-    assert g.farther("big green block", "small green block")
-    assert g.closer("yellow block", "big green block")
-    assert g.farthest() == "big green block"
-    assert g.closest(["big green block", "red block 1", "yellow block"]) == "yellow block"
-    assert g.higher("big green block", "small green block")
-    assert g.lower("small green block", "big green block")
-    assert g.highest() == "big green block" and g.lowest() == "small green block"
-    reds = g.objects(color="red")
-    assert reds == ["red block 1", "red block 2"]
-    assert g.leftmost(reds) == "red block 1"
-
-
-def test_person_on_the_other_side_flips_left_and_right() -> None:
-    raw = load_scene(SCENES / "twins.yaml").model_dump()
-    raw["user"] = {"position": [0.55, -1.0]}  # beside the table at -y, facing the robot
-    g = SceneGraph(parse_scene(raw))
-    # Facing mostly +y, the person's left points mostly to -x (toward the robot).
-    assert g.left_of("big green block", "small green block")
-    assert g.closer("red block 1", "red block 2")
-
-
 def test_object_filters() -> None:
     g = _graph("twins")
     assert g.objects(color="green", size="big") == ["big green block"]

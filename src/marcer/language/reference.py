@@ -25,6 +25,7 @@ from marcer.language.lexicon import (
     RELATIONS,
     SIZE_WORDS,
 )
+from marcer.language.spatial import PersonView
 from marcer.scene.graph import SceneGraph
 
 NEAR_M = 0.15
@@ -225,6 +226,7 @@ class Resolver:
     def __init__(self, graph: SceneGraph, context: Context | None = None):
         self.graph = graph
         self.context = context or Context()
+        self.view = PersonView(graph)
 
     def candidates(self, phrase: Phrase, inherit_kind: str | None = None) -> list[str]:
         """Every object the phrase could mean (absolute filters, then relative ones)."""
@@ -232,7 +234,7 @@ class Resolver:
         if not found and inherit_kind and not phrase.kind:
             found = self._candidates(phrase, None)  # "the orange one" need not be a block
         if phrase.ordinal and len(found) >= phrase.ordinal:
-            order = sorted(found, key=lambda n: -self.graph.person_frame(n)[0])
+            order = sorted(found, key=lambda n: -self.view.frame(n)[0])
             if " right" in f" {phrase.text}":
                 order.reverse()
             found = [order[phrase.ordinal - 1]]
@@ -279,9 +281,9 @@ class Resolver:
             order = sorted(names, key=lambda n: math.hypot(*self.graph.object(n).position[:2]))
             return [order[0] if ext == "robot_closest" else order[-1]]
         if ext == "middle":
-            order = sorted(names, key=lambda n: self.graph.person_frame(n)[0])
+            order = sorted(names, key=lambda n: self.view.frame(n)[0])
             return [order[len(order) // 2]]
-        pick = getattr(self.graph, ext)(names)
+        pick = self.view.extreme(ext, names)
         if pick is None:
             return []
         if ext in ("highest", "lowest"):
@@ -290,9 +292,9 @@ class Resolver:
         if ext not in ("leftmost", "rightmost"):
             return [pick]
         axis = 0
-        key = self.graph.person_frame(pick)[axis]
+        key = self.view.frame(pick)[axis]
         # Two stacks side by side: "the left stack" keeps both blocks of the left one.
-        return [n for n in names if abs(self.graph.person_frame(n)[axis] - key) < TIE_M]
+        return [n for n in names if abs(self.view.frame(n)[axis] - key) < TIE_M]
 
     def _related(self, names: list[str], relation: str, other: Phrase) -> list[str]:
         g = self.graph
@@ -312,8 +314,7 @@ class Resolver:
                 return []
             order = sorted(pool, key=lambda n: min(self._dist(n, r) for r in refs))
             return [order[0] if relation == "nearest_to" else order[-1]]
-        test = getattr(g, relation)
-        return [n for n in names if any(r != n and test(n, r) for r in refs)]
+        return [n for n in names if any(r != n and self.view.holds(relation, n, r) for r in refs)]
 
     def _dist(self, a: str, b: str) -> float:
         if b not in self.graph.objects():
@@ -390,17 +391,16 @@ class Resolver:
 
     def describe_choice(self, names: list[str]) -> list[str]:
         """Short descriptions that tell the candidates apart, as the person sees them."""
-        g = self.graph
         if len(names) == 2:
             a, b = names
-            pa, pb = g.person_frame(a), g.person_frame(b)
+            pa, pb = self.view.frame(a), self.view.frame(b)
             if abs(pa[0] - pb[0]) > 0.04:
                 return (["the one on the left", "the one on the right"] if pa[0] > pb[0]
                         else ["the one on the right", "the one on the left"])
             if abs(pa[1] - pb[1]) > 0.04:
                 return (["the one at the back", "the one at the front"] if pa[1] > pb[1]
                         else ["the one at the front", "the one at the back"])
-        order = sorted(names, key=lambda n: -g.person_frame(n)[0])
+        order = sorted(names, key=lambda n: -self.view.frame(n)[0])
         pos = {n: i for i, n in enumerate(order)}
         last = len(order) - 1
         return ["the one on the left" if pos[n] == 0 else "the one on the right"

@@ -20,8 +20,7 @@ their neighbours, so a frame of a still scene costs little at any size.
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -32,8 +31,6 @@ from marcer.scene.layout import Layout, Region, ZoneBox
 from marcer.scene.spec import SceneSpec, Vec2, Vec3
 
 GRIPPER = "gripper"
-SPATIAL_MARGIN_M = 0.01
-"""How much farther left (right, ...) one object must be than another for the relation to hold."""
 BIG_WORDS = frozenset({"big", "large", "bigger", "larger", "biggest", "largest"})
 SMALL_WORDS = frozenset({"small", "little", "smaller", "smallest", "tiny"})
 
@@ -76,11 +73,6 @@ class SceneGraph:
         self.time_s = 0.0
         self.stale = False
         """Whether perception has sent no frame for a while: poses may be old (see System)."""
-        ux, uy = spec.user.position
-        norm = math.hypot(ux, uy)
-        # The person faces the robot (at the origin); their left is the facing turned +90 deg.
-        self._facing = (-ux / norm, -uy / norm) if norm > 1e-9 else (1.0, 0.0)
-        self._left = (-self._facing[1], self._facing[0])
         self._build_static()
         for zone in self.layout.zones.values():
             self._add_zone_node(zone)
@@ -308,75 +300,6 @@ class SceneGraph:
         if size is not None and found:
             found = _by_size(found, size)
         return sorted(o.name for o in found)
-
-    # -- spatial relations as the person sees them ---------------------------------------------
-    def person_frame(self, name: str) -> tuple[float, float, float]:
-        """An object's (left, far, up) coordinates from the person: metres to their left,
-        ahead of them, and above the floor of the work surface."""
-        return self.person_coords(*self.object(name).position)
-
-    def person_coords(self, x: float, y: float, z: float = 0.0) -> tuple[float, float, float]:
-        """A world point's (left, far, up) coordinates from the person."""
-        ux, uy = self.spec.user.position
-        dx, dy = x - ux, y - uy
-        return (dx * self._left[0] + dy * self._left[1],
-                dx * self._facing[0] + dy * self._facing[1], z)
-
-    def _cmp(self, a: str, b: str, axis: int, sign: float) -> bool:
-        pa, pb = self.person_frame(a), self.person_frame(b)
-        return sign * (pa[axis] - pb[axis]) > SPATIAL_MARGIN_M
-
-    def left_of(self, a: str, b: str) -> bool:
-        """a is to the person's left of b."""
-        return self._cmp(a, b, 0, 1.0)
-
-    def right_of(self, a: str, b: str) -> bool:
-        """a is to the person's right of b."""
-        return self._cmp(a, b, 0, -1.0)
-
-    def farther(self, a: str, b: str) -> bool:
-        """a is farther from the person than b."""
-        return self._cmp(a, b, 1, 1.0)
-
-    def closer(self, a: str, b: str) -> bool:
-        """a is closer to the person than b."""
-        return self._cmp(a, b, 1, -1.0)
-
-    def higher(self, a: str, b: str) -> bool:
-        """a is higher than b."""
-        return self._cmp(a, b, 2, 1.0)
-
-    def lower(self, a: str, b: str) -> bool:
-        """a is lower than b."""
-        return self._cmp(a, b, 2, -1.0)
-
-    def _extreme(self, names: Iterable[str] | None, key: Callable[[str], float]) -> str | None:
-        pool = list(self._objects) if names is None else list(names)
-        return max(pool, key=key) if pool else None
-
-    def leftmost(self, names: Iterable[str] | None = None) -> str | None:
-        """The object farthest to the person's left (among names, default all)."""
-        return self._extreme(names, lambda n: self.person_frame(n)[0])
-
-    def rightmost(self, names: Iterable[str] | None = None) -> str | None:
-        """The object farthest to the person's right."""
-        return self._extreme(names, lambda n: -self.person_frame(n)[0])
-
-    def farthest(self, names: Iterable[str] | None = None) -> str | None:
-        """The object farthest from the person."""
-        return self._extreme(names, lambda n: self.person_frame(n)[1])
-
-    def closest(self, names: Iterable[str] | None = None) -> str | None:
-        """The object closest to the person."""
-        return self._extreme(names, lambda n: -self.person_frame(n)[1])
-
-    def highest(self, names: Iterable[str] | None = None) -> str | None:
-        """The highest object."""
-        return self._extreme(names, lambda n: self.person_frame(n)[2])
-
-    def lowest(self, names: Iterable[str] | None = None) -> str | None:
-        """The lowest object."""
-        return self._extreme(names, lambda n: -self.person_frame(n)[2])
 
     # -- out ------------------------------------------------------------------------------
     def edges(self, relation: str | None = None) -> list[tuple[str, str, str]]:

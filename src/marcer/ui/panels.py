@@ -21,9 +21,9 @@ from PIL import Image
 
 from marcer.errors import sentence
 from marcer.events import Approve, Audio, Execute, RequireExecute, Say
-from marcer.scene.draw import draw_graph
 from marcer.scene.graph import SceneGraph
 from marcer.system import System
+from marcer.ui.graph_png import draw_graph
 from marcer.ui.microphone import (
     MIC_FILENAME,
     UPLOAD_LABEL,

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from marcer.scene.draw import COLORS, draw_graph, layout_positions
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import load_scene
+from marcer.ui.graph_png import COLORS, draw_graph, layout_positions
 from tests.conftest import SCENES
 
 

@@ -2,6 +2,8 @@
 
 Nodes are laid out as the person sees the scene: their left on the left, surfaces at
 the bottom, zones and areas above them, objects stacked by how they rest, the gripper on top.
+The interface's graph panel shows it. It lives with the interface, which may read the
+person's frame from the language layer (the scene layer, below language, may not).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ matplotlib.use("Agg")  # files only: no display, no GUI toolkit
 import matplotlib.pyplot as plt  # noqa: E402
 import networkx as nx  # noqa: E402
 
+from marcer.language.spatial import PersonView  # noqa: E402
 from marcer.scene.graph import GRIPPER, SceneGraph  # noqa: E402
 
 COLORS = {"surface": "#8b5a2b", "zone": "#3a7bff", "object": "#3cb44b", "gripper": "#8c8c8c"}
@@ -22,7 +25,7 @@ MIN_GAP = 0.9
 """Smallest horizontal distance between two nodes of one row (plot units)."""
 
 
-def _lateral(graph: SceneGraph, name: str) -> float:
+def _lateral(graph: SceneGraph, view: PersonView, name: str) -> float:
     """How far to the person's right a node is (m): the x of the plot."""
     if name in graph.zones:
         x, y = graph.zones[name].center
@@ -33,8 +36,8 @@ def _lateral(graph: SceneGraph, name: str) -> float:
     elif name == GRIPPER:
         return 0.0
     else:
-        return -graph.person_frame(name)[0]
-    return -graph.person_coords(x, y)[0]
+        return -view.frame(name)[0]
+    return -view.coords(x, y)[0]
 
 
 def _level(graph: SceneGraph, name: str) -> int:
@@ -58,8 +61,10 @@ def _level(graph: SceneGraph, name: str) -> int:
 def layout_positions(graph: SceneGraph) -> dict[str, tuple[float, float]]:
     """Plot coordinates of every node: x from the person's view, y by level, spread apart."""
     rows: dict[int, list[tuple[float, str]]] = {}
+    view = PersonView(graph)
     for name in graph.g.nodes:
-        rows.setdefault(_level(graph, name), []).append((_lateral(graph, name) * 8.0, name))
+        rows.setdefault(_level(graph, name), []).append((_lateral(graph, view, name) * 8.0,
+                                                         name))
     pos: dict[str, tuple[float, float]] = {}
     for level, items in rows.items():
         items.sort()
