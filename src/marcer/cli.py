@@ -160,18 +160,29 @@ def cmd_demo(args: argparse.Namespace) -> int:
     except SceneError as exc:
         err.print(f"marcer demo: {exc}", highlight=False)
         return EXIT_UNUSABLE
-    return serve(spec, _scenario_settings(args), host=args.host, port=args.port,
-                 speed=args.speed)
+    settings = _scenario_settings(args)
+    if args.log_file is None:
+        _demo_log(settings, args.log_level)
+    return serve(spec, settings, host=args.host, port=args.port, speed=args.speed)
+
+
+def _demo_log(settings: Settings, level: str | None) -> None:
+    """The demo keeps a log file beside the rule store; without one it still runs."""
+    from marcer import logs
+    from marcer.rules.store import default_path
+
+    path = default_path(settings).parent / logs.FILENAME
+    try:
+        logs.add_file(path, level)
+    except OSError as exc:
+        err.print(f"marcer demo: no log file: cannot write {path}: {exc.strerror}",
+                  highlight=False, soft_wrap=True)
+        return
+    err.print(f"The log is in {path}", highlight=False, soft_wrap=True)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """Plan a goal over a scene, or a PDDL domain / problem pair."""
-    import logging
-
-    # The planner's choice and every Fast Downward call, with its time, go to stderr.
-    if not logging.getLogger().handlers:
-        logging.basicConfig(format="%(levelname)s %(name)s: %(message)s")
-    logging.getLogger("marcer.planning").setLevel(logging.INFO)
     if args.domain or args.problem:
         # A bare PDDL pair needs only the engines: no scene models to import.
         from marcer.planning.pairs import plan_files
@@ -301,6 +312,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     from marcer.bench import SUITES
 
     parser = argparse.ArgumentParser(prog="marcer", description=__doc__)
+    add_log_options(parser)
     sub = parser.add_subparsers(dest="command", required=True)
 
     scene = sub.add_parser("scene", help="check or render scene files").add_subparsers(
@@ -321,6 +333,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         p.add_argument("--json", action="store_true", help="one JSON object per run on stdout")
         p.add_argument("--perception", choices=["mocap", "rgbd"])
         p.add_argument("--language", choices=["grammar", "llm"])
+        add_log_options(p, top=False)
 
     scenario = sub.add_parser("scenario", help="run scenario files").add_subparsers(
         dest="scenario_command", required=True)
@@ -358,7 +371,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     plan.add_argument("--timeout", type=float, default=60.0, help="seconds")
     plan.add_argument("--pddl-out", metavar="DIR", help="write domain.pddl and problem.pddl")
     plan.add_argument("--json", action="store_true")
-    plan.set_defaults(func=cmd_plan)
+    # The planner's choice and every Fast Downward call, with its time, go to stderr.
+    plan.set_defaults(func=cmd_plan, stderr_log_level="info")
 
     interp = sub.add_parser("interpret", help="what utterances mean over a scene (no motion)")
     interp.add_argument("--scene", required=True)
@@ -405,18 +419,54 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def add_log_options(parser: argparse.ArgumentParser, top: bool = True) -> None:
+    """--log-level and --log-file: before the command they hold for every command; the
+    commands that run the robot take them after their name too (top=False)."""
+    from marcer import logs
+
+    # After the command name, an option not given must not undo the same one given before.
+    kw: dict[str, Any] = {} if top else {"default": argparse.SUPPRESS}
+    parser.add_argument("--log-level", choices=list(logs.LEVELS),
+                        help=f"what to log (default: {logs.STDERR_LEVEL} on stderr, "
+                             f"{logs.FILE_LEVEL} in a log file)", **kw)
+    parser.add_argument("--log-file", metavar="FILE",
+                        help="also append the log to FILE, timestamped (the demo writes "
+                             f"{logs.FILENAME} beside the rule store unless given one)", **kw)
+    if top:
+        parser.set_defaults(stderr_log_level=logs.STDERR_LEVEL)
+
+
+def _command(argv: Sequence[str]) -> str:
+    """The command word: the first word that is not a top-level option or its value."""
+    top = argparse.ArgumentParser(add_help=False, allow_abbrev=False, exit_on_error=False)
+    add_log_options(top)
+    try:
+        _, rest = top.parse_known_args(argv)
+    except argparse.ArgumentError:
+        return ""  # a bad --log-level: the full parser says what is wrong
+    return next((a for a in rest if not a.startswith("-")), "")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `marcer` command."""
+    from marcer import logs
+
     argv = sys.argv[1:] if argv is None else list(argv)
-    # The top level has no options but --help, so the first other word is the command.
-    command = next((a for a in argv if not a.startswith("-")), "")
-    args = build_parser(command).parse_args(argv)
+    args = build_parser(_command(argv)).parse_args(argv)
     func: Callable[[argparse.Namespace], int] = args.func
+    try:
+        logs.configure(args.log_level, args.log_file, args.stderr_log_level)
+    except OSError as exc:
+        err.print(f"marcer: cannot write the log file {args.log_file}: {exc.strerror}",
+                  highlight=False, soft_wrap=True)
+        return EXIT_UNUSABLE
     try:
         return func(args)
     except KeyboardInterrupt:
         err.print("interrupted")
         return 130
+    finally:
+        logs.reset()
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ are ports given by system.py.
 from __future__ import annotations
 
 import itertools
+import logging
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -27,6 +28,8 @@ from marcer.planning.goals import Goal, Literal
 from marcer.planning.planner import DEFAULT_TIMEOUT_S, PlanStep, plan_goal
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import CONTAINER_KINDS
+
+log = logging.getLogger("marcer.dispatch")
 
 
 class Motion(Protocol):
@@ -97,7 +100,7 @@ class ActionDispatcher:
         self.ports = ports
         self.plan_retries, self.max_replans = plan_retries, max_replans
         self.pick_attempts, self.settle_s = pick_attempts, settle_s
-        self.state = State.IDLE
+        self._state = State.IDLE
         self.jobs: deque[Job] = deque()
         self.job: Job | None = None
         self.action: Action | None = None
@@ -111,11 +114,26 @@ class ActionDispatcher:
         """Show each motion plan and wait for execute() before moving (MARCER's AR preview)."""
         self._planned: object | None = None
 
+    @property
+    def state(self) -> State:
+        """Where the state machine is (every change is logged at DEBUG)."""
+        return self._state
+
+    @state.setter
+    def state(self, new: State) -> None:
+        if new is not self._state:
+            job = self.job.id if self.job else 0
+            log.debug("job %d: %s -> %s %s", job, self._state, new, self._label(),
+                      extra={"job": job, "state": new})
+        self._state = new
+
     # -- inputs ---------------------------------------------------------------------------
     def submit(self, actions: list[Action], source: str = "command") -> int:
         """Queue an action list; returns its job id (reported back in Feedback.action)."""
         job = Job(next(self._ids), source, deque(actions), total=len(actions))
         self.jobs.append(job)
+        log.info("job %d queued from %s: %s", job.id, source, "; ".join(map(str, actions)),
+                 extra={"job": job.id})
         return job.id
 
     def execute(self) -> bool:
@@ -128,6 +146,9 @@ class ActionDispatcher:
 
     def stop(self) -> None:
         """Preempt: halt the arm safely now and drop everything queued."""
+        if self.busy:
+            log.info("stop: preempting job %d and dropping %d queued",
+                     self.job.id if self.job else 0, len(self.jobs))
         self.jobs.clear()
         self._planned = None
         if self.state is State.EXECUTING:
@@ -183,6 +204,8 @@ class ActionDispatcher:
             return
         problem = self._constraint_violation(self.action)
         if problem:
+            log.info("job %d refuses %s: %s", job.id, self.action, _told(problem),
+                     extra={"job": job.id, "code": problem.code})
             self._fail(problem)
             return
         self._publish(State.PLANNING, message=progress_sentence(self.action.op,
@@ -203,9 +226,14 @@ class ActionDispatcher:
 
     def _finish(self, failure: Failure | None) -> None:
         job = self.job
+        self.state = State.IDLE  # first, so its log line still names the job
         self.job, self.action = None, None
-        self.state = State.IDLE
         job_id = job.id if job else 0
+        if failure is None:
+            log.info("job %d done", job_id, extra={"job": job_id})
+        else:
+            log.info("job %d stops: %s", job_id, _told(failure),
+                     extra={"job": job_id, "code": failure.code})
         if failure is None:
             self.ports.publish(Feedback(State.IDLE, "", 1.0, message="Done.", done=True,
                                         job=job_id))
@@ -223,6 +251,8 @@ class ActionDispatcher:
             self._finish(plan.failure)
             return
         steps = [_primitive(s) for s in plan.steps]
+        log.info("job %d: task plan of %d steps for %s: %s", job.id, len(steps), job.goal,
+                 "; ".join(map(str, steps)), extra={"job": job.id})
         job.pending = deque(steps) + job.pending
         job.total = job.done_count + len(job.pending)
         self._next_action()
@@ -232,6 +262,9 @@ class ActionDispatcher:
         assert job is not None
         if job.goal is not None and job.replans < self.max_replans:
             job.replans += 1
+            log.info("job %d: replanning the goal from what is seen now (%d of %d) after %s",
+                     job.id, job.replans, self.max_replans, _told(failure),
+                     extra={"job": job.id, "code": failure.code})
             self.ports.perceive()
             job.pending = deque()
             self._plan_goal(job)
@@ -258,6 +291,8 @@ class ActionDispatcher:
         result = self.ports.motion.plan(self.action, self.ports.graph, self._attempt)
         if isinstance(result, Failure):
             self._attempt += 1
+            log.info("%s: no motion plan, attempt %d of %d: %s", self.action, self._attempt,
+                     self.plan_retries + 1, _told(result), extra={"code": result.code})
             if self._attempt > self.plan_retries:
                 self._fail(result)
             return
@@ -271,6 +306,7 @@ class ActionDispatcher:
 
     def _start(self, solution: object) -> None:
         assert self.action is not None and self.job is not None
+        log.info("job %d executes %s", self.job.id, self.action, extra={"job": self.job.id})
         self.ports.motion.start(solution)
         self.job.moved = True
         self._publish(State.EXECUTING, message=progress_sentence(self.action.op,
@@ -334,12 +370,16 @@ class ActionDispatcher:
                 self._attempt < self.plan_retries and failure.code is not ErrorCode.VERIFY_FAILED:
             # Still holding it: try to place again, at another free spot.
             self._attempt += 1
+            log.info("job %d recovers from %s: placing again elsewhere", job.id,
+                     _told(failure), extra={"job": job.id, "code": failure.code})
             self._publish(State.RECOVERY, error=failure.code, what=failure.what)
             self.state = State.PLANNING
             return
         if action is not None and action.op == "pick" and failure.code is ErrorCode.GRASP_FAILED \
                 and held is None and self._exec_attempts + 1 < self.pick_attempts:
             self._exec_attempts += 1
+            log.info("job %d recovers from %s: looking again and picking again", job.id,
+                     _told(failure), extra={"job": job.id, "code": failure.code})
             self.ports.perceive()
             self._attempt = 0
             self._publish(State.RECOVERY, error=failure.code, what=failure.what)
@@ -359,12 +399,19 @@ class ActionDispatcher:
                 self.action is not None and self.action.op == "ready"):
             self._finish(job.failure or failure)
             return
+        log.info("job %d recovers from %s: back to the ready pose", job.id, _told(failure),
+                 extra={"job": job.id, "code": failure.code})
         self._publish(State.RECOVERY, error=failure.code, what=failure.what,
                       message="Going back to the ready pose.")
         job.failure = failure
         job.goal = None
         job.pending = deque([Action("ready")])
         self._next_action()
+
+
+def _told(f: Failure) -> str:
+    """A failure for the log: its code, what it concerns and its detail."""
+    return " ".join(p for p in (f.code.value, f.what, f"({f.detail})" if f.detail else "") if p)
 
 
 def _primitive(step: PlanStep) -> Action:

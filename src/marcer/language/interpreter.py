@@ -7,6 +7,8 @@ draft, and hands everything else to the backend's parsers. Backends share this i
 
 from __future__ import annotations
 
+import json
+import logging
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -28,6 +30,8 @@ from marcer.language.reference import Context, Resolver, parse_phrase
 from marcer.language.rulegen import draft_rule
 from marcer.language.verbs import starts_command
 from marcer.scene.graph import SceneGraph
+
+log = logging.getLogger("marcer.language")
 
 MAX_UTTERANCE_CHARS = 400
 """Longer input is no spoken command (the corpora's longest is 114): the parser's phrase
@@ -73,6 +77,14 @@ class Interpreter:
 
     def interpret(self, utterance: str) -> Interpretation:
         """What the utterance means now, with the reply to give."""
+        out = self._interpret(utterance)
+        if log.isEnabledFor(logging.INFO):
+            meaning = (f"{out.error.code.value} {out.error.what}" if out.error is not None
+                       else json.dumps(out.intent.to_json()) if out.intent is not None else "-")
+            log.info("%r means %s", utterance, meaning)
+        return out
+
+    def _interpret(self, utterance: str) -> Interpretation:
         if len(utterance) > MAX_UTTERANCE_CHARS:
             return self._error(Interpretation(utterance),
                                ParseError(ErrorCode.NOT_UNDERSTOOD, "that"))

@@ -145,8 +145,13 @@ class LlmClient:
         for s in samples:
             try:
                 valid.append((s.mean_logprob, accept(s.data)))
-            except (ValueError, TypeError, KeyError, UnsafeRuleError, ParseError):
-                continue
+            except UnsafeRuleError as exc:
+                # The model wrote a program the sandbox refuses: the other samples may pass.
+                log.warning("llm: a sample's rule program refused by the sandbox (%s): %s",
+                            ErrorCode.UNSAFE_RULE.value, exc,
+                            extra={"code": ErrorCode.UNSAFE_RULE})
+            except (ValueError, TypeError, KeyError, ParseError) as exc:
+                log.info("llm: a sample was not usable (%s: %s)", type(exc).__name__, exc)
         if not valid:
             raise LlmUnavailable(f"no valid answer among {len(samples)} samples")
         return max(valid, key=lambda v: v[0])[1], samples

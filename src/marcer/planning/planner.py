@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass, field
 
@@ -26,6 +27,8 @@ from marcer.planning.problem import (
     domain_text,
 )
 from marcer.scene.layout import Layout
+
+log = logging.getLogger("marcer.planning")
 
 DEFAULT_TIMEOUT_S = 60.0
 _FAULT_WORDS = {EngineFault.MISSING: "is not installed", EngineFault.CRASHED: "crashed",
@@ -127,6 +130,13 @@ def plan_goal(state: PlanningInput, goal: Goal, *, engine: str = DEFAULT_ENGINE,
     except EngineError as exc:
         plan.failure = Failure(ErrorCode.PLANNER_FAILED, _FAULT_WORDS[exc.fault], str(exc))
     plan.seconds = time.perf_counter() - t0
+    if plan.failure is None:
+        log.info("goal %s: %d steps from %s in %.2f s", goal, len(plan.steps), plan.engine,
+                 plan.seconds)
+    else:
+        log.info("goal %s: %s %s after %.2f s (%s)", goal, plan.failure.code.value,
+                 plan.failure.what, plan.seconds, plan.failure.detail,
+                 extra={"code": plan.failure.code})
     return plan
 
 

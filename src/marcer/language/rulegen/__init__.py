@@ -7,6 +7,8 @@ the rules sandbox before it is shown.
 
 from __future__ import annotations
 
+import logging
+
 from marcer.errors import ErrorCode
 from marcer.language.failures import ParseError
 from marcer.language.intents import RuleDraftIntent
@@ -25,6 +27,7 @@ from marcer.rules.model import TimeTrigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.scene.graph import SceneGraph
 
 __all__ = ["draft_rule", "finish_draft", "revise_draft"]
+log = logging.getLogger("marcer.language")
 
 
 def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
@@ -41,9 +44,11 @@ def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
     try:
         checked = validate(program.source)
     except UnsafeRuleError as exc:
+        _refused(program.name, exc.reason)
         raise ParseError(ErrorCode.UNSAFE_RULE, exc.reason) from None
     preview = run(checked, graph, parse.trigger)
     if preview.failure is not None and preview.failure.code is ErrorCode.UNSAFE_RULE:
+        _refused(program.name, preview.failure.detail)
         raise ParseError(ErrorCode.UNSAFE_RULE, preview.failure.detail)
     where = getattr(parse.trigger, "where", "")
     on_surface = where in graph.layout.shelves or (
@@ -58,6 +63,12 @@ def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
                 extra={"subject": subject, "action_text": words, "loop": loop_json})
     return RuleDraftIntent(parse.trigger.to_json(), program.actions, program.source, text,
                            program.name, utterance, rule)
+
+
+def _refused(rule: str, reason: str) -> None:
+    log.warning("rule draft %s: program refused by the sandbox (%s): %s", rule,
+                ErrorCode.UNSAFE_RULE.value, reason,
+                extra={"rule": rule, "code": ErrorCode.UNSAFE_RULE})
 
 
 def _subject_from_action(parse: TriggerParse, graph: SceneGraph,
