@@ -231,13 +231,11 @@ class ActionDispatcher:
         job_id = job.id if job else 0
         if failure is None:
             log.info("job %d done", job_id, extra={"job": job_id})
-        else:
-            log.info("job %d stops: %s", job_id, _told(failure),
-                     extra={"job": job_id, "code": failure.code})
-        if failure is None:
             self.ports.publish(Feedback(State.IDLE, "", 1.0, message="Done.", done=True,
                                         job=job_id))
         else:
+            log.info("job %d stops: %s", job_id, _told(failure),
+                     extra={"job": job_id, "code": failure.code})
             self.ports.publish(Feedback.failed(State.IDLE, "", failure.code, failure.what,
                                                job_id))
 
