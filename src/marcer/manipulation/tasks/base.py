@@ -102,12 +102,12 @@ class TaskBase:
         held = ctx.builder.attached.name if ctx.builder.attached is not None else None
         unmet = self.spec.unmet(held, ctx.objects[held].kind if held is not None else None)
         if unmet is not None:
+            log_failure(self.type, unmet, "the precondition check")
             return unmet
         t0 = time.perf_counter()
         checks0 = ctx.scene.checks
         moves0 = len(ctx.motion.stats.free_move_seconds)
-        held = ctx.builder.attached
-        ctx.builder.subject = request.object or (held.name if held else "")
+        ctx.builder.subject = request.object or held or ""
         result = self.build(ctx, request)
         if isinstance(result, Failure):
             log_failure(self.type, result, "planning")
