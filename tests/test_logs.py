@@ -65,9 +65,6 @@ def test_debug_shows_the_dispatchers_states_and_the_fast_downward_call(
                         "\"literals\": [[\"on\", \"red block\", \"blue block\"]]}"]
 
 
-# Lead: remove this xfail when the manipulation helper's logging of motion plans lands.
-@pytest.mark.xfail(strict=True, reason="marcer.manipulation logs motion plans once the "
-                   "manipulation branch lands")
 def test_debug_shows_the_motion_plans(stack_run: Logged) -> None:
     assert any(line.split(":", 1)[0].endswith(" marcer.manipulation")
                for line in stack_run.stderr)

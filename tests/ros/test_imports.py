@@ -12,10 +12,7 @@ from tests.conftest import ROOT
 
 # Each node's part, imported alone in a fresh interpreter, as `marcer ros NODE` imports it.
 PARTS = ["speech", "rule_generator", "rule_monitor", "scene_graph", "perception", "camera",
-         pytest.param("dispatcher", marks=pytest.mark.xfail(strict=True, reason=(
-             "the action_dispatcher node imports belief_state (the scene graph as a "
-             "WorldState) from manipulation, whose package imports the simulator; it belongs "
-             "in scene/state.py")))]
+         "dispatcher"]
 
 
 @pytest.mark.parametrize("part", PARTS)

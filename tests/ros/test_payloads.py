@@ -64,7 +64,7 @@ def test_detections_states_and_failures_round_trip() -> None:
     g = SceneGraph(load_scene(SCENE))
     for d in g.detections():
         assert detection_from_wire(json.loads(json.dumps(detection_to_wire(d)))) == d
-    from marcer.manipulation.sim_motion import belief_state
+    from marcer.scene.graph import belief_state
 
     state = belief_state(g)
     back = state_from_wire(json.loads(json.dumps(state_to_wire(state))))

@@ -8,8 +8,6 @@ the dispatcher's node reaches it through `ros.parts.dispatcher.RemoteMotion`.
 
 from __future__ import annotations
 
-import math
-
 from marcer.actions import Action
 from marcer.errors import Failure
 from marcer.execution import ExecStatus
@@ -17,20 +15,9 @@ from marcer.manipulation.executor import Executor
 from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.solution import Solution
 from marcer.manipulation.tasks import TaskRequest
-from marcer.scene.graph import SceneGraph
-from marcer.scene.state import ObjectState, WorldState
+from marcer.scene.graph import SceneGraph, belief_state
+from marcer.scene.state import WorldState
 from marcer.sim.world import World
-
-
-def belief_state(graph: SceneGraph) -> WorldState:
-    """The scene graph's objects as a WorldState snapshot for motion planning."""
-    objects = {}
-    for name in graph.objects():
-        o = graph.object(name)
-        h = math.radians(o.yaw_deg) / 2
-        objects[name] = ObjectState(name, o.kind, o.position, (0.0, 0.0, math.sin(h), math.cos(h)),
-                                    o.size_m)
-    return WorldState(graph.time_s, objects)
 
 
 def task_request(action: Action) -> TaskRequest:

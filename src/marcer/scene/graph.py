@@ -20,6 +20,7 @@ their neighbours, so a frame of a still scene costs little at any size.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
@@ -29,6 +30,7 @@ from marcer.scene.detection import BoxGeometry, Detection
 from marcer.scene.digraph import DiGraph
 from marcer.scene.layout import Layout, Region, ZoneBox
 from marcer.scene.spec import SceneSpec, Vec2, Vec3
+from marcer.scene.state import ObjectState, WorldState
 
 GRIPPER = "gripper"
 BIG_WORDS = frozenset({"big", "large", "bigger", "larger", "biggest", "largest"})
@@ -346,3 +348,14 @@ def _by_size(found: list[ObjectBelief], size: str | float) -> list[ObjectBelief]
         mid = vols[len(vols) // 2]
         return [o for o in found if 0.8 * mid <= o.volume_m3 <= 1.25 * mid]
     raise ValueError(f"unknown size {size!r} (expected big, small, medium or metres)")
+
+
+def belief_state(graph: SceneGraph) -> WorldState:
+    """The scene graph's objects as a WorldState snapshot, for motion planning."""
+    objects = {}
+    for name in graph.objects():
+        o = graph.object(name)
+        h = math.radians(o.yaw_deg) / 2
+        objects[name] = ObjectState(name, o.kind, o.position, (0.0, 0.0, math.sin(h), math.cos(h)),
+                                    o.size_m)
+    return WorldState(graph.time_s, objects)

@@ -16,7 +16,6 @@ from marcer.actions import Action
 from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
 from marcer.errors import ErrorCode, Failure
 from marcer.execution import ExecStatus
-from marcer.manipulation.sim_motion import belief_state
 from marcer.ros import names
 from marcer.ros.codec import (
     action_from_wire,
@@ -29,7 +28,7 @@ from marcer.ros.env import rospy
 from marcer.ros.mirror import GraphMirror
 from marcer.ros.node import Part
 from marcer.ros.wire import Awaited, CallError, JsonPublisher, call, service_up, subscribe
-from marcer.scene.graph import SceneGraph
+from marcer.scene.graph import SceneGraph, belief_state
 
 SIM_SILENT_S = 5.0
 """No /sim/state for this long while executing: the sim node is gone, the action failed."""
