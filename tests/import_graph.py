@@ -21,7 +21,8 @@ CORE = frozenset({
     "scene", "language", "rules", "dispatch", "planning",
     # Top-level modules: shared data (actions, events, errors, robots), settings, clock,
     # the conversation and rule administration over ports, registries and small helpers.
-    "actions", "atomic", "clock", "config", "conversation", "errors", "events", "paths",
+    "actions", "atomic", "clock", "config", "conversation", "errors", "events", "execution",
+    "logs", "paths",
     "plugins", "registry", "robots", "rules_admin", "yamlio", "",
 })
 """Data in, data out: they take the scene graph and return plans, rules and replies."""

@@ -10,6 +10,7 @@ import pytest
 from marcer.actions import Action
 from marcer.errors import ErrorCode
 from marcer.rules import Rule, RuleMonitor, RuleStore, TimeTrigger, UnsafeRuleError, ZoneTrigger
+from marcer.rules.program import MAX_ACTIONS
 from marcer.scene.graph import SceneGraph
 from tests.rules.conftest import Driver, put
 
@@ -71,9 +72,10 @@ def test_a_stored_program_refused_on_load_is_a_warning(
 def test_a_program_stopped_by_its_interpreter_is_a_warning_with_the_firing(
         kitchen: SceneGraph, caplog: pytest.LogCaptureFixture) -> None:
     m = RuleMonitor()
-    # Valid Python in the whitelist, but it picks a second object with the hand full.
-    m.add(Rule("greedy", TimeTrigger(every_s=1),
-               source="def greedy(self):\n    self.pick('cheezit')\n    self.pick('mustard')\n"))
+    # Valid Python in the whitelist, but it makes more actions than a program may (a hand
+    # precondition, such as a second pick with the hand full, is HAND_FULL and only INFO).
+    waves = "\n".join(["    self.wave()"] * (MAX_ACTIONS + 1))
+    m.add(Rule("greedy", TimeTrigger(every_s=1), source=f"def greedy(self):\n{waves}\n"))
     with caplog.at_level(logging.INFO, logger="marcer.rules"):
         Driver(m, kitchen, step_s=0.25).run(1.5)
     warned = [r for r in _rules_records(caplog) if r.levelno == logging.WARNING]
