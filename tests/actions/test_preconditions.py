@@ -47,7 +47,7 @@ def _codes(system: System, action: Action) -> dict[str, ErrorCode | None]:
     call = f"self.{action.op}({action.target!r})"
     program = run(validate(f"def r(self):\n    {call}\n"), system.graph).failure
     held = system.motion.holding()
-    task = system.motion.plan(action, system.graph, 0)
+    task = system.motion.plan(action, system.graph)
     system.do([action])
     assert system.run_until_idle(60.0)
     assert system.motion.holding() == held  # refused before anything moved
