@@ -69,15 +69,11 @@ def cmd_scene_show(args: argparse.Namespace) -> int:
     """Build a scene in the simulator and save a camera image of it."""
     from PIL import Image
 
-    from marcer.scene.spec import SceneError, load_scene
+    from marcer.scene.spec import load_scene
     from marcer.sim.camera import CameraSpec
     from marcer.sim.world import World
 
-    try:
-        spec = load_scene(args.file)
-    except SceneError as exc:
-        err.print(f"[red]invalid[/red] {exc}", highlight=False)
-        return EXIT_UNUSABLE
+    spec = load_scene(args.file)
     cams = {
         "person": CameraSpec.facing(spec.user.position, width=args.width, height=args.height),
         "robot": CameraSpec(eye=(-0.35, 0.0, 0.9), target=(0.5, 0.0, 0.0), width=args.width,
@@ -152,14 +148,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """Run the whole system with the browser interface, paced to wall time."""
-    from marcer.scene.spec import SceneError, load_scene
+    from marcer.scene.spec import load_scene
     from marcer.ui.web import serve
 
-    try:
-        spec = load_scene(args.scene)
-    except SceneError as exc:
-        err.print(f"marcer demo: {exc}", highlight=False)
-        return EXIT_UNUSABLE
+    spec = load_scene(args.scene)
     settings = _scenario_settings(args)
     if args.log_file is None:
         _demo_log(settings, args.log_level)
@@ -202,15 +194,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from marcer.planning.planner import input_from_layout, plan_goal
     from marcer.planning.problem import domain_text
     from marcer.scene.layout import Layout
-    from marcer.scene.spec import SceneError, load_scene
+    from marcer.scene.spec import load_scene
 
     if not (args.scene and args.goal):
         err.print("marcer plan: give --scene and --goal (or --domain and --problem)")
         return EXIT_UNUSABLE
+    spec = load_scene(args.scene)
     try:
-        spec = load_scene(args.scene)
         goal = parse_goal(args.goal)
-    except (SceneError, GoalSyntaxError) as exc:
+    except GoalSyntaxError as exc:
         err.print(f"marcer plan: {exc}", highlight=False)
         return EXIT_UNUSABLE
     plan = plan_goal(input_from_layout(Layout(spec)), goal,
@@ -244,13 +236,9 @@ def cmd_interpret(args: argparse.Namespace) -> int:
     from marcer.config import load_settings
     from marcer.language.interpreter import Interpreter
     from marcer.scene.graph import SceneGraph
-    from marcer.scene.spec import SceneError, load_scene
+    from marcer.scene.spec import load_scene
 
-    try:
-        spec = load_scene(args.scene)
-    except SceneError as exc:
-        err.print(f"marcer interpret: {exc}", highlight=False)
-        return EXIT_UNUSABLE
+    spec = load_scene(args.scene)
     interpreter = Interpreter(SceneGraph(spec), wake_word=load_settings().wake_word)
     worst = EXIT_OK
     for text in args.utterances:
@@ -468,11 +456,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return func(args)
     except ValueError as exc:
-        from marcer.config import ConfigError  # only now: pydantic costs ~0.1 s to import
+        # Imported only now: pydantic costs ~0.1 s to import.
+        from marcer.config import ConfigError
+        from marcer.scene.spec import SceneError
 
-        if not isinstance(exc, ConfigError):
+        if not isinstance(exc, ConfigError | SceneError):
             raise
-        err.print(f"marcer {command}: {exc}", highlight=False)  # names the file or variable
+        err.print(f"marcer {command}: {exc}", highlight=False)  # names the file and field
         return EXIT_UNUSABLE
     except KeyboardInterrupt:
         err.print("interrupted")
