@@ -1,1 +1,2 @@
-"""The ROS parts, one module each; `marcer ros NODE` picks them from PARTS in ros/launch.py."""
+"""The ROS parts, one module each; `marcer ros NODE` builds them (`ros/commands.py`'s
+`parts_for`), and `ros/launch.py` starts them as processes."""
