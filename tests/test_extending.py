@@ -127,6 +127,7 @@ def _run_check(block: Block, tree: Path, data: Path) -> None:
     if block.lang == "python":
         done = subprocess.run([sys.executable, "-c", block.text], cwd=tree, env=env,
                               capture_output=True, text=True, timeout=CHECK_TIMEOUT_S)
+        # The traceback's line numbers count from the block's first line.
         assert done.returncode == 0, f"{block.where}: the check failed:\n{done.stderr[-4000:]}"
         return
     commands: list[tuple[str, list[str]]] = []
