@@ -2,7 +2,8 @@
 # Install the Debian packages MARCER needs, only those that are missing (Debian 12, as root).
 set -euo pipefail
 # chromium: the browser tests' headless browser (Playwright drives it; no browser download).
-need=(python3-venv espeak-ng libportaudio2 chromium)
+# sox: the speech benchmark mixes its noise with it.
+need=(python3-venv espeak-ng libportaudio2 chromium sox)
 missing=()
 for pkg in "${need[@]}"; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")

@@ -155,7 +155,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     settings = _scenario_settings(args)
     if args.log_file is None:
         _demo_log(settings, args.log_level)
-    return serve(spec, settings, host=args.host, port=args.port, speed=args.speed)
+    return serve(spec, settings, host=args.host, port=args.port, speed=args.speed,
+                 mic=args.mic)
 
 
 def _demo_log(settings: Settings, level: str | None) -> None:
@@ -348,6 +349,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     demo.add_argument("--port", type=int, default=8080)
     demo.add_argument("--speed", type=float, default=1.0,
                       help="simulated seconds per wall second")
+    demo.add_argument("--mic", action="store_true",
+                      help="always-on listening: this machine's microphone, else the page's")
     add_run_options(demo)
     demo.set_defaults(func=cmd_demo)
 
@@ -373,8 +376,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
     listen = sub.add_parser("listen", help="hear a command: wake word, speech to text, meaning")
     listen.add_argument("--wav", help="a recording (default: the microphone)")
-    listen.add_argument("--backend", choices=SPEECH_BACKENDS.names(),
-                        help=SPEECH_BACKENDS.help())
+    listen.add_argument("--backend", type=SPEECH_BACKENDS.check_all,
+                        help=SPEECH_BACKENDS.help() + "; or several, comma-separated")
+    listen.add_argument("--continuous", action="store_true",
+                        help="always on: every command after the wake word, until Ctrl-C")
     listen.add_argument("--scene", help="the scene whose vocabulary to expect")
     listen.add_argument("--seconds", type=float, default=6.0, help="microphone recording time")
     listen.add_argument("--json", action="store_true")

@@ -9,12 +9,13 @@ from typing import Annotated, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
-from marcer.plugins import LANGUAGE_BACKENDS, PERCEPTION_MODES, SPEECH_BACKENDS
+from marcer.plugins import LANGUAGE_BACKENDS, PERCEPTION_MODES, SPEECH_BACKENDS, VOICE_ACTIVITY
 
 # Names checked against their registries, so a new mode or backend needs no edit here.
 PerceptionName = Annotated[str, AfterValidator(PERCEPTION_MODES.check)]
 LanguageName = Annotated[str, AfterValidator(LANGUAGE_BACKENDS.check)]
-SpeechBackendName = Annotated[str, AfterValidator(SPEECH_BACKENDS.check)]
+SpeechBackendNames = Annotated[str, AfterValidator(SPEECH_BACKENDS.check_all)]
+VadName = Annotated[str, AfterValidator(VOICE_ACTIVITY.check)]
 
 
 class ConfigError(ValueError):
@@ -26,8 +27,22 @@ class SpeechSettings(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    backend: SpeechBackendName = SPEECH_BACKENDS.default
-    """Speech-to-text backend, one of `plugins.SPEECH_BACKENDS`."""
+    backend: SpeechBackendNames = SPEECH_BACKENDS.default
+    """Speech-to-text backend, one of `plugins.SPEECH_BACKENDS`, or several comma-separated
+    ("whisper,pocketsphinx": the first hypothesis the parser understands wins; the first
+    backend decides whether the robot was addressed)."""
+    vad: VadName = VOICE_ACTIVITY.default
+    """What cuts the stream into utterances, one of `plugins.VOICE_ACTIVITY`."""
+    wake_score: float = -7.0
+    """Whisper: the wake phrase's mean token log-probability that wakes the robot."""
+    strong_wake_score: float = -4.0
+    """A wake this sure is answered "I did not catch that" when nothing usable was heard."""
+    reject_score: float = -0.9
+    """Hypotheses below this mean token log-probability are never acted on."""
+    sure_score: float = -0.45
+    """Below this the robot asks "Did you say …?" before acting."""
+    confirm_rules: bool = False
+    """Ask "Did you say …?" before drafting any rule heard by speech."""
     wake_threshold: float = 1e-60
     """Keyphrase-spotting threshold for the wake word (lower finds more, false-alarms more)."""
     tts: Literal["off", "wav", "speaker"] = "off"

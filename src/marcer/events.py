@@ -27,6 +27,26 @@ class Audio:
 
 
 @dataclass(frozen=True)
+class Hypotheses:
+    """What the always-on microphone heard in one utterance addressed to the robot."""
+
+    n_best: tuple[str, ...]
+    """Candidate texts after the wake word, best first."""
+    scores: tuple[float, ...] = ()
+    """Each candidate's mean token log-probability (NaN: unknown)."""
+    bare: bool = False
+    """Only the wake word was said; the command follows."""
+    start_s: float = 0.0
+    """Where the utterance starts in the stream (s)."""
+    end_s: float = 0.0
+    """Where its speech ends in the stream (s)."""
+    spoken_at: float = 0.0
+    """time.monotonic() at the end of speech (the latency is measured from it)."""
+    wake_score: float = float("nan")
+    """How sure the wake phrase was (NaN: not scored, or none was needed)."""
+
+
+@dataclass(frozen=True)
 class MoveObject:
     """The person moves an object by hand: to a zone, surface, object, or [x, y]."""
 
@@ -46,4 +66,4 @@ class RequireExecute:
     on: bool
 
 
-Event = Say | Approve | Audio | MoveObject | Execute | RequireExecute
+Event = Say | Approve | Audio | Hypotheses | MoveObject | Execute | RequireExecute

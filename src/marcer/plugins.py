@@ -1,4 +1,5 @@
-"""The extension points' names: perception modes, speech backends and language backends.
+"""The extension points' names: perception modes, speech backends, voice activity detectors
+and language backends.
 
 Each name maps to where its implementation lives ("package.module:attribute"), imported at
 its first use, as ROS pluginlib and Python entry points do. The CLI's choices, the settings,
@@ -21,12 +22,21 @@ PERCEPTION_MODES.declare("mocap", "marcer.perception.mocap:MocapPerception",
 PERCEPTION_MODES.declare("rgbd", "marcer.perception.rgbd:RgbdPerception",
                          "the head camera's images through the RGB-D pipeline")
 
-SPEECH_BACKENDS = Plugins("speech backend", default="pocketsphinx")
-"""`speech.asr.Recognizer` subclasses."""
+SPEECH_BACKENDS = Plugins("speech backend", default="whisper")
+"""`speech.asr.Recognizer` subclasses. Whisper is the default: on the unseen commands in one
+continuous stream it reaches 0.70 exact intent clean where the grammar reached 0.33 (the
+grammar takes 138 of the 315 sentences; `marcer bench speech`)."""
 SPEECH_BACKENDS.declare("pocketsphinx", "marcer.speech.asr:PocketsphinxRecognizer",
                         "a grammar of the current scene (offline)")
 SPEECH_BACKENDS.declare("whisper", "marcer.speech.asr:WhisperRecognizer",
                         "faster-whisper tiny.en with a vocabulary prompt (offline)")
+
+VOICE_ACTIVITY = Plugins("voice activity detector", default="silero")
+"""`speech.vad.Vad` subclasses: what cuts the microphone's stream into utterances."""
+VOICE_ACTIVITY.declare("silero", "marcer.speech.vad:SileroVad",
+                       "Silero VAD v6 (the ONNX model inside faster-whisper)")
+VOICE_ACTIVITY.declare("energy", "marcer.speech.vad:EnergyVad",
+                       "energy over a running noise floor (no model)")
 
 LANGUAGE_BACKENDS = Plugins("language backend", default="grammar")
 """Rule generators: each target takes the Settings and returns a `RuleParser`."""

@@ -43,6 +43,15 @@ class Registry(Generic[T]):
             raise ValueError(self.unknown(name))
         return name
 
+    def check_all(self, names: str) -> str:
+        """Comma-separated names, each registered (a ValueError names the first unknown)."""
+        parts = [n.strip() for n in names.split(",")]
+        if not all(parts):
+            raise ValueError(f"an empty {self.what} name in {names!r}")
+        for n in parts:
+            self.check(n)
+        return ",".join(parts)
+
     def unknown(self, name: str) -> str:
         """The message for a name that is not registered."""
         return f"unknown {self.what} {name!r} (known: {', '.join(self.names())})"

@@ -19,7 +19,16 @@ from marcer.config import Settings
 from marcer.conversation import respond
 from marcer.dispatch import ActionDispatcher, DispatchPorts, Feedback
 from marcer.errors import ErrorCode, sentence
-from marcer.events import Approve, Audio, Event, Execute, MoveObject, RequireExecute, Say
+from marcer.events import (
+    Approve,
+    Audio,
+    Event,
+    Execute,
+    Hypotheses,
+    MoveObject,
+    RequireExecute,
+    Say,
+)
 from marcer.language.approval import ApprovalSession
 from marcer.language.backends import rule_parser_for
 from marcer.language.intents import Interpretation
@@ -283,6 +292,8 @@ class System:
             self.say(event.text, approval=True)
         elif isinstance(event, Audio):
             self.speech.on_audio(event.path)  # wake word → ASR → best interpretable → say()
+        elif isinstance(event, Hypotheses):
+            self.speech.on_hypotheses(event)  # the always-on microphone's n-best → say()
 
     # -- language -------------------------------------------------------------------------
     def say(self, text: str, approval: bool = False) -> Interpretation:
@@ -296,8 +307,9 @@ class System:
         self._save_draft()
         return r.interpretation
 
-    def report(self, error: ErrorCode, reply: str) -> None:
-        """Make an error that no utterance carried the outcome, and tell the person."""
+    def report(self, error: ErrorCode | None, reply: str) -> None:
+        """Make an outcome that no utterance carried (an error, or None for a question such as
+        speech's "Did you say …?") and tell the person."""
         self.outcome = Outcome(error=error, reply=reply)
         self._reply(reply)
 
@@ -343,6 +355,7 @@ class System:
         move_object(self.world, self.layout, name, to)
 
     def close(self) -> None:
-        """Release the simulator and the planning copy."""
+        """Stop the microphone; release the simulator and the planning copy."""
+        self.speech.close()
         self.motion.close()
         self.world.close()

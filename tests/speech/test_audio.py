@@ -15,7 +15,6 @@ from marcer.speech.audio import (
     add_noise,
     check_input_device,
     read_wav,
-    speech_segments,
     write_wav,
 )
 
@@ -37,13 +36,6 @@ def test_noise_has_the_asked_snr():
     noise = noisy.astype(float) - x
     snr = 10 * np.log10(np.mean(x.astype(float) ** 2) / np.mean(noise ** 2))
     assert 14.0 < snr < 16.0
-
-
-def test_speech_segments_split_on_long_pauses():
-    gap = np.zeros(SAMPLE_RATE, dtype=np.int16)
-    x = np.concatenate([gap, _tone(0.5), gap, _tone(0.7), gap])
-    segs = speech_segments(x, max_gap_s=0.6)
-    assert [round(s.seconds, 1) for s in segs] == [0.5, 0.7]
 
 
 def test_muted_gate_gives_silence(tmp_path):

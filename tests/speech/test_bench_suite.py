@@ -2,23 +2,50 @@
 
 from __future__ import annotations
 
+import shutil
+
+import numpy as np
 import pytest
 
 from marcer.bench import SUITES, BenchOptions, Progress
+from marcer.bench.speech import build_stream, load_chatter, mix_noise
+from marcer.language.corpus import Entry
+from marcer.speech.audio import speech_power
 from tests.speech.conftest import needs_espeak
 
 pytestmark = needs_espeak
 
 
+def test_the_chatter_set_is_frozen_at_eighty_sentences():
+    chatter = load_chatter()
+    assert len(chatter) == 80 and len(set(chatter)) == 80
+
+
+@pytest.mark.skipif(shutil.which("sox") is None, reason="sox is not installed")
+def test_sox_mixes_noise_at_the_asked_snr(tmp_path):
+    entries = [Entry("dev", "blocks", "pick up the yellow block", {})]
+    clean, placed = build_stream(entries, load_chatter(), tmp_path)
+    assert [p.entry is None for p in placed] == [True, False]
+    noisy = mix_noise(clean, 10.0, tmp_path)
+    noise = noisy.astype(float) - clean
+    snr = 10 * np.log10(speech_power(clean) / np.mean(noise ** 2))
+    assert 9.0 < snr < 11.0
+
+
 @pytest.mark.slow
 def test_quick_speech_suite_reports_every_metric():
-    rows = SUITES["speech"](BenchOptions(quick=True, extra={"backends": "pocketsphinx"}),
+    rows = SUITES["speech"](BenchOptions(quick=True, extra={"commands": 6, "corpus": "dev"}),
                             Progress())
     names = {r.name for r in rows}
-    assert names == {"word_error_rate", "exact_intent_rate", "realtime_factor",
-                     "wake_detection_rate", "false_wakes_per_minute"}
-    overall = {r.name: r.value for r in rows
-               if r.params.get("voice") == "all" and r.params.get("noise") == "clean"}
-    # Speed is the benchmark's target, not this test's: the real-time factor must only be
-    # measured (it reached 0.55-1.09 against 0.5 when the machine was loaded, with no change).
-    assert overall["exact_intent_rate"] >= 0.8 and 0.0 < overall["realtime_factor"] < 100.0
+    assert names == {"vad_frame_accuracy", "exact_intent_rate", "asked_rate", "word_error_rate",
+                     "wake_detection_rate", "false_wakes_per_minute",
+                     "chatter_wakes_per_minute", "end_of_speech_to_intent_s",
+                     "realtime_factor"}
+    clean = {r.name: r.value for r in rows if r.params.get("noise") == "clean"
+             and r.params.get("voice", "all") == "all" and r.params.get("stat") != "p90"}
+    assert clean["wake_detection_rate"] >= 0.8 and clean["exact_intent_rate"] >= 0.5
+    # Measured, not held to a target: a loaded machine moves it (the benchmark reports it).
+    assert clean["realtime_factor"] > 0
+    vad = {r.params["vad"]: r.value for r in rows if r.name == "vad_frame_accuracy"
+           and r.params["noise"] == "10"}
+    assert vad["silero"] > vad["energy"]

@@ -81,3 +81,83 @@ def test_every_reply_is_spoken_when_tts_is_on(tmp_path, speak):
         assert len(list(tmp_path.glob("*.wav"))) == 2
     finally:
         s.close()
+
+
+def heard(texts: tuple[str, ...], scores: tuple[float, ...]) -> object:
+    import time
+
+    from marcer.events import Hypotheses
+
+    return Hypotheses(texts, scores, spoken_at=time.monotonic())
+
+
+def test_the_microphone_s_hypotheses_are_decided_on_the_tick(system):
+    system.submit(heard(("stack the weather on the moon", "pick up the yellow block"),
+                        (-0.2, -0.3)))
+    system.advance(0.05)
+    assert system.outcome.intent is not None
+    assert system.outcome.intent["literals"] == [["holding", "yellow block"]]
+    assert system.speech.status == "heard: pick up the yellow block"
+    assert len(system.speech.latencies_s) == 1 and 0 <= system.speech.latencies_s[0] < 5
+
+
+def test_an_unsure_hearing_is_asked_about_then_done_on_yes(system):
+    system.submit(heard(("pick up the yellow block",), (-0.6,)))
+    system.advance(0.05)
+    assert system.replies[-1] == "Did you say “pick up the yellow block”?"
+    assert system.outcome.intent is None and not system.dispatcher.busy
+    system.submit(heard(("yes",), (-0.1,)))
+    system.advance(0.05)
+    assert system.outcome.intent is not None and system.dispatcher.busy
+
+
+def test_no_to_the_question_asks_again(system):
+    from marcer.speech.pipeline import ASK_AGAIN
+
+    system.submit(heard(("pick up the yellow block",), (-0.6,)))
+    system.advance(0.05)
+    system.submit(heard(("no",), (-0.1,)))
+    system.advance(0.05)
+    assert system.replies[-1] == ASK_AGAIN and not system.dispatcher.busy
+
+
+@pytest.mark.slow
+def test_the_always_on_microphone_hears_a_stream(system, speak, tmp_path):
+    import time
+
+    import numpy as np
+
+    from marcer.speech.audio import SAMPLE_RATE, WavSource, read_wav, write_wav
+
+    gap = np.zeros(SAMPLE_RATE, dtype=np.int16)
+    wav = write_wav(tmp_path / "s.wav", np.concatenate([
+        gap, read_wav(speak("we need to buy milk, bread and some apples")), gap,
+        read_wav(speak("hey fetch pick up the yellow block")), gap]))
+    system.speech.listen(WavSource(wav, gate=system.speech.gate))
+    end = time.monotonic() + 60
+    while system.outcome.intent is None and time.monotonic() < end:
+        system.advance(0.05)
+        time.sleep(0.05)
+    assert system.outcome.intent is not None
+    assert system.outcome.intent["literals"] == [["holding", "yellow block"]]
+    assert [h.chosen for h in system.speech.heard] == ["pick up the yellow block"]
+    system.speech.close()
+    assert system.speech.stream is None
+
+
+def test_the_queue_source_gives_silence_while_the_robot_speaks():
+    import numpy as np
+
+    from marcer.speech.audio import MicGate
+    from marcer.speech.stream import QueueSource
+
+    gate = MicGate()
+    src = QueueSource(gate)
+    chunks = src.chunks()
+    src.put(np.full(1600, 900, dtype=np.int16))
+    assert next(chunks).max() == 900
+    with gate:
+        src.put(np.full(1600, 900, dtype=np.int16))
+        assert next(chunks).max() == 0
+    src.end()
+    assert list(chunks) == []

@@ -50,8 +50,8 @@ WAKE = "hey fetch"
 SPOKEN = "stack the green block on the red block"
 """Said after the typed stack (red on blue): one pick and place onto the red block."""
 WAKE_PAUSE_S = 0.2
-"""Silence put between the two espeak clips. espeak already ends "hey fetch" with ~0.33 s of
-silence; the wake word needs a pause of 0.12 s..0.7 s (longer splits the utterance)."""
+"""Silence put between the two espeak clips (espeak already ends "hey fetch" with ~0.33 s of
+silence): push-to-talk as people use it, with a short pause after the wake word."""
 HOLD_S = 6.5
 """How long push-to-talk is held: the whole fake recording (about 5.4 s) and a margin."""
 

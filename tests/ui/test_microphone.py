@@ -50,7 +50,7 @@ class FakeSystem:
         self.feedback: list[object] = []
         self.dispatcher = SimpleNamespace(state="IDLE")
         self.outcome = SimpleNamespace(error=None, reply="")
-        self.speech = SimpleNamespace(heard=[], recordings=0)
+        self.speech = SimpleNamespace(heard=[], recordings=0, status="", stream=None)
         self.settings = Settings(wake_word="hey fetch")
 
     def submit(self, event: object) -> None:
@@ -129,6 +129,9 @@ def test_heard_text_and_misses_reach_the_log(panel: ConversationPanel) -> None:
     system.speech.recordings = 2
     panel.sync()
     assert "No command heard: start with “hey fetch”" in panel.log[-1]
+    system.speech.heard.append(SimpleNamespace(heard="", bare=True))
+    panel.sync()
+    assert panel.log[-1] == "**Heard:** “hey fetch”, listening for the command"
 
 
 def test_the_button_finds_the_upload_input_and_runs_no_script_tag() -> None:
@@ -136,3 +139,38 @@ def test_the_button_finds_the_upload_input_and_runs_no_script_tag() -> None:
     assert "<script" not in page
     assert "Hold to talk" in page and "onpointerdown=" in page
     assert repr(UPLOAD_LABEL).replace("'", "&#x27;") in page
+
+
+def test_the_always_on_toggle_runs_no_script_tag_and_hides_upload_notices() -> None:
+    from marcer.ui.microphone import STREAM_FILENAME, always_on_html
+
+    page = always_on_html("hey fetch")
+    assert "<script" not in page and "Start listening" in page and "onclick=" in page
+    assert repr(STREAM_FILENAME).replace("'", "&#x27;") in page
+    assert "body.marcer-streaming .mantine-Notifications-root{display:none}" in page
+
+
+def test_stream_chunks_are_checked_and_reach_the_live_stream(panel: ConversationPanel) -> None:
+    from marcer.speech.audio import MicGate
+    from marcer.speech.stream import QueueSource
+    from marcer.ui.microphone import STREAM_FILENAME, stream_chunk
+
+    assert isinstance(stream_chunk(b"junk"), str)
+    assert "not supported" in str(stream_chunk(wav_bytes(0.25, channels=2)))
+    system: Any = panel.system
+    assert not panel.stream(wav_bytes(0.25))  # the stream is off
+    assert "not on" in panel.notice
+    source = QueueSource(MicGate())
+    system.speech.stream = SimpleNamespace(source=source)
+    assert panel.stream(wav_bytes(0.25, rate=48000))
+    (chunk,) = [next(source.chunks())]
+    assert len(chunk) == 4000 and chunk.dtype == np.int16  # resampled to 16 kHz
+    assert system.events == []  # chunks feed the stream, never an Audio event
+    assert STREAM_FILENAME != MIC_FILENAME
+
+
+def test_the_microphone_status_line_follows_speech(panel: ConversationPanel) -> None:
+    system: Any = panel.system
+    system.speech.status = "listening"
+    panel.sync()
+    assert panel.microphone.content == "**Microphone:** listening"

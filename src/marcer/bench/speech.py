@@ -1,93 +1,111 @@
-"""Benchmark suite `speech`: a corpus of commands over the example scenes, synthesised with
-espeak-ng in several voices and speeds, clean and with white noise at 15 dB SNR.
+"""Benchmark suite `speech`: commands said in one continuous stream, as an always-on
+microphone hears them.
 
-Speech to text is measured on the command audio (word error rate, exact-intent rate,
-real-time factor per backend, voice and noise); the wake word on the same commands said
-after "hey fetch" (detection rate) and on long recordings that mix commands with other
-speech (false wakes per minute). Settings (`--set`): backends=pocketsphinx,whisper;
-whisper_sentences=N (how many sentences Whisper hears, default 20).
+Each condition (clean, 20 dB and 10 dB SNR white noise, mixed with sox over the whole
+stream) is one long recording: every command is "hey fetch" run straight into the command
+(no pause), said by one of four espeak-ng voices in turn, with a sentence of chatter (the
+frozen `data/speech_chatter.yaml`) before it. The stream is cut into utterances by the same
+segmenter as the live microphone, in 32 ms chunks.
+
+Commands come from the frozen `unseen` language corpus (the test set) or, with
+`--set corpus=dev`, from the development commands below, on which thresholds are tuned.
+Metrics per condition: exact-intent rate (the text acted on, or asked about, gives the
+expected intent), WER of that text, wake detection rate, false wakes per minute of chatter,
+seconds from the end of speech to the intent (median, p90: the segmenter's wait for silence
+plus recognition and choice), and the voice detectors' frame accuracy. Settings (`--set`):
+corpus=unseen|dev, backends=whisper (or pocketsphinx, or both comma-separated),
+commands=N (default all; quick 10), conditions=clean,20,10, vad=silero.
 """
 
 from __future__ import annotations
 
-import json
+import math
+import shutil
+import subprocess
 import tempfile
 import time
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.language.corpus import Entry, load_corpus, matches
+from marcer.language.intents import RuleDraftIntent
 from marcer.language.interpreter import Interpreter
-from marcer.language.lexicon import normalize
+from marcer.language.lexicon import normalize, strip_wake_word
 from marcer.language.rulegen import draft_rule
+from marcer.paths import examples_dir
 from marcer.scene.graph import SceneGraph
-from marcer.scene.spec import load_scene
-from marcer.speech.audio import SAMPLE_RATE, add_noise, read_wav
-from marcer.speech.pipeline import Listener, interpretable
+from marcer.scene.spec import SceneSpec, load_scene
+from marcer.speech.audio import SAMPLE_RATE, read_wav, speech_power, write_wav
+from marcer.speech.pipeline import Heard, Hearing, Listener
 from marcer.speech.tts import synthesize
+from marcer.speech.vad import WINDOW, Segmenter, create_vad
 
-SCENES = Path(__file__).resolve().parents[3] / "examples" / "scenes"
 VOICES = [("en-us", 165), ("en-us+f2", 165), ("en-us+m3", 140), ("en-us+f3", 185)]
-SNR_DB = 15.0
-CORPUS: dict[str, list[str]] = {
-    "blocks": [
-        "stack the red block on the blue block", "put the green block on the table",
-        "pick up the yellow block", "put the blue block on the yellow block",
-        "move the red block on the green block", "unstack the blue block",
-        "where is the green block", "what is on the red block", "what are you holding",
-        "build a tower of the yellow block and the red block", "stop", "wave hello",
-        "go home", "put down the red block", "clear the red block",
-        "put the yellow block on the red block", "pick up the blue block",
-        "stack the green block on the red block", "what is on the table",
-        "what rules do i have", "in 10 seconds put the green block on the table",
-        "every 5 minutes put the blue block on the table", "open your hand",
-        "where is the blue block",
-    ],
-    "kitchen": [
-        "put the cheezit on the top shelf", "move the pringles to zone 2",
-        "pick up the mustard", "put the sponge in zone 1", "wipe the right table",
-        "pour the bottle into the glass", "where is the cheezit", "what is in zone 1",
-        "when the cheezit is in zone 1 move it to the top shelf",
-        "when the pringles has been in zone 2 for 10 seconds put it on the bottom shelf",
-        "every day at 9 am put the mustard on the top shelf",
-        "in 30 seconds put the glass on the left table",
-        "put the mustard on the bottom shelf", "move the glass to the dish area",
-        "pick up the pringles", "put the bottle on the right table",
-        "what is on the top shelf", "disable the shelf rule", "put the cheezit in zone 2",
-        "every 10 minutes put the sponge on the right table",
-    ],
-    "twins": [
-        "pick up the big green block", "put the small green block on the yellow block",
-        "stack the yellow block on the big green block", "pick up the left red block",
-        "put the right red block on the small green block", "where is the yellow block",
-        "move the small green block on the big green block", "pick up the red block",
-        "put the yellow block on the table", "what is on the big green block",
-        "stack the big green block on the left red block", "unstack the yellow block",
-        "build a tower of the big green block and the small green block",
-        "put the left red block on the right red block", "pick up the small green block",
-        "go home", "what are you holding", "wave hello",
-    ],
-}
-CHATTER = [
-    "I had a lovely weekend at the beach with my cousins",
-    "the weather is nice today, I think we should go outside",
-    "my grandmother knitted a purple scarf for the winter",
-    "did you see the football game last night",
-    "we need to buy milk, bread and some apples",
-    "the meeting was moved to thursday afternoon",
-]
+"""espeak-ng voices and speeds (words per minute), used in turn."""
+CONDITIONS = {"clean": None, "20": 20.0, "10": 10.0}
+"""Noise conditions: SNR in dB of white noise against the stream's speech."""
+GAP_S = 1.0
+"""Silence between a chatter sentence and the command after it, and after a command."""
+DEV: list[tuple[str, str]] = [(scene, text) for scene, items in {
+    "blocks": ["stack the red block on the blue block", "put the green block on the table",
+               "pick up the yellow block", "move the red block on the green block",
+               "unstack the blue block", "where is the green block", "what is on the red block",
+               "what are you holding", "build a tower of the yellow block and the red block",
+               "stop", "wave hello", "go home", "put down the red block",
+               "in 10 seconds put the green block on the table",
+               "every 5 minutes put the blue block on the table", "open your hand"],
+    "kitchen": ["put the cheezit on the top shelf", "move the pringles to zone 2",
+                "pick up the mustard", "put the sponge in zone 1", "wipe the right table",
+                "pour the bottle into the glass", "where is the cheezit",
+                "when the cheezit is in zone 1 move it to the top shelf",
+                "every day at 9 am put the mustard on the top shelf",
+                "in 30 seconds put the glass on the left table", "disable the shelf rule"],
+    "twins": ["pick up the big green block", "put the small green block on the yellow block",
+              "pick up the left red block", "put the yellow block on the table"],
+}.items() for text in items]
+"""Development commands (the old template-like set): thresholds are tuned on these."""
+
+
+def load_chatter() -> list[str]:
+    """The frozen chatter sentences."""
+    path = resources.files("marcer.bench").joinpath("data/speech_chatter.yaml")
+    return [str(s) for s in yaml.safe_load(path.read_text())]
+
+
+def mix_noise(samples: np.ndarray, snr_db: float, folder: Path) -> np.ndarray:
+    """White noise from sox mixed into the samples at snr_db against their speech power."""
+    sox = shutil.which("sox")
+    if sox is None:
+        raise RuntimeError("sox is not installed (scripts/system-deps.sh)")
+    clean, noise, out = folder / "clean.wav", folder / "noise.wav", folder / "mixed.wav"
+    write_wav(clean, samples)
+    seconds = len(samples) / SAMPLE_RATE
+    subprocess.run([sox, "-R", "-n", "-r", str(SAMPLE_RATE), "-c", "1", "-b", "16", str(noise),
+                    "synth", f"{seconds:.4f}", "whitenoise", "vol", "0.25"],
+                   check=True, capture_output=True, timeout=300)
+    # White noise is stationary: its first minute gives its level (the stream is half an hour).
+    minute = read_wav(noise)[:60 * SAMPLE_RATE].astype(np.float64)
+    noise_rms = math.sqrt(float(np.mean(minute ** 2)))
+    want_rms = math.sqrt(speech_power(samples) / 10 ** (snr_db / 10))
+    subprocess.run([sox, "-m", "-v", "1", str(clean), "-v", f"{want_rms / noise_rms:.6f}",
+                    str(noise), str(out)], check=True, capture_output=True, timeout=300)
+    return read_wav(out)[:len(samples)]
 
 
 @dataclass
-class Clip:
-    """One synthesised sentence."""
+class Placed:
+    """One sentence in the stream: what was said, where, and (for commands) its entry."""
 
-    scene: str
     text: str
-    voice: str
-    samples: np.ndarray
+    start: int
+    end: int
+    entry: Entry | None = None
+    voice: str = ""
 
 
 def _words(text: str) -> list[str]:
@@ -105,115 +123,261 @@ def word_errors(ref: str, hyp: str) -> tuple[int, int]:
     return d[len(h)], len(r)
 
 
-def _intent(text: str, graph: SceneGraph) -> str | None:
-    result = Interpreter(graph, rule_parser=draft_rule).interpret(text)
-    if result.error is not None:
-        return f"error:{result.error.code.value}"
-    return json.dumps(result.to_json()["intent"], sort_keys=True)
+class Scenes:
+    """Scene graphs and conversations for the corpus entries."""
+
+    def __init__(self) -> None:
+        self._specs: dict[str, SceneSpec] = {}
+
+    def graph(self, scene: str) -> SceneGraph:
+        """A fresh belief of an example scene."""
+        if scene not in self._specs:
+            self._specs[scene] = load_scene(examples_dir() / "scenes" / f"{scene}.yaml")
+        return SceneGraph(self._specs[scene])
+
+    def interpreter(self, entry: Entry) -> Interpreter:
+        """A conversation over the entry's scene after what was said before it."""
+        interp = Interpreter(self.graph(entry.scene), rule_parser=draft_rule)
+        for text in entry.before:
+            said = interp.interpret(text)
+            interp.draft_pending = isinstance(said.intent, RuleDraftIntent)
+        return interp
 
 
-def _synth(texts: list[tuple[str, str]], voices: list[tuple[str, int]], tmp: Path,
-           prefix: str = "") -> list[Clip]:
-    clips = []
-    for k, (scene, text) in enumerate(texts):
-        for voice, speed in voices:
-            path = synthesize(prefix + text, tmp / f"{k}-{voice}-{speed}.wav", voice, speed)
-            clips.append(Clip(scene, text, f"{voice}/{speed}", read_wav(path)))
-    return clips
+def _entries(opts: BenchOptions) -> list[Entry]:
+    corpus = str(opts.extra.get("corpus", "unseen"))
+    if corpus == "dev":
+        entries = [Entry("dev", scene, text, {}) for scene, text in DEV]
+    else:
+        entries = load_corpus(corpus)
+    n = int(opts.extra.get("commands", 10 if opts.quick else len(entries)))
+    step = len(entries) / max(1, min(n, len(entries)))
+    return [entries[int(i * step)] for i in range(min(n, len(entries)))]
 
 
-def _asr_rows(backend: str, clips: list[Clip], listeners: dict[str, Listener],
-              graphs: dict[str, SceneGraph], noise: float | None,
-              progress: Progress) -> list[Metric]:
-    """WER, exact intent and real-time factor per voice, and over all voices."""
-    stats: dict[str, list[float]] = {}
-    for i, clip in enumerate(clips):
-        audio = clip.samples if noise is None else add_noise(clip.samples, noise, seed=i)
-        lis = listeners[clip.scene]
-        t0 = time.perf_counter()
-        tr = lis.asr.transcribe(audio)
-        texts = lis._texts(tr, audio)  # noqa: SLF001 - the pipeline's own rejection
-        interp = Interpreter(graphs[clip.scene], rule_parser=draft_rule)
-        chosen = next((t for t in texts if interpretable(t, interp)), texts[0] if texts else "")
-        spent = time.perf_counter() - t0
-        errs, n = word_errors(clip.text, chosen)
-        exact = float(bool(chosen) and _intent(chosen, graphs[clip.scene]) ==
-                      _intent(clip.text, graphs[clip.scene]))
-        for key in (clip.voice, "all"):
-            s = stats.setdefault(key, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-            s[0] += errs
-            s[1] += n
-            s[2] += exact
-            s[3] += 1
-            s[4] += spent
-            s[5] += len(audio) / SAMPLE_RATE
-        progress.advance()
+def build_stream(entries: list[Entry], chatter: list[str], folder: Path,
+                 shift: int = 0) -> tuple[np.ndarray, list[Placed]]:
+    """One recording: chatter, gap, "hey fetch <command>", gap, for every entry."""
+    gap = np.zeros(int(GAP_S * SAMPLE_RATE), dtype=np.int16)
+    pieces: list[np.ndarray] = []
+    placed: list[Placed] = []
+    at = 0
+    for k, entry in enumerate(entries):
+        command = strip_wake_word(entry.text)[0]
+        for text, is_command in ((chatter[(k + shift) % len(chatter)], False),
+                                 (f"hey fetch {command}", True)):
+            voice, speed = VOICES[(k + shift + is_command) % len(VOICES)]
+            path = folder / f"{voice}-{speed}-{abs(hash(text)) % 10 ** 12}.wav"
+            if not path.exists():
+                synthesize(text, path, voice, speed)
+            audio = read_wav(path)
+            placed.append(Placed(command if is_command else text, at, at + len(audio),
+                                 entry if is_command else None, f"{voice}/{speed}"))
+            pieces += [audio, gap]
+            at += len(audio) + len(gap)
+    return np.concatenate(pieces), placed
+
+
+def _owner(placed: list[Placed], start: int, end: int) -> Placed | None:
+    """The sentence an utterance overlaps most."""
+    best, overlap = None, 0
+    for p in placed:
+        o = min(end, p.end) - max(start, p.start)
+        if o > overlap:
+            best, overlap = p, o
+    return best
+
+
+@dataclass
+class Tally:
+    """Counts for one condition."""
+
+    commands: int = 0
+    exact: int = 0
+    asked: int = 0
+    woke: int = 0
+    errors: int = 0
+    words: int = 0
+    false_wakes: int = 0
+    wake_hits: int = 0
+    chatter_s: float = 0.0
+    audio_s: float = 0.0
+    compute_s: float = 0.0
+
+
+def run_stream(listener: Listener, stream: np.ndarray, placed: list[Placed],
+               scenes: Scenes) -> tuple[Tally, list[float], dict[str, list[int]]]:
+    """Hear the stream as the live microphone would; score every utterance."""
+    tally = Tally(audio_s=len(stream) / SAMPLE_RATE)
+    latencies: list[float] = []
+    by_voice: dict[str, list[int]] = {}
+    done: set[int] = set()
+    woke: set[int] = set()
+    seg = listener.segmenter
+    seg.reset()
+    listener.awake_until = None
+    hearing = Hearing(listener)
+    chunk = WINDOW
+    tail = np.zeros(int(seg.config.hangover_s * SAMPLE_RATE) + WINDOW, dtype=np.int16)
+    for i in range(0, len(stream) + len(tail), chunk):
+        piece = stream[i:i + chunk] if i < len(stream) else tail[i - len(stream):][:chunk]
+        for utt in seg.feed(piece):
+            t0 = time.perf_counter()
+            result = hearing.on_utterance(utt)
+            if result is None:  # tentative: recognised while the hangover runs
+                tally.compute_s += time.perf_counter() - t0
+                continue
+            heard, ready_s = result
+            owner = _owner(placed, utt.start, utt.start + len(utt.samples))
+            entry = owner.entry if owner else None
+            t1 = time.perf_counter()
+            if heard is not None and not heard.bare:
+                interp = scenes.interpreter(entry) if entry else Interpreter(
+                    listener.graph, rule_parser=draft_rule)
+                t1 = time.perf_counter()  # a fresh conversation is the benchmark's, not speech's
+                listener.decide(heard, interp)
+            spent = time.perf_counter() - t1
+            tally.compute_s += time.perf_counter() - t0
+            if owner is None or heard is None:
+                continue
+            if entry is None:
+                # Chatter the robot answers: acts on, asks about, or says it did not catch.
+                tally.false_wakes += not heard.ignored and not heard.bare
+                tally.wake_hits += 1
+                continue
+            woke.add(id(owner))
+            if heard.bare or id(owner) in done:
+                continue
+            done.add(id(owner))
+            latencies.append(ready_s + spent)
+            _score(heard, owner, entry, scenes, tally, by_voice)
+    for p in placed:
+        if p.entry is None:
+            tally.chatter_s += (p.end - p.start) / SAMPLE_RATE
+        else:
+            tally.commands += 1
+            by_voice.setdefault(p.voice, [0, 0])[1] += 1
+    tally.woke = len(woke)
+    return tally, latencies, by_voice
+
+
+def _score(heard: Heard, owner: Placed, entry: Entry, scenes: Scenes, tally: Tally,
+           by_voice: dict[str, list[int]]) -> None:
+    text = heard.chosen or heard.heard
+    errs, n = word_errors(owner.text, text)
+    tally.errors += errs
+    tally.words += n
+    if heard.chosen is None:
+        return
+    if entry.category == "dev":
+        expect = scenes.interpreter(entry).interpret(owner.text).to_json()
+        got = scenes.interpreter(entry).interpret(heard.chosen).to_json()
+        exact = got.get("intent") == expect.get("intent") and got.get("error") == \
+            expect.get("error")
+    else:
+        exact = matches(entry.expect, scenes.interpreter(entry).interpret(heard.chosen).to_json())
+    tally.exact += exact
+    tally.asked += heard.unsure
+    by_voice.setdefault(owner.voice, [0, 0])[0] += exact
+
+
+def _vad_rows(stream: np.ndarray, clean: np.ndarray, condition: str) -> list[Metric]:
+    """Frame accuracy of each detector against the clean stream's speech frames."""
+    n = min(len(stream), 120 * SAMPLE_RATE) // WINDOW * WINDOW
+    frames = clean[:n].astype(np.float64).reshape(-1, WINDOW)
+    truth = np.sqrt((frames ** 2).mean(axis=1)) > 100.0  # espeak's silence is digital zero
     rows = []
-    for voice, s in stats.items():
-        params = {"backend": backend, "voice": voice, "noise": "clean" if noise is None else
-                  f"{noise:g}dB"}
-        rows += [Metric("word_error_rate", round(s[0] / max(s[1], 1), 4), "ratio", params),
-                 Metric("exact_intent_rate", round(s[2] / max(s[3], 1), 4), "ratio", params),
-                 Metric("realtime_factor", round(s[4] / max(s[5], 1e-9), 4), "ratio", params)]
+    for name in ("silero", "energy"):
+        seg = Segmenter(create_vad(name))
+        seg.record_probabilities = True
+        seg.feed(stream[:n])
+        said = np.asarray(seg.probabilities) >= seg.config.on
+        rows.append(Metric("vad_frame_accuracy", round(float(np.mean(said == truth)), 4),
+                           "ratio", {"vad": name, "noise": condition}))
     return rows
-
-
-def _wake_rows(clips: list[Clip], chatter: list[Clip], lis: Listener,
-               progress: Progress) -> list[Metric]:
-    """Detection rate on wake + command clips; false wakes on long mixed recordings."""
-    found = 0
-    for clip in clips:
-        utts = lis.spotter.utterances(clip.samples)
-        found += bool(utts) and lis.spotter.find(clip.samples, utts[0]) is not None
-        progress.advance()
-    gap = np.zeros(SAMPLE_RATE, dtype=np.int16)
-    pieces, commands, at = [], [], 0
-    for c in chatter:
-        if c.text.startswith("hey fetch"):
-            commands.append((at, at + len(c.samples)))
-        pieces += [c.samples, gap]
-        at += len(c.samples) + len(gap)
-    long = np.concatenate(pieces)
-    false = sum(lis.spotter.find(long, u) is not None and
-                not any(a <= u.start < b for a, b in commands)
-                for u in lis.spotter.utterances(long))
-    minutes = (len(long) - sum(b - a for a, b in commands)) / SAMPLE_RATE / 60.0
-    return [Metric("wake_detection_rate", round(found / max(len(clips), 1), 4), "ratio",
-                   {"phrase": lis.wake_word, "clips": len(clips)}),
-            Metric("false_wakes_per_minute", round(false / max(minutes, 1e-9), 3), "1/min",
-                   {"phrase": lis.wake_word, "minutes_of_other_speech": round(minutes, 2)})]
 
 
 @suite("speech")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """The speech suite (see the module docstring)."""
-    voices = VOICES[:2] if opts.quick else VOICES
-    per_scene = 3 if opts.quick else None
-    texts = [(scene, t) for scene, items in CORPUS.items() for t in items[:per_scene]]
-    backends = str(opts.extra.get("backends", "pocketsphinx,whisper")).split(",")
-    n_whisper = int(opts.extra.get("whisper_sentences", 4 if opts.quick else 20))
-    graphs = {s: SceneGraph(load_scene(SCENES / f"{s}.yaml")) for s in CORPUS}
+    entries = _entries(opts)
+    chatter = load_chatter()
+    backend = str(opts.extra.get("backends", "whisper"))
+    conditions = str(opts.extra.get("conditions", "clean,10" if opts.quick else
+                                    "clean,20,10")).split(",")
+    scenes = Scenes()
+    listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
+                                                                              "silero")))
     rows: list[Metric] = []
+    progress.start("speech", len(conditions))
     with tempfile.TemporaryDirectory() as tmp:
-        clips = _synth(texts, voices, Path(tmp))
-        wake_clips = _synth(texts, voices, Path(tmp), prefix="hey fetch, ")
-        chatter = _synth([("blocks", c) for c in CHATTER] +
-                         [("blocks", f"hey fetch, {t}") for t in CORPUS["blocks"][:3]] +
-                         [("blocks", c) for c in CHATTER[::-1]], voices[:1], Path(tmp) / "c")
-        progress.start("speech", len(clips) * 2 + len(wake_clips))
-        for backend in backends:
-            listeners = {s: Listener(g, backend) for s, g in graphs.items()}
-            sub = clips if backend == "pocketsphinx" else _spread(clips, n_whisper)
-            for noise in (None, SNR_DB):
-                rows += _asr_rows(backend, sub, listeners, graphs, noise, progress)
-            if backend == "pocketsphinx":
-                commands = [c for c in chatter if c.text.startswith("hey fetch")]
-                rows += _wake_rows(wake_clips, [c for c in chatter if c not in commands] +
-                                   commands, listeners["blocks"], progress)
+        folder = Path(tmp)
+        for shift, condition in enumerate(conditions):
+            clean, placed = build_stream(entries, chatter, folder, shift)
+            snr = CONDITIONS[condition]
+            stream = clean if snr is None else mix_noise(clean, snr, folder)
+            rows += _vad_rows(stream, clean, condition)
+            tally, lat, by_voice = _run_by_scene(listener, stream, placed, scenes)
+            rows += _rows(tally, lat, by_voice, {"backend": backend, "noise": condition,
+                                                 "corpus": opts.extra.get("corpus", "unseen")})
+            progress.advance()
     return rows
 
 
-def _spread(clips: list[Clip], n: int) -> list[Clip]:
-    """n clips spread over the corpus and the voices."""
-    step = max(1, len(clips) // max(n, 1))
-    return [clips[(i * step + i) % len(clips)] for i in range(min(n, len(clips)))]
+def _run_by_scene(listener: Listener, stream: np.ndarray, placed: list[Placed],
+                  scenes: Scenes) -> tuple[Tally, list[float], dict[str, list[int]]]:
+    """The stream heard with each command's own scene vocabulary (the prompt or grammar)."""
+    total = Tally()
+    lat: list[float] = []
+    by_voice: dict[str, list[int]] = {}
+    cut = 0
+    scene_of = [p.entry.scene if p.entry else None for p in placed]
+    i = 0
+    while i < len(placed):
+        scene = next((s for s in scene_of[i:] if s), "blocks")
+        j = i
+        while j < len(placed) and (scene_of[j] in (None, scene)):
+            j += 1
+        part = placed[i:j]
+        end = part[-1].end + int(GAP_S * SAMPLE_RATE)
+        listener.refresh(scenes.graph(scene))
+        t, la, bv = run_stream(listener, stream[cut:end],
+                               [Placed(p.text, p.start - cut, p.end - cut, p.entry, p.voice)
+                                for p in part], scenes)
+        for f in Tally.__dataclass_fields__:
+            setattr(total, f, getattr(total, f) + getattr(t, f))
+        lat += la
+        for v, (a, b) in bv.items():
+            by_voice.setdefault(v, [0, 0])
+            by_voice[v][0] += a
+            by_voice[v][1] += b
+        cut, i = end, j
+    return total, lat, by_voice
+
+
+def _rows(t: Tally, lat: list[float], by_voice: dict[str, list[int]],
+          params: dict[str, object]) -> list[Metric]:
+    minutes = t.chatter_s / 60.0
+    lat_sorted = sorted(lat) or [math.nan]
+    rows = [
+        Metric("exact_intent_rate", round(t.exact / max(t.commands, 1), 4), "ratio",
+               {**params, "voice": "all", "commands": t.commands}),
+        Metric("asked_rate", round(t.asked / max(t.commands, 1), 4), "ratio", params),
+        Metric("word_error_rate", round(t.errors / max(t.words, 1), 4), "ratio", params),
+        Metric("wake_detection_rate", round(t.woke / max(t.commands, 1), 4), "ratio", params),
+        Metric("false_wakes_per_minute", round(t.false_wakes / max(minutes, 1e-9), 3), "1/min",
+               {**params, "minutes_of_other_speech": round(minutes, 2)}),
+        Metric("chatter_wakes_per_minute", round(t.wake_hits / max(minutes, 1e-9), 3), "1/min",
+               {**params, "minutes_of_other_speech": round(minutes, 2)}),
+        Metric("end_of_speech_to_intent_s", round(float(np.median(lat_sorted)), 3), "s",
+               {**params, "stat": "median"}),
+        Metric("end_of_speech_to_intent_s",
+               round(lat_sorted[int(0.9 * (len(lat_sorted) - 1))], 3), "s",
+               {**params, "stat": "p90"}),
+        Metric("realtime_factor", round(t.compute_s / max(t.audio_s, 1e-9), 4), "ratio",
+               params),
+    ]
+    rows += [Metric("exact_intent_rate", round(a / max(b, 1), 4), "ratio",
+                    {**params, "voice": v, "commands": b}) for v, (a, b) in sorted(
+                        by_voice.items())]
+    return rows

@@ -1,17 +1,23 @@
-"""Speech at the edge of the system: audio in, wake word, speech to text, spoken replies.
+"""Speech at the edge of the system: audio in, voice activity, wake word, speech to text,
+spoken replies.
 
-Pipeline: `audio` (WAV, PCM, microphone, mic gate) → `wakeword` (hey fetch) → `asr`
-(the backends of `marcer.plugins.SPEECH_BACKENDS`: pocketsphinx with the scene's `grammar`,
-whisper) → `pipeline` (best interpretable hypothesis → `SpeechPorts.say`); `tts` speaks
-every reply.
+Pipeline: `audio` (WAV, PCM, microphone, mic gate) → `vad` (the detectors of
+`marcer.plugins.VOICE_ACTIVITY`; the live segmenter) → `wakeword` / `asr` (the backends of
+`marcer.plugins.SPEECH_BACKENDS`: whisper, which scores the wake word itself, and
+pocketsphinx with the scene's `grammar`) → `repair` (scene names, ranking) → `pipeline` (the
+hypothesis the parser can use → `SpeechPorts.say`; "Did you say …?" when unsure); `stream`
+runs it always on, in a thread; `tts` speaks every reply.
 """
 
 from marcer.speech.asr import Recognizer, Transcript, create
 from marcer.speech.audio import MicGate, Microphone, NoAudioDevice, read_wav, write_wav
-from marcer.speech.pipeline import Heard, Listener, SpeechPart, SpeechPorts
+from marcer.speech.pipeline import Confidence, Heard, Hearing, Listener, SpeechPart, SpeechPorts
+from marcer.speech.stream import ListeningThread, QueueSource
 from marcer.speech.tts import Speaker, synthesize
+from marcer.speech.vad import Segmenter, create_vad
 from marcer.speech.wakeword import WakeWordSpotter
 
-__all__ = ["Heard", "Listener", "MicGate", "Microphone", "NoAudioDevice", "Recognizer",
-           "Speaker", "SpeechPart", "SpeechPorts", "Transcript", "WakeWordSpotter", "create",
+__all__ = ["Confidence", "Hearing", "Heard", "Listener", "ListeningThread", "MicGate",
+           "Microphone", "NoAudioDevice", "QueueSource", "Recognizer", "Segmenter", "Speaker",
+           "SpeechPart", "SpeechPorts", "Transcript", "WakeWordSpotter", "create", "create_vad",
            "read_wav", "synthesize", "write_wav"]

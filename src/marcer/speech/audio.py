@@ -1,7 +1,7 @@
 """Audio in: WAV files, raw PCM streams and the microphone, as 16 kHz mono int16 samples.
 
-Also the microphone gate that keeps the robot from hearing itself, a simple energy voice
-activity detector, and noise mixing at a given SNR (for the benchmark).
+Also the microphone gate that keeps the robot from hearing itself, speech frames by energy
+(how much of a recording a grammar decode explains), and noise at a given SNR.
 """
 
 from __future__ import annotations
@@ -9,7 +9,6 @@ from __future__ import annotations
 import threading
 import wave
 from collections.abc import Iterator
-from dataclasses import dataclass
 from math import gcd
 from pathlib import Path
 from typing import BinaryIO
@@ -79,26 +78,19 @@ def wav_seconds(path: str | Path) -> float:
         return w.getnframes() / float(w.getframerate())
 
 
+def speech_power(samples: Samples) -> float:
+    """Mean power of the samples that are not near silence (what an SNR is measured on)."""
+    x = np.asarray(samples, dtype=np.float64)
+    active = x[np.abs(x) > 0.02 * (np.abs(x).max() or 1.0)]
+    return float(np.mean(active ** 2)) if active.size else 1.0
+
+
 def add_noise(samples: Samples, snr_db: float, seed: int = 0) -> Samples:
     """The samples with white Gaussian noise added at the given signal-to-noise ratio."""
     x = samples.astype(np.float64)
-    active = x[np.abs(x) > 0.02 * (np.abs(x).max() or 1.0)]
-    power = float(np.mean(active ** 2)) if active.size else 1.0
+    power = speech_power(samples)
     noise = np.random.default_rng(seed).normal(0.0, np.sqrt(power / 10 ** (snr_db / 10)), x.size)
     return np.clip(x + noise, -32768, 32767).astype(np.int16)
-
-
-@dataclass(frozen=True)
-class Segment:
-    """A stretch of speech, in samples."""
-
-    start: int
-    end: int
-
-    @property
-    def seconds(self) -> float:
-        """Its duration (s)."""
-        return (self.end - self.start) / SAMPLE_RATE
 
 
 def frame_energy(samples: Samples) -> np.ndarray:
@@ -117,26 +109,6 @@ def speech_frames(samples: Samples) -> np.ndarray:
     peak = float(np.percentile(e, 99))
     thresh = max(floor * 3.0, floor + 0.08 * (peak - floor), 60.0)
     return e > thresh
-
-
-def speech_segments(samples: Samples, max_gap_s: float = 0.6,
-                    min_speech_s: float = 0.15) -> list[Segment]:
-    """Utterances: speech frames joined across pauses shorter than max_gap_s."""
-    on = speech_frames(samples)
-    n = int(SAMPLE_RATE * FRAME_S)
-    gap_frames = int(max_gap_s / FRAME_S)
-    out: list[Segment] = []
-    start, last = -1, -1
-    for i in np.flatnonzero(on):
-        if start < 0:
-            start = last = int(i)
-        elif i - last > gap_frames:
-            out.append(Segment(start * n, (last + 1) * n))
-            start = int(i)
-        last = int(i)
-    if start >= 0:
-        out.append(Segment(start * n, (last + 1) * n))
-    return [s for s in out if s.seconds >= min_speech_s]
 
 
 class MicGate:
@@ -213,9 +185,9 @@ class PcmSource(AudioSource):
 
 
 class Microphone(AudioSource):
-    """The default input device through sounddevice, for up to max_s seconds."""
+    """The default input device through sounddevice, for max_s seconds (None: until stopped)."""
 
-    def __init__(self, max_s: float = 10.0, gate: MicGate | None = None,
+    def __init__(self, max_s: float | None = 10.0, gate: MicGate | None = None,
                  device: int | str | None = None):
         super().__init__(gate)
         self.max_s, self.device = max_s, device
@@ -224,13 +196,14 @@ class Microphone(AudioSource):
     def _read(self, n: int) -> Iterator[Samples]:
         import sounddevice as sd
 
-        total = int(self.max_s * SAMPLE_RATE)
+        total = int(self.max_s * SAMPLE_RATE) if self.max_s is not None else None
         try:
             with sd.InputStream(samplerate=SAMPLE_RATE, channels=1, dtype="int16",
                                 device=self.device, blocksize=n) as stream:
-                while total > 0:
-                    data, _ = stream.read(min(n, total))
-                    total -= len(data)
+                while total is None or total > 0:
+                    data, _ = stream.read(n if total is None else min(n, total))
+                    if total is not None:
+                        total -= len(data)
                     yield data[:, 0].copy()
         except sd.PortAudioError as exc:
             raise NoAudioDevice(f"the microphone stopped ({exc})") from None

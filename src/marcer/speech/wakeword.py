@@ -1,26 +1,30 @@
-"""Wake word: find "hey fetch" (or the configured phrase) at the start of an utterance.
+"""Wake word: find "hey fetch" (or the configured phrase) at the start of an utterance, with
+or without a pause after it.
 
-An utterance's first stretch of speech before a short pause is the wake candidate. Two
-pocketsphinx checks vote on it: keyphrase spotting (threshold from the settings) and a
-small grammar in which the phrase competes with common sentence openings. After a wake,
-the command is the speech that follows, up to the end of the utterance (a long pause).
+For grammar backends, keyphrase spotting (pocketsphinx, threshold from the settings) runs
+over the utterance's first seconds and gives where the phrase ends; a small grammar in which
+the phrase competes with common sentence openings must agree on the audio up to that point.
+Spotting needs a short pause after the phrase (on espeak audio it finds none run into the
+command); the grammar decode of the whole utterance finds those (`heard_in_text`). Whisper
+scores the phrase itself (`asr.WhisperRecognizer`, a forced alignment).
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
-from marcer.speech.audio import SAMPLE_RATE, Samples, Segment, add_noise, speech_segments
+from marcer.language.lexicon import WAKE_WORDS
+from marcer.speech.audio import SAMPLE_RATE, Samples, add_noise, speech_frames
 
-MAX_WAKE_S = 1.3
-"""The longest a spoken wake phrase may take (s)."""
-MIN_WAKE_S = 0.25
-PAUSE_S = 0.12
-"""A pause this long ends the wake phrase."""
-UTTERANCE_GAP_S = 0.7
-"""A pause this long ends an utterance."""
+WAKE_WITHIN_S = 1.6
+"""The phrase must end this soon after the utterance starts (it comes first)."""
+PAUSE_S = 0.1
+"""Grammar backends: the pause after the phrase that spotting needs."""
+MIN_WAKE_S, MAX_WAKE_S = 0.25, 1.3
+"""How long a spoken wake phrase takes (s)."""
 _DECOYS = ("i", "the", "we", "they", "it", "it's", "what", "well", "so", "and", "but", "hello",
            "hi", "okay", "yes", "no", "this", "that", "there", "my", "you", "he", "she",
            "today", "yesterday", "tomorrow", "when", "if", "please", "put", "pick up", "stack",
@@ -28,29 +32,17 @@ _DECOYS = ("i", "the", "we", "they", "it", "it's", "what", "well", "so", "and", 
            "i was", "the weather", "a friend", "we went", "let's", "maybe", "actually",
            "anyway", "fetch it", "fresh fish", "they fetched", "his face", "stay", "play",
            "say", "hay")
+_SOUNDS_LIKE = {"hey fetch": ("hey fetch", "hay fetch", "a fetch", "hey fitch", "hey fetched",
+                              "hey fetch's", "hey, fetch", "hey fletch", "he fetch")}
+"""Open-vocabulary recognisers' spellings of a phrase (said by espeak's voices and people)."""
 
 
 @dataclass(frozen=True)
-class Wake:
-    """A wake phrase found in an utterance, and where its command starts and ends."""
+class WakeHit:
+    """The wake phrase in an utterance: where it ends (the command starts after it)."""
 
-    wake: Segment
-    command: Segment
-
-
-def _candidates(samples: Samples, utterance: Segment) -> tuple[Segment, Segment] | None:
-    """(wake chunk, rest of the utterance), when the utterance starts with a short chunk."""
-    part = samples[utterance.start:utterance.end]
-    chunks = speech_segments(part, max_gap_s=PAUSE_S, min_speech_s=0.05)
-    if len(chunks) < 2:
-        return None
-    first = chunks[0]
-    if not MIN_WAKE_S <= first.seconds <= MAX_WAKE_S:
-        return None
-    pad = int(0.1 * SAMPLE_RATE)
-    wake = Segment(utterance.start + max(0, first.start - pad), utterance.start + first.end)
-    command = Segment(utterance.start + max(first.end, chunks[1].start - pad), utterance.end)
-    return wake, command
+    end: int
+    """Sample index within the utterance."""
 
 
 class WakeWordSpotter:
@@ -69,20 +61,17 @@ class WakeWordSpotter:
                                    f"{self.phrase} | {decoys};\n")
         self.check.activate_search("wake")
 
-    def utterances(self, samples: Samples) -> list[Segment]:
-        """The utterances in a recording (speech between long pauses)."""
-        return speech_segments(samples, max_gap_s=UTTERANCE_GAP_S)
-
-    def find(self, samples: Samples, utterance: Segment) -> Wake | None:
-        """The wake phrase at the start of the utterance, or None."""
-        found = _candidates(samples, utterance)
-        if found is None:
+    def find(self, utterance: Samples) -> WakeHit | None:
+        """The wake phrase at the start of the utterance, followed by a short pause, or None:
+        spotting must fire and the small grammar must prefer the phrase on the speech before
+        the pause."""
+        head = np.asarray(utterance[:int(WAKE_WITHIN_S * SAMPLE_RATE)], dtype=np.int16)
+        end = _first_words_end(head)
+        if end is None or self.spotted(add_noise(head, 40.0)) is None:
             return None
-        wake, command = found
-        clip = add_noise(samples[wake.start:wake.end + int(0.05 * SAMPLE_RATE)], 40.0)
-        if self.heard_phrase(clip) or self.spotted(clip):
-            return Wake(wake, command)
-        return None
+        # The small grammar settles on the phrase only with silence after it.
+        clip = np.concatenate([head[:end], np.zeros(int(0.3 * SAMPLE_RATE), dtype=np.int16)])
+        return WakeHit(end) if self.heard_phrase(add_noise(clip, 40.0)) else None
 
     def heard_phrase(self, clip: Samples) -> bool:
         """Whether the small grammar prefers the wake phrase to every decoy."""
@@ -93,12 +82,50 @@ class WakeWordSpotter:
         hyp = d.hyp()
         return hyp is not None and hyp.hypstr == self.phrase
 
-    def spotted(self, clip: Samples) -> bool:
-        """Whether keyphrase spotting fires on the clip."""
+    def spotted(self, clip: Samples) -> int | None:
+        """Where keyphrase spotting finds the phrase end (a sample index), or None."""
         d = self.kws
-        d.start_utt()
         quiet = np.zeros(int(0.2 * SAMPLE_RATE), dtype=np.int16)
+        d.start_utt()
         d.process_raw(np.concatenate([quiet, clip, quiet]).tobytes(), full_utt=True)
-        hit = d.hyp() is not None
         d.end_utt()
-        return hit
+        ends = [s.end_frame for s in d.seg() or () if s.word == self.phrase]
+        if d.hyp() is None or not ends:
+            return None
+        end = int((ends[0] + 1) * SAMPLE_RATE / 100) - len(quiet)
+        return min(max(end, 0), len(clip))
+
+
+def _first_words_end(clip: Samples) -> int | None:
+    """Where the first stretch of speech before a PAUSE_S pause ends (a sample index), when it
+    is as long as a wake phrase."""
+    on = speech_frames(clip)
+    frames = np.flatnonzero(on)
+    if frames.size == 0:
+        return None
+    gaps = np.flatnonzero(np.diff(frames) > PAUSE_S / 0.01)
+    # No pause: the whole clip may be the phrase alone (a bare wake word).
+    last = int(frames[gaps[0]]) if gaps.size else int(frames[-1])
+    if not MIN_WAKE_S <= (last - frames[0]) * 0.01 <= MAX_WAKE_S:
+        return None
+    return (last + 1) * SAMPLE_RATE // 100 + int(0.05 * SAMPLE_RATE)
+
+
+def heard_in_text(text: str, phrase: str) -> tuple[str, bool]:
+    """The text after the wake phrase and whether it starts with it (as a recogniser may
+    spell it: "Hey, Fetch", "hay fetch"); also "hello baxter" and the lexicon's wake words."""
+    plain = " ".join(re.sub(r"[^a-z0-9' ]+", " ", text.lower()).split())
+    spellings = {*_SOUNDS_LIKE.get(phrase, (phrase,)), phrase, *WAKE_WORDS}
+    for s in sorted(spellings, key=len, reverse=True):
+        s = " ".join(re.sub(r"[^a-z0-9' ]+", " ", s).split())
+        if plain == s or plain.startswith(s + " "):
+            return _after_words(text, len(s.split())), True
+    return text, False
+
+
+def _after_words(text: str, n: int) -> str:
+    """The text after its first n words (punctuation after them dropped)."""
+    words = list(re.finditer(r"[A-Za-z0-9']+", text))
+    if len(words) < n:
+        return ""
+    return text[words[n - 1].end():].lstrip(" ,.!?:;-")

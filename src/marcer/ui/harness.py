@@ -18,7 +18,7 @@ from marcer.rules.store import RuleStore
 from marcer.scene.spec import SceneSpec
 from marcer.system import System
 from marcer.ui.loop import DemoLoop
-from marcer.ui.web import LOCAL_HOST, WebUI, zone_store_for
+from marcer.ui.web import LOCAL_HOST, MicMode, WebUI, start_microphone, zone_store_for
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
@@ -51,8 +51,9 @@ class BackgroundDemo:
     """`marcer demo`'s System, loop and WebUI, run in a thread on a free port."""
 
     def __init__(self, spec: SceneSpec, data_dir: Path, speed: float = 1.0,
-                 port: int | None = None, host: str = LOCAL_HOST):
-        self.spec, self.speed, self.host = spec, speed, host
+                 port: int | None = None, host: str = LOCAL_HOST,
+                 mic: MicMode | None = None):
+        self.spec, self.speed, self.host, self.mic = spec, speed, host, mic
         self.settings = Settings().merged(data_dir=data_dir)
         self.port = port or free_port()
         self.system: System | None = None
@@ -71,9 +72,11 @@ class BackgroundDemo:
         store = RuleStore.open(self.settings)
         try:
             self.system = System(self.spec, self.settings, rule_store=store)
+            mode = start_microphone(self.system, self.mic) if self.mic else None
             self.loop = DemoLoop(self.system, speed=self.speed)
             self.ui = WebUI(self.system, self.loop, host=self.host, port=self.port,
-                            zone_store=zone_store_for(self.settings))
+                            zone_store=zone_store_for(self.settings),
+                            always_on=mode == "browser")
         except BaseException as exc:
             self._error = exc
             self._ready.set()

@@ -31,6 +31,12 @@ RATES_HZ = (8000, 192000)
 """The sample rates accepted (inclusive)."""
 WIDTHS = (1, 2, 4)
 """Sample widths in bytes that speech.audio.read_wav can convert."""
+STREAM_FILENAME = "microphone-stream.wav"
+"""The name of the always-on microphone's chunks (they feed the live stream, not Audio)."""
+CHUNK_S = 0.25
+"""Seconds of audio per chunk the page streams (the page rounds up to its buffer, 0.256 s)."""
+MAX_CHUNK_BYTES = 256 * 1024
+"""A chunk is small: 0.25 s at 48 kHz is 24 kB."""
 
 
 @dataclass(frozen=True)
@@ -107,26 +113,10 @@ def prune_recordings(folder: Path, keep: int, spare: Path | None = None) -> int:
 
 
 # The page's side. Inline handlers run when viser inserts the HTML (a <script> would not);
-# the first press defines window.marcerPtt once, later events call into it.
-_JS = r"""
-if (!window.marcerPtt) window.marcerPtt = (function () {
-  var UPLOAD = %(upload)s, NAME = %(name)s, MIN_S = %(min_s)s, MAX_S = %(max_s)s;
-  var TAP_MS = 400, IDLE = 'Hold to talk';
-  var s = {state: 'idle', latched: false, chunks: [], n: 0};
-  function show(label, note, state) {
-    var b = document.getElementById('marcer-ptt');
-    var t = document.getElementById('marcer-ptt-note');
-    if (b) { b.textContent = label; b.setAttribute('data-state', state || s.state); }
-    if (t) t.textContent = note || '';
-  }
-  function cleanup() {
-    if (s.proc) { s.proc.onaudioprocess = null; s.proc.disconnect(); }
-    if (s.src) s.src.disconnect();
-    if (s.stream) s.stream.getTracks().forEach(function (t) { t.stop(); });
-    if (s.ctx) s.ctx.close();
-    s.proc = s.src = s.stream = s.ctx = null;
-  }
-  function fail(note) { cleanup(); s.state = 'idle'; show(IDLE, note); }
+# the first press defines the helpers (window.marcerAudio) and the recorder once, later
+# events call into them.
+_SHARED_JS = r"""
+if (!window.marcerAudio) window.marcerAudio = (function () {
   function why(e) {
     var n = e && e.name;
     if (n === 'NotAllowedError' || n === 'SecurityError')
@@ -137,47 +127,54 @@ if (!window.marcerPtt) window.marcerPtt = (function () {
     if (n === 'NotReadableError') return 'The microphone is busy or could not be opened.';
     return 'The microphone could not start (' + (n || e) + ').';
   }
+  function secure() {
+    return window.isSecureContext && navigator.mediaDevices &&
+           navigator.mediaDevices.getUserMedia;
+  }
+  var INSECURE = 'The microphone needs a secure page: open it as http://localhost or ' +
+                 'http://127.0.0.1 (or over https), or send a WAV recording below.';
   function context() {
     // A 16 kHz context lets the browser resample; Firefox refuses a mismatched rate.
     try { return new AudioContext({sampleRate: 16000}); } catch (e) { return new AudioContext(); }
   }
-  function source(stream) {
+  function source(s, stream) {
     try { return s.ctx.createMediaStreamSource(stream); } catch (e) {
       s.ctx.close(); s.ctx = new AudioContext(); s.ctx.resume();
       return s.ctx.createMediaStreamSource(stream);
     }
   }
-  async function start() {
-    if (!window.isSecureContext || !navigator.mediaDevices ||
-        !navigator.mediaDevices.getUserMedia) {
-      show(IDLE, 'The microphone needs a secure page: open it as http://localhost or ' +
-           'http://127.0.0.1 (or over https), or send a WAV recording below.', 'idle');
-      return;
-    }
-    s.state = 'starting'; s.chunks = []; s.n = 0;
-    s.ctx = context();  // made inside the press, so the autoplay policy lets it run
-    show('Listening…', 'Starting the microphone…');
+  async function open(s, active, limitS, onFull, onFail) {
+    // Opens the microphone into s (state 'starting'); while s.state is `active`, samples
+    // gather in s.chunks and onFull() runs once limitS seconds are there.
     try {
-      s.stream = await navigator.mediaDevices.getUserMedia(
-        {audio: {channelCount: 1, echoCancellation: true, noiseSuppression: false}});
-    } catch (e) { fail(why(e)); return; }
-    if (s.state !== 'starting') { cleanup(); return; }
+      s.stream = await navigator.mediaDevices.getUserMedia({audio: {channelCount: 1,
+        echoCancellation: true, noiseSuppression: false, autoGainControl: false}});
+    } catch (e) { onFail(why(e)); return false; }
+    if (s.state !== 'starting') { cleanup(s); return false; }
     try {
-      s.src = source(s.stream);
-      s.proc = s.ctx.createScriptProcessor(4096, 1, 1);
-      var mute = s.ctx.createGain(); mute.gain.value = 0;
-      s.proc.onaudioprocess = function (ev) {
-        if (s.state !== 'recording') return;
-        var x = ev.inputBuffer.getChannelData(0);
+      await capture(s, function (x) {
+        if (s.state !== active) return;
         s.chunks.push(new Float32Array(x)); s.n += x.length;
-        if (s.n >= MAX_S * s.ctx.sampleRate) stop();
-      };
-      s.src.connect(s.proc); s.proc.connect(mute); mute.connect(s.ctx.destination);
-      await s.ctx.resume();
-    } catch (e) { fail('Recording failed (' + e + ').'); return; }
-    s.state = 'recording';
-    show(s.latched ? 'Listening… click to send' : 'Listening…',
-         s.latched ? 'Speak, then click again.' : 'Speak, then let go.');
+        if (s.n >= limitS * s.ctx.sampleRate) onFull();
+      });
+    } catch (e) { onFail('The microphone could not start (' + e + ').'); return false; }
+    return true;
+  }
+  function capture(s, onData) {
+    // Mono samples through a muted script processor (no echo into the speakers).
+    s.src = source(s, s.stream);
+    s.proc = s.ctx.createScriptProcessor(4096, 1, 1);
+    var mute = s.ctx.createGain(); mute.gain.value = 0;
+    s.proc.onaudioprocess = function (ev) { onData(ev.inputBuffer.getChannelData(0)); };
+    s.src.connect(s.proc); s.proc.connect(mute); mute.connect(s.ctx.destination);
+    return s.ctx.resume();
+  }
+  function cleanup(s) {
+    if (s.proc) { s.proc.onaudioprocess = null; s.proc.disconnect(); }
+    if (s.src) s.src.disconnect();
+    if (s.stream) s.stream.getTracks().forEach(function (t) { t.stop(); });
+    if (s.ctx) s.ctx.close();
+    s.proc = s.src = s.stream = s.ctx = null;
   }
   function wav(chunks, n, rate) {
     var buf = new ArrayBuffer(44 + 2 * n), v = new DataView(buf), o = 44;
@@ -195,30 +192,58 @@ if (!window.marcerPtt) window.marcerPtt = (function () {
     });
     return new Blob([buf], {type: 'audio/wav'});
   }
-  function deliver(blob) {
+  function deliver(upload, name, blob) {
     // viser's upload button keeps a hidden <input type=file> beside it: fill it and fire
     // 'change', and viser's own upload code sends the file over its websocket.
     var btn = Array.prototype.find.call(document.querySelectorAll('button'),
-      function (b) { return b.textContent.trim() === UPLOAD; });
+      function (b) { return b.textContent.trim() === upload; });
     var input = btn && btn.parentElement.querySelector('input[type=file]');
     if (!input) return false;
     var dt = new DataTransfer();
-    dt.items.add(new File([blob], NAME, {type: 'audio/wav'}));
+    dt.items.add(new File([blob], name, {type: 'audio/wav'}));
     input.files = dt.files;
     input.dispatchEvent(new Event('change', {bubbles: true}));
     return true;
   }
+  return {secure: secure, INSECURE: INSECURE, context: context, open: open,
+          cleanup: cleanup, wav: wav, deliver: deliver};
+})();
+"""
+
+_JS = r"""
+if (!window.marcerPtt) window.marcerPtt = (function () {
+  var A = window.marcerAudio;
+  var UPLOAD = %(upload)s, NAME = %(name)s, MIN_S = %(min_s)s, MAX_S = %(max_s)s;
+  var TAP_MS = 400, IDLE = 'Hold to talk';
+  var s = {state: 'idle', latched: false, chunks: [], n: 0};
+  function show(label, note, state) {
+    var b = document.getElementById('marcer-ptt');
+    var t = document.getElementById('marcer-ptt-note');
+    if (b) { b.textContent = label; b.setAttribute('data-state', state || s.state); }
+    if (t) t.textContent = note || '';
+  }
+  function fail(note) { A.cleanup(s); s.state = 'idle'; show(IDLE, note); }
+  async function start() {
+    if (!A.secure()) { show(IDLE, A.INSECURE, 'idle'); return; }
+    s.state = 'starting'; s.chunks = []; s.n = 0;
+    s.ctx = A.context();  // made inside the press, so the autoplay policy lets it run
+    show('Listening…', 'Starting the microphone…');
+    if (!await A.open(s, 'recording', MAX_S, stop, fail)) return;
+    s.state = 'recording';
+    show(s.latched ? 'Listening… click to send' : 'Listening…',
+         s.latched ? 'Speak, then click again.' : 'Speak, then let go.');
+  }
   function stop() {
     if (s.state !== 'recording') return;
     var rate = s.ctx.sampleRate, chunks = s.chunks, n = s.n, secs = n / rate;
-    s.state = 'sending'; cleanup(); s.chunks = [];
+    s.state = 'sending'; A.cleanup(s); s.chunks = [];
     if (secs < MIN_S) {
       s.state = 'idle';
       show(IDLE, 'Too short (' + secs.toFixed(1) + ' s): hold the button while you speak.');
       return;
     }
     show('Sending…', secs.toFixed(1) + ' s recorded.');
-    var sent = deliver(wav(chunks, n, rate));
+    var sent = A.deliver(UPLOAD, NAME, A.wav(chunks, n, rate));
     setTimeout(function () {
       s.state = 'idle';
       show(IDLE, sent ? 'Sent ' + secs.toFixed(1) + ' s; what was heard appears in the ' +
@@ -251,23 +276,105 @@ if (!window.marcerPtt) window.marcerPtt = (function () {
 })();
 """
 
+_ALWAYS_ON_JS = r"""
+if (!window.marcerMic) window.marcerMic = (function () {
+  var A = window.marcerAudio;
+  var UPLOAD = %(upload)s, NAME = %(name)s, CHUNK_S = %(chunk_s)s;
+  var OFF = 'Start listening', ON = 'Listening (click to stop)';
+  var s = {state: 'off', chunks: [], n: 0, sent: 0};
+  function show(label, note) {
+    var b = document.getElementById('marcer-mic');
+    var t = document.getElementById('marcer-mic-note');
+    if (b) { b.textContent = label; b.setAttribute('data-state', s.state); }
+    if (t && note !== undefined) t.textContent = note;
+  }
+  function off(note) {
+    A.cleanup(s); s.state = 'off'; s.chunks = []; s.n = 0;
+    document.body.classList.remove('marcer-streaming'); show(OFF, note || '');
+  }
+  function flush() {
+    var rate = s.ctx.sampleRate, chunks = s.chunks, n = s.n;
+    s.chunks = []; s.n = 0;
+    if (A.deliver(UPLOAD, NAME, A.wav(chunks, n, rate))) s.sent += 1;
+    else off('Could not find the upload button; reload the page.');
+  }
+  async function start() {
+    if (!A.secure()) { show(OFF, A.INSECURE); return; }
+    s.state = 'starting'; s.ctx = A.context();
+    show('Starting…', 'Starting the microphone…');
+    if (!await A.open(s, 'on', CHUNK_S, flush, off)) return;
+    s.state = 'on';
+    // Each chunk is an upload; their progress notices would bury the page.
+    document.body.classList.add('marcer-streaming');
+    show(ON, 'Say “%(wake)s” and a command, any time.');
+  }
+  return {
+    toggle: function (ev) {
+      if (ev.type === 'keydown' && ev.key !== ' ' && ev.key !== 'Enter') return;
+      if (ev.preventDefault) ev.preventDefault();
+      if (s.state === 'off') start(); else off();
+    },
+    state: function () { return s.state; },
+    sent: function () { return s.sent; }
+  };
+})();
+"""
+
 _STYLE = ("width:100%;height:2.6em;border:none;border-radius:4px;font-weight:600;"
           "font-size:0.9em;color:white;background:#228be6;cursor:pointer;user-select:none;"
           "touch-action:none;")
 
 
+def _handler(*scripts: str, call: str, **values: object) -> str:
+    """Scripts that define the page's helpers once, then a call, as an attribute value."""
+    js = "\n".join(line.strip() for script in scripts for line in script.strip().splitlines()
+                   if line.strip())
+    return html.escape(js % values + call, quote=True)
+
+
 def push_to_talk_html() -> str:
     """The button and its status line, with the recorder in inline event handlers."""
-    js = "\n".join(line.strip() for line in _JS.strip().splitlines() if line.strip())
-    js %= {"upload": repr(UPLOAD_LABEL), "name": repr(MIC_FILENAME), "min_s": MIN_S,
-           "max_s": MAX_S}
-    define = html.escape(js, quote=True)
-    down = html.escape("marcerPtt.down(event);", quote=True)
+    values = {"upload": repr(UPLOAD_LABEL), "name": repr(MIC_FILENAME), "min_s": MIN_S,
+              "max_s": MAX_S}
+    down = _handler(_SHARED_JS.replace("%", "%%"), _JS, call="marcerPtt.down(event);",
+                    **values)
     up = html.escape("window.marcerPtt && marcerPtt.up(event);", quote=True)
     return (f'<div style="padding:0 0.75em 0.5em 0.75em">'
             f'<button id="marcer-ptt" type="button" data-state="idle" style="{_STYLE}" '
-            f'onpointerdown="{define}{down}" onkeydown="{define}{down}" '
+            f'onpointerdown="{down}" onkeydown="{down}" '
             f'onpointerup="{up}" onpointercancel="{up}" onkeyup="{up}" '
             f'oncontextmenu="return false">Hold to talk</button>'
             f'<div id="marcer-ptt-note" style="font-size:0.8em;opacity:0.75;'
             f'margin-top:0.3em"></div></div>')
+
+
+def always_on_html(wake_word: str) -> str:
+    """The always-on microphone's toggle: the page streams CHUNK_S chunks while it is on."""
+    values = {"upload": repr(UPLOAD_LABEL), "name": repr(STREAM_FILENAME), "chunk_s": CHUNK_S,
+              "wake": html.escape(wake_word)}
+    toggle = _handler(_SHARED_JS.replace("%", "%%"), _ALWAYS_ON_JS, call="marcerMic.toggle(event);",
+                      **values)
+    return (f'<style>body.marcer-streaming .mantine-Notifications-root'
+            f'{{display:none}}</style>'
+            f'<div style="padding:0 0.75em 0.5em 0.75em">'
+            f'<button id="marcer-mic" type="button" data-state="off" style="{_STYLE}" '
+            f'onclick="{toggle}" onkeydown="{toggle}">Start listening</button>'
+            f'<div id="marcer-mic-note" style="font-size:0.8em;opacity:0.75;'
+            f'margin-top:0.3em"></div></div>')
+
+
+def stream_chunk(data: bytes) -> tuple[bytes, int] | str:
+    """A chunk of the page's always-on stream as (16-bit mono PCM, rate), or why it is not
+    used (it is parsed without trusting it, like a recording)."""
+    if len(data) > MAX_CHUNK_BYTES:
+        return f"a stream chunk is too large ({len(data)} bytes)"
+    try:
+        with wave.open(io.BytesIO(data), "rb") as w:
+            rate, channels, width = w.getframerate(), w.getnchannels(), w.getsampwidth()
+            raw = w.readframes(w.getnframes())
+    except (wave.Error, EOFError, ValueError) as exc:
+        return f"a stream chunk is not a readable PCM WAV ({exc or 'empty'})"
+    if not RATES_HZ[0] <= rate <= RATES_HZ[1] or channels != 1 or width != 2:
+        return f"a stream chunk's format is not supported ({rate} Hz, {channels} channel(s), " \
+               f"{8 * width}-bit)"
+    return raw, rate

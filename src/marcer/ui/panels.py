@@ -22,14 +22,19 @@ from PIL import Image
 from marcer.errors import sentence
 from marcer.events import Approve, Audio, Execute, RequireExecute, Say
 from marcer.scene.graph import SceneGraph
+from marcer.speech.audio import resample
+from marcer.speech.stream import QueueSource
 from marcer.system import System
 from marcer.ui.graph_png import draw_graph
 from marcer.ui.microphone import (
     MIC_FILENAME,
+    STREAM_FILENAME,
     UPLOAD_LABEL,
+    always_on_html,
     check_recording,
     push_to_talk_html,
     save_recording,
+    stream_chunk,
 )
 from marcer.ui.scene_view import camera_presets
 
@@ -46,7 +51,7 @@ def set_value(handle: object, value: object) -> None:
 class ConversationPanel:
     """Command box, push-to-talk, conversation log, dispatcher state, progress, error line."""
 
-    def __init__(self, server: viser.ViserServer, system: System):
+    def __init__(self, server: viser.ViserServer, system: System, always_on: bool = False):
         self.system = system
         self.log: list[str] = []
         gui = server.gui
@@ -54,6 +59,10 @@ class ConversationPanel:
             self.command = gui.add_text("Command", "", hint="Type what you would say")
             self.send = gui.add_button("Send", icon=viser.Icon.SEND)
             self.talk = gui.add_html(push_to_talk_html())
+            self.always_on = gui.add_html(always_on_html(system.settings.wake_word)) \
+                if always_on else None
+            self.microphone = gui.add_markdown("")
+            """The always-on microphone's status: listening, heard …, I did not catch that."""
             self.stop = gui.add_button("Stop", color="red", icon=viser.Icon.PLAYER_STOP)
             self.gate = gui.add_checkbox("Require Execute before motion", False)
             self.execute = gui.add_button("Execute", color="green", icon=viser.Icon.PLAYER_PLAY)
@@ -91,7 +100,22 @@ class ConversationPanel:
         @self.recording.on_upload
         def _(_: viser.GuiEvent) -> None:
             upload = self.recording.value
-            self.hear(upload.content, upload.name)
+            if upload.name == STREAM_FILENAME:
+                self.stream(upload.content)
+            else:
+                self.hear(upload.content, upload.name)
+
+    def stream(self, wav: bytes) -> bool:
+        """Pass a chunk of the page's always-on microphone to the live stream (a bad one, or
+        one while the stream is off, is dropped with a note)."""
+        chunk = stream_chunk(wav)
+        source = getattr(self.system.speech.stream, "source", None)
+        if isinstance(chunk, str) or not isinstance(source, QueueSource):
+            self.notice = f"**Microphone:** {chunk if isinstance(chunk, str) else 'not on'}."
+            return False
+        raw, rate = chunk
+        source.put(resample(np.frombuffer(raw, dtype="<i2"), rate))
+        return True
 
     def hear(self, wav: bytes, name: str = "") -> bool:
         """Check a recording and pass it to the System's speech part (wake word, then speech
@@ -120,6 +144,8 @@ class ConversationPanel:
     def sync(self) -> None:
         """Show what was heard, new replies, the dispatcher's state and progress, the error."""
         self._sync_heard()
+        status = self.system.speech.status
+        self._set(self.microphone, f"**Microphone:** {status}" if status else "")
         replies = self.system.replies
         for reply in replies[self._seen_replies:]:
             line = f"**Robot:** {reply}"
@@ -142,12 +168,15 @@ class ConversationPanel:
         """One line per woken utterance in the recordings speech has handled since."""
         speech = self.system.speech
         heard = speech.heard[self._seen_heard:]
+        wake = self.system.settings.wake_word
         for h in heard:
-            self.log.append(f"**Heard:** {h.heard}" if h.heard
-                            else "**Heard:** the wake word, then nothing I could make out")
+            if getattr(h, "bare", False):
+                self.log.append(f"**Heard:** “{wake}”, listening for the command")
+            else:
+                self.log.append(f"**Heard:** {h.heard}" if h.heard
+                                else "**Heard:** the wake word, then nothing I could make out")
         if speech.recordings > self._seen_recordings and not heard:
-            wake = self.system.settings.wake_word
-            self.log.append(f"*No command heard: start with “{wake}”, then pause briefly.*")
+            self.log.append(f"*No command heard: start with “{wake}”.*")
         self._seen_heard += len(heard)
         self._seen_recordings = speech.recordings
 

@@ -18,6 +18,7 @@ import io
 import signal
 import sys
 from pathlib import Path
+from typing import Literal
 
 import viser
 
@@ -49,7 +50,7 @@ class WebUI:
 
     def __init__(self, system: System, loop: DemoLoop, host: str = LOCAL_HOST,
                  port: int = 8080, zone_store: ZoneStore | None = None,
-                 token: str | None = None):
+                 token: str | None = None, always_on: bool = False):
         self.system, self.loop = system, loop
         guarded = not is_loopback(host)
         # viser prints its banner on stdout; behind the guard its loopback port is no URL to open.
@@ -70,7 +71,7 @@ class WebUI:
         self.server.gui.configure_theme(control_width="large", show_logo=False)
         self.editor = ZoneEditor(system, zone_store)
         self.editor.restore()
-        self.conversation = ConversationPanel(self.server, system)
+        self.conversation = ConversationPanel(self.server, system, always_on=always_on)
         self.approval = ApprovalPanel(self.server, system, self.conversation.log)
         self.rules = RulesPanel(self.server, system, loop.call, self.conversation.log)
         self.zones = ZonesPanel(self.server, system, self.editor, loop.call)
@@ -132,13 +133,38 @@ def zone_store_for(settings: Settings) -> ZoneStore:
     return ZoneStore(Path(settings.data_dir) / ZONES_FILENAME)
 
 
+MicMode = Literal["auto", "local", "browser"]
+
+
+def start_microphone(system: System, mode: MicMode = "auto") -> Literal["local", "browser"]:
+    """Always-on listening: this machine's microphone ("local"), or the page's ("browser":
+    the page streams what its microphone hears). "auto" takes the local one if it opens,
+    and otherwise says so in one line and listens through the page."""
+    from marcer.speech.audio import Microphone, NoAudioDevice
+    from marcer.speech.stream import QueueSource
+
+    if mode != "browser":
+        try:
+            system.speech.listen(Microphone(None, gate=system.speech.gate))
+            return "local"
+        except NoAudioDevice as exc:
+            if mode == "local":
+                raise
+            print(f"marcer: no microphone on this machine ({exc}); the page's microphone "
+                  "listens instead (Start listening)", file=sys.stderr)
+    system.speech.listen(QueueSource(system.speech.gate))
+    return "browser"
+
+
 def serve(spec: SceneSpec, settings: Settings, host: str = LOCAL_HOST, port: int = 8080,
-          speed: float = 1.0) -> int:
+          speed: float = 1.0, mic: bool = False) -> int:
     """Run the whole system with the browser interface until Ctrl-C (the demo)."""
     store = RuleStore.open(settings)
     system = System(spec, settings, rule_store=store)
+    mode = start_microphone(system) if mic else None
     loop = DemoLoop(system, speed=speed)
-    ui = WebUI(system, loop, host=host, port=port, zone_store=zone_store_for(settings))
+    ui = WebUI(system, loop, host=host, port=port, zone_store=zone_store_for(settings),
+               always_on=mode == "browser")
     if ui.guard is not None:
         print(f"The interface listens on {host}:{ui.port}: it asks for the token in this URL, "
               "and anyone who has it can command the robot (plain HTTP: on a trusted network "

@@ -1,0 +1,86 @@
+# Chatter: speech that is not meant for the robot, said between the commands of the speech
+# benchmark's continuous stream (false wakes per minute). Written before any threshold of
+# the speech pipeline was tuned, and frozen with it: never edit it to suit the pipeline.
+# Most of it is everyday talk; a share mentions the room's things (blocks, cups, shelves,
+# tables), says "hey", "fetch" or a command-like phrase addressed to a person, since those
+# are the sentences that wake a robot by mistake.
+- I had a lovely weekend at the beach with my cousins
+- the weather is nice today, I think we should go outside
+- my grandmother knitted a purple scarf for the winter
+- did you see the football game last night
+- we need to buy milk, bread and some apples
+- the meeting was moved to thursday afternoon
+- can you believe how expensive coffee has become
+- my brother is learning to play the trumpet and the neighbours hate it
+- I think the train was late again this morning
+- let me know when you are free for lunch next week
+- the new library downtown has a really nice reading room
+- she finally finished writing her thesis on bird migration
+- I left my umbrella at the office yesterday
+- we watched a documentary about deep sea creatures
+- honestly I prefer tea to coffee most days
+- the kids built a sandcastle that was taller than they were
+- our flight leaves at six in the morning so we should pack tonight
+- I read that the museum is free on the first sunday of the month
+- the printer on the second floor is jammed again
+- he said the bus would be here in ten minutes
+- hey, how was your trip to the mountains
+- hey you, long time no see
+- hey, did anyone take my charger
+- hey Jack, are you coming to the party on friday
+- hey there, nice to meet you
+- my dog loves to fetch the ball in the park
+- the dog would not fetch the stick, he just sat there
+- could you fetch the kids from school today
+- go fetch your jacket, it is cold outside
+- hey, can you grab me a coffee on your way back
+- the red block tower the kids built fell over this morning
+- I put my cup on the table and now I cannot find it
+- the blue mug is my favourite, please do not break it
+- there are too many boxes on the top shelf of the garage
+- we should clean the kitchen table before dinner
+- the green bottle in the fridge is sparkling water
+- my sister stacked all the books on the floor by the door
+- pick a number between one and ten
+- put your name on the list if you want to join the trip
+- move your car, it is blocking the driveway
+- stack the chairs after the meeting, the cleaners come at eight
+- every monday I go swimming before work
+- when the rain stops we can walk to the market
+- in ten minutes the pizza will be ready
+- what is on television tonight
+- where is the nearest post office
+- what are you doing this weekend
+- I was thinking we could paint the living room yellow
+- the tomatoes in the garden are finally turning red
+- this robot demo is more interesting than I expected
+- the robot arm moved really smoothly in that video
+- I wonder how long the battery lasts on these machines
+- the lab is closed on public holidays
+- remember to water the plants while I am away
+- he put the green apples in a bowl on the counter
+- my phone keeps switching itself off when it is cold
+- we ordered a new sofa but it will take six weeks to arrive
+- the concert was so loud my ears are still ringing
+- I think I left the oven on, could you check
+- our team won the quiz by a single point
+- she plays chess every evening with her grandfather
+- the bakery on the corner makes the best croissants
+- I need to renew my passport before the summer
+- the cat knocked a glass off the shelf again
+- let us take the stairs instead of the elevator
+- the sunset over the lake was beautiful last night
+- I have a dentist appointment at three tomorrow
+- they are building a new bridge across the river
+- can you pass me the salt please
+- turn left at the lights and then it is the second house on the right
+- the soup needs a little more pepper
+- I finally fixed the squeaky door in the hallway
+- we should get a bigger table for the kitchen
+- the children are playing hide and seek in the garden
+- my watch stopped at half past nine
+- the shop was out of bread so I bought crackers
+- he always forgets where he parked the car
+- the apples and lemons are on the tray by the window
+- the meeting room upstairs has a broken projector
+- next year we want to visit our friends in portugal

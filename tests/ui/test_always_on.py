@@ -1,0 +1,104 @@
+"""The always-on microphone end to end: Chromium's fake microphone plays two commands with
+chatter between them, the page streams it to `marcer demo --mic`'s server, and only the
+commands move the robot. "hey fetch" runs straight into each command (no pause)."""
+
+from __future__ import annotations
+
+import shutil
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from marcer.scene.spec import load_scene
+from marcer.speech.audio import SAMPLE_RATE, read_wav, resample, write_wav
+from marcer.speech.pipeline import NOT_CAUGHT
+from marcer.speech.tts import synthesize
+from marcer.system import System
+from tests.conftest import SCENES
+
+playwright_api = pytest.importorskip("playwright.sync_api")
+pytestmark = [pytest.mark.slow,
+              pytest.mark.skipif(not Path("/usr/bin/chromium").exists(),
+                                 reason="Debian chromium is not installed"),
+              pytest.mark.skipif(shutil.which("espeak-ng") is None,
+                                 reason="espeak-ng is not installed")]
+
+from marcer.ui.harness import BackgroundDemo, fake_microphone_args, launch_chromium  # noqa: E402
+
+FIRST = "hey fetch put the green block on the table"
+SECOND = "hey fetch put the blue block on the table"
+CHATTER = ["the weather is nice today, I think we should go outside",
+           "my dog loves to fetch the ball in the park",
+           "we need to buy milk, bread and some apples"]
+"""From the frozen chatter set: one says "fetch"."""
+LOAD_S = 90.0
+
+
+def stream_wav(folder: Path) -> Path:
+    """Silence, the first command, chatter, the second command, silence: 48 kHz."""
+    def said(text: str) -> np.ndarray:
+        return read_wav(synthesize(text, folder / f"{abs(hash(text))}.wav"))
+
+    def quiet(s: float) -> np.ndarray:
+        return np.zeros(int(s * SAMPLE_RATE), np.int16)
+    parts = [quiet(1.0), said(FIRST), quiet(1.5)]
+    for c in CHATTER:
+        parts += [said(c), quiet(1.0)]
+    parts += [said(SECOND), quiet(2.0)]
+    samples = np.concatenate(parts)
+    return write_wav(folder / "stream.wav", resample(samples, SAMPLE_RATE, 48000), 48000)
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory: pytest.TempPathFactory) -> Iterator[BackgroundDemo]:
+    spec = load_scene(SCENES / "blocks.yaml")
+    with BackgroundDemo(spec, tmp_path_factory.mktemp("ui-data"), speed=3.0,
+                        mic="browser") as d:
+        yield d
+
+
+def wait_for(demo: BackgroundDemo, cond: Any, timeout_s: float, what: str) -> None:
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if demo.call(cond):
+            return
+        time.sleep(0.3)
+    state = demo.call(lambda s: ([h.to_json() for h in s.speech.heard], s.replies[-4:],
+                                 s.speech.status))
+    raise AssertionError(f"timed out waiting for {what}: {state}")
+
+
+def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
+        demo: BackgroundDemo, tmp_path: Path) -> None:
+    wav = stream_wav(tmp_path)
+    seconds = len(read_wav(wav)) / SAMPLE_RATE
+    with playwright_api.sync_playwright() as pw:
+        browser = launch_chromium(pw, fake_microphone_args(wav))
+        page = browser.new_page()
+        page.set_default_timeout(LOAD_S * 1000)
+        page.goto(demo.url)
+        page.locator("#marcer-mic", has_text="Start listening").click()
+        page.wait_for_function("() => window.marcerMic && marcerMic.state() === 'on'")
+        # The whole recording streams (plus time to hear and carry out the last command).
+        def both_done(s: System) -> bool:
+            r = s.relations()
+            return r.on("green block", "table") and r.on("blue block", "table") and \
+                not s.dispatcher.busy
+        wait_for(demo, both_done, seconds + 120, "both commands to be carried out")
+        assert page.evaluate("marcerMic.sent()") >= int(seconds / 0.3)
+        page.locator("#marcer-mic").click()
+        page.wait_for_function("() => marcerMic.state() === 'off'")
+        browser.close()
+    heard = demo.call(lambda s: [(h.chosen, h.error) for h in s.speech.heard])
+    assert heard == [("put the green block on the table", None),
+                     ("put the blue block on the table", None)], heard
+    replies = demo.call(lambda s: list(s.replies))
+    assert not any(NOT_CAUGHT in r or "did not understand" in r for r in replies), replies
+    r = demo.call(lambda s: s.relations())
+    assert r.on("yellow block", "table") and r.on("red block", "table")
+    assert demo.call(lambda s: s.speech.latencies_s) and all(
+        lat < 5.0 for lat in demo.call(lambda s: s.speech.latencies_s))
