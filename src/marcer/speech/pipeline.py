@@ -264,8 +264,12 @@ class Listener:
         # with the wake word), so the whole utterance is decoded then.
         hit = self.spotter.find(samples) if need_wake else None
         command = samples[hit.end:] if hit is not None else samples
-        if float(np.count_nonzero(speech_frames(command))) * 0.01 < MIN_COMMAND_S:
+        speech = np.flatnonzero(speech_frames(command))
+        if speech.size * 0.01 < MIN_COMMAND_S:
             return Found(True, [], [], math.nan, bare=True) if hit is not None else None
+        # Up to the last speech frame: trailing silence lets a grammar search settle on a
+        # whole sentence that was not said ("bump blue block rule the very top").
+        command = command[:(int(speech[-1]) + 1) * SAMPLE_RATE // 100]
         tr = asr.transcribe(command)
         pairs = [heard_in_text(t, self.wake_word) for t in self._covered(tr, command)]
         woke = hit is not None or any(had for _, had in pairs)

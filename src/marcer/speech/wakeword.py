@@ -39,10 +39,10 @@ _SOUNDS_LIKE = {"hey fetch": ("hey fetch", "hay fetch", "a fetch", "hey fitch", 
 
 @dataclass(frozen=True)
 class WakeHit:
-    """The wake phrase in an utterance: where it ends (the command starts after it)."""
+    """The wake phrase in an utterance, and where the command after it starts."""
 
     end: int
-    """Sample index within the utterance."""
+    """Sample index within the utterance where the command's audio begins."""
 
 
 class WakeWordSpotter:
@@ -66,12 +66,13 @@ class WakeWordSpotter:
         spotting must fire and the small grammar must prefer the phrase on the speech before
         the pause."""
         head = np.asarray(utterance[:int(WAKE_WITHIN_S * SAMPLE_RATE)], dtype=np.int16)
-        end = _first_words_end(head)
-        if end is None or self.spotted(add_noise(head, 40.0)) is None:
+        found = _first_words(head)
+        if found is None or self.spotted(add_noise(head, 40.0)) is None:
             return None
+        end, command = found
         # The small grammar settles on the phrase only with silence after it.
         clip = np.concatenate([head[:end], np.zeros(int(0.3 * SAMPLE_RATE), dtype=np.int16)])
-        return WakeHit(end) if self.heard_phrase(add_noise(clip, 40.0)) else None
+        return WakeHit(command) if self.heard_phrase(add_noise(clip, 40.0)) else None
 
     def heard_phrase(self, clip: Samples) -> bool:
         """Whether the small grammar prefers the wake phrase to every decoy."""
@@ -96,19 +97,22 @@ class WakeWordSpotter:
         return min(max(end, 0), len(clip))
 
 
-def _first_words_end(clip: Samples) -> int | None:
-    """Where the first stretch of speech before a PAUSE_S pause ends (a sample index), when it
-    is as long as a wake phrase."""
-    on = speech_frames(clip)
-    frames = np.flatnonzero(on)
+def _first_words(clip: Samples) -> tuple[int, int] | None:
+    """(end of the first stretch of speech before a PAUSE_S pause, where the next speech
+    starts less 0.1 s), in samples, when that first stretch is as long as a wake phrase; the
+    whole clip may be the phrase alone (a bare wake word)."""
+    frames = np.flatnonzero(speech_frames(clip))
     if frames.size == 0:
         return None
     gaps = np.flatnonzero(np.diff(frames) > PAUSE_S / 0.01)
-    # No pause: the whole clip may be the phrase alone (a bare wake word).
     last = int(frames[gaps[0]]) if gaps.size else int(frames[-1])
     if not MIN_WAKE_S <= (last - frames[0]) * 0.01 <= MAX_WAKE_S:
         return None
-    return (last + 1) * SAMPLE_RATE // 100 + int(0.05 * SAMPLE_RATE)
+    end = (last + 1) * SAMPLE_RATE // 100 + int(0.05 * SAMPLE_RATE)
+    if not gaps.size:
+        return end, end
+    after = int(frames[gaps[0] + 1]) * SAMPLE_RATE // 100 - int(0.1 * SAMPLE_RATE)
+    return end, max(end, after)
 
 
 def heard_in_text(text: str, phrase: str) -> tuple[str, bool]:
