@@ -23,9 +23,9 @@ PERCEPTION_MODES.declare("rgbd", "marcer.perception.rgbd:RgbdPerception",
                          "the head camera's images through the RGB-D pipeline")
 
 SPEECH_BACKENDS = Plugins("speech backend", default="whisper")
-"""`speech.asr.Recognizer` subclasses. Whisper is the default: on the unseen commands in one
-continuous stream it reaches 0.70 exact intent clean where the grammar reached 0.33 (the
-grammar takes 138 of the 315 sentences; `marcer bench speech`)."""
+"""`speech.asr.Recognizer` subclasses. Whisper is the default: 0.68 exact intent on the
+unseen commands heard clean in one continuous stream (`marcer bench speech`); the grammar
+reached 0.33 on 40 of them heard one file each, and takes only 138 of the 315 sentences."""
 SPEECH_BACKENDS.declare("pocketsphinx", "marcer.speech.asr:PocketsphinxRecognizer",
                         "a grammar of the current scene (offline)")
 SPEECH_BACKENDS.declare("whisper", "marcer.speech.asr:WhisperRecognizer",
