@@ -99,6 +99,8 @@ def test_pour_and_wipe_with_the_right_thing_in_hand(kitchen: SceneGraph) -> None
 
 # -- the hostile and malformed corpus ------------------------------------------------------
 D = "def r(self):\n    "
+L = D + "for object in self.object_list:\n        "
+"""A MARCER loop over the scene's objects; the next statement is at line 3."""
 HOSTILE: list[tuple[str, int | None]] = [
     # imports
     ("import os", 1),
@@ -216,6 +218,52 @@ HOSTILE: list[tuple[str, int | None]] = [
     ("def r(self):\n\tif True:\n        pass", 3),
     ("def r(self):\n    self.wave()\x00", None),
     ("def r(self):\n    self.wave(\n" + "x" * 30000, None),
+    # MARCER's surface: f-strings over loop variables, check_condition's keywords,
+    # self.object_list, comments and return
+    (L + "self.pick(f'{object.__class__}')", 3),
+    (L + "self.pick(f'{object.upper()}')", 3),
+    (L + "self.pick(f'{object!r}')", 3),
+    (L + "self.pick(f'{object!a}')", 3),
+    (L + "self.pick(f'{object!s}')", 3),
+    (L + "self.pick(f'{object=}')", 3),
+    (L + "self.pick(f'{object:{object}}')", 3),
+    (L + "self.pick(f'{object:%s}')", 3),
+    (L + "self.pick(f'{object[0]}')", 3),
+    (L + "self.pick(f'{self.object_list}')", 3),
+    (L + "self.pick(f'{__import__}')", 3),
+    (L + "self.pick(f'{other}')", 3),
+    (L + "if self.check_condition(f'{object.__dict__} is snack', type='property'):\n"
+     "            self.wave()", 3),
+    (D + "self.check_condition('cup is in zone 2', kind='location')", 2),
+    (D + "self.check_condition('cup is in zone 2', type='teleport')", 2),
+    (D + "self.check_condition('cup is in zone 2', type=f'location')", 2),
+    (D + "self.check_condition('cup is in zone 2', type=self.object_list)", 2),
+    (L + "self.check_condition('cup is in zone 2', type=object)", 3),
+    (D + "self.check_condition('cup is in zone 2', type='location', function=open)", 2),
+    (D + "self.check_condition('cup is in zone 2', function=r)", 2),
+    (D + "self.check_condition('cup is in zone 2', type='location', **{'x': 1})", 2),
+    (D + "self.check_condition('cup', 'zone 2', type='location')", 2),
+    (D + "self.check_condition(type='location')", 2),
+    (D + "self.check_condition('open the pod bay doors', type='location')", 2),
+    (D + "self.check_condition('the time is lunch', type='time')", 2),
+    (D + "self.check_condition('cup is not in zone 2', type='location')", 2),
+    (D + "if self.check_condition('cup is in zone 2', type='location', function='r') + 1:\n"
+     "        pass", 2),
+    (D + "self.object_list", 2),
+    (D + "self.object_list()", 2),
+    (D + "self.object_list.append('x')", 2),
+    (D + "self.object_list.__class__", 2),
+    (D + "self.pick(self.object_list[0])", 2),
+    (D + "self.object_list = ['x']", 2),
+    (D + "for x in self.object_list.copy():\n        pass", 2),
+    (D + "for self.object_list in 'ab':\n        pass", 2),
+    (D + "self.pick(self.object_list)  # a comment does not make it safe\n    import os", 3),
+    (L + "return object", 3),
+    (D + "return True", 2),
+    (D + "return self.object_list", 2),
+    (D + "return self.check_condition('cup is in zone 2', type='location')", 2),
+    (L + "def helper(self):\n            self.pick(object)", 3),
+    ("def r(self):\n    pass\ndef helper(self):\n    self.wave()", 3),
 ]
 
 

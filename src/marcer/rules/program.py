@@ -25,6 +25,18 @@ from marcer.actions import (
     specs,
 )
 from marcer.errors import ErrorCode, Failure
+from marcer.rules.marcer_api import (
+    Condition,
+    ConditionError,
+    ConditionKind,
+    NameError_,
+    has_property,
+    kind_of,
+    object_names,
+    one_object,
+    parse_condition,
+    place_name,
+)
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger
 from marcer.rules.sandbox import Program
 
@@ -119,7 +131,7 @@ def condition_holds(trigger: Trigger | None, graph: SceneGraph) -> bool:
 def matching_in(graph: SceneGraph, where: str, what: str | None,
                 category: str | None) -> list[str]:
     """Objects in / on `where` that are `what`, of `category`, or anything; never the held one."""
-    place = graph.resolve(where)
+    place = place_name(graph, where)
     if place is None:
         return []
     held = graph.held()
@@ -251,6 +263,8 @@ class _Interpreter:
             return tuple(self.expr(x, env) for x in e.elts)
         if isinstance(e, ast.JoinedStr):
             return "".join(self.fpart(p, env) for p in e.values)
+        if isinstance(e, ast.Attribute):  # the sandbox allows only self.object_list
+            return self.object_list()
         raise _Fail(ErrorCode.UNSAFE_RULE, "it is not allowed", f"unexpected {type(e).__name__}")
 
     def boolop(self, e: ast.BoolOp, env: dict[str, Value]) -> Value:
@@ -321,7 +335,7 @@ class _Interpreter:
         """A name resolved in the scene graph, or the argument kind's code when it does not fit."""
         if not isinstance(v, str) or not v:
             raise _Fail(kind.unknown, str(v), f"expected a name, got {type(v).__name__}")
-        node = self.graph.resolve(v)
+        node = self._resolve(kind, v)
         if node is None:
             if kind.words_ok:
                 return v
@@ -332,6 +346,24 @@ class _Interpreter:
             except KeyError:
                 raise _Fail(kind.object_only, node, f"{node} is not an object") from None
         return node
+
+    def _resolve(self, kind: ArgKind, words: str) -> str | None:
+        """A scene name for MARCER's argument forms: a name or alias, then place words ("the
+        table on the right") unless only an object fits, then a noun phrase ("cup")."""
+        node = self.graph.resolve(words)
+        if node is not None:
+            return node
+        if kind.object_only is None:
+            node = place_name(self.graph, words)
+            if node is not None:
+                return node
+        try:
+            return one_object(self.graph, words)
+        except NameError_ as exc:
+            if exc.code is ErrorCode.AMBIGUOUS_REFERENCE:
+                raise _Fail(exc.code, words, f"{words} could be {', '.join(exc.candidates)}"
+                            ) from None
+            return None
 
     @staticmethod
     def _xy(v: Value) -> tuple[float, float]:
@@ -349,10 +381,14 @@ class _Interpreter:
         """End the program here."""
         raise _Stop
 
-    def check_condition(self, what: Value = None, where: Value = None) -> bool:
-        """No arguments: the rule's trigger condition now; (what, where): what is in / on where."""
+    def check_condition(self, what: Value = None, where: Value = None,
+                        **marcer: Value) -> bool:
+        """No arguments: the rule's trigger condition now; (what, where): what is in / on
+        where; one sentence (MARCER's form, `type=` optional): what the sentence says."""
         if what is None and where is None:
             return condition_holds(self.trigger, self.graph)
+        if where is None:
+            return self.sentence_holds(what, marcer.get("type"))
         if not isinstance(what, str) or not isinstance(where, str):
             raise _Fail(ErrorCode.NOT_UNDERSTOOD, "the condition",
                         "check_condition(what, where) takes two names")
@@ -362,6 +398,39 @@ class _Interpreter:
         if self.graph.resolve(what) is not None:
             return bool(matching_in(self.graph, place, what, None))
         return bool(matching_in(self.graph, place, None, what))
+
+    def sentence_holds(self, text: Value, kind: Value) -> bool:
+        """MARCER's check_condition("cup is in zone 2", type="location") now."""
+        if not isinstance(text, str) or not isinstance(kind, str | None):
+            raise _Fail(ErrorCode.NOT_UNDERSTOOD, "the condition",
+                        "check_condition takes a sentence, and type= a word")
+        try:
+            cond = parse_condition(text, kind_of(kind) if kind is not None else None)
+        except ConditionError as exc:
+            raise _Fail(ErrorCode.NOT_UNDERSTOOD, text, str(exc)) from None
+        self.steps += len(self.graph.objects())
+        return self.holds(cond)
+
+    def holds(self, cond: Condition) -> bool:
+        """A condition against the scene now. A time condition holds when the rule fired at
+        that time of day (its time trigger): programs run when their trigger fires."""
+        if cond.kind is ConditionKind.TIME:
+            return isinstance(self.trigger, TimeTrigger) and self.trigger.at == cond.at
+        names = object_names(self.graph, cond.subject)
+        if cond.kind is ConditionKind.PROPERTY:
+            if not names:
+                raise _Fail(ErrorCode.UNKNOWN_OBJECT, str(cond.subject), cond.text)
+            return all(has_property(self.graph, n, cond.prop or "") for n in names)
+        place = self._arg(PLACE, cond.place)
+        # "for 10 seconds": the dwell is the rule's zone_time trigger's to wait for; here
+        # the object must be there still.
+        return bool(set(names) & set(matching_in(self.graph, place, None, None)))
+
+    def object_list(self) -> tuple[str, ...]:
+        """MARCER's self.object_list: the names of every object in the scene graph."""
+        found = tuple(self.graph.objects())
+        self.steps += QUERY_STEPS + len(found)
+        return found
 
     def objects_in(self, place: Value) -> tuple[str, ...]:
         """Objects inside a zone or area, or stacked on a surface."""

@@ -8,7 +8,10 @@ Accepted: one `def name(self):` whose body uses `if` / `elif` / `else`, `for NAM
 <expr>:` (no `else`), `pass`, `break`, `continue`, a bare `return`, string docstrings, and
 expressions built from literals (str, int, float, bool, None, lists / tuples of them),
 loop variables, `and` / `or` / `not`, unary minus, comparisons, f-strings over loop
-variables, and calls `self.<api>(...)` of the rule API below.
+variables (no format spec, no conversion), the value `self.object_list`, and calls
+`self.<api>(...)` of the rule API below. MARCER's `check_condition(text, type=...,
+function=...)` takes literal keywords only, and a literal condition sentence is read here
+already (`marcer.rules.marcer_api`), so `marcer rules check` names a sentence it cannot read.
 """
 
 from __future__ import annotations
@@ -20,6 +23,13 @@ from typing import Any
 
 from marcer.actions import ActionSpec, specs
 from marcer.errors import ErrorCode, Failure
+from marcer.rules.marcer_api import (
+    CHECK_CONDITION_KEYWORDS,
+    SLOT,
+    ConditionError,
+    kind_of,
+    parse_condition,
+)
 
 PROGRAM_API: dict[str, tuple[int, int, frozenset[str]]] = {
     "stack": (2, 2, frozenset()),
@@ -38,7 +48,7 @@ ACTION_API: dict[str, tuple[int, int, frozenset[str]]] = {
 """Calls that add actions (or end the program): statements only. (min args, max args,
 keywords), read from each action type's spec."""
 QUERY_API: dict[str, tuple[int, int, frozenset[str]]] = {
-    "check_condition": (0, 2, frozenset()),
+    "check_condition": (0, 2, CHECK_CONDITION_KEYWORDS),
     "objects_in": (1, 1, frozenset()),
     "objects": (0, 0, frozenset({"kind", "color", "category", "size"})),
     "is_on": (2, 2, frozenset()),
@@ -47,6 +57,8 @@ QUERY_API: dict[str, tuple[int, int, frozenset[str]]] = {
 }
 """Calls that read the scene graph and give a value."""
 API = {**ACTION_API, **QUERY_API}
+VALUE_API: dict[str, str] = {"object_list": "the names of the objects in the scene graph"}
+"""Attributes of self that are values, not calls (MARCER's `self.object_list`)."""
 
 MAX_SOURCE_CHARS = 20_000
 MAX_NODES = 3_000
@@ -285,7 +297,10 @@ class _Checker:
         if depth > MAX_EXPR_DEPTH:
             raise UnsafeRuleError(_line(e), "expression is nested too deeply")
         if isinstance(e, ast.Attribute):
-            raise _attribute_error(e)
+            if not (isinstance(e.value, ast.Name) and e.value.id == "self"
+                    and e.attr in VALUE_API):
+                raise _attribute_error(e)
+            return
         handler = _EXPR_CHECKS.get(type(e))
         if handler is None:
             raise _refuse(e, f"{type(e).__name__} expressions are not allowed")
@@ -350,29 +365,24 @@ class _Checker:
                 continue
             if not isinstance(part, ast.FormattedValue) or part.format_spec is not None:
                 raise UnsafeRuleError(_line(e), "f-string formatting is not allowed")
+            if part.conversion != -1:
+                # !r / !s / !a (and the {x=} debug form, which is !r) would call repr or
+                # ascii on a value: not needed for names, so not allowed.
+                raise UnsafeRuleError(_line(e), "f-string conversions (!r, !s, !a, =) are "
+                                                "not allowed")
             if not isinstance(part.value, ast.Name | ast.Constant):
                 raise UnsafeRuleError(_line(e), "f-strings may only hold names and literals")
             self.expr(part.value, bound, MAX_EXPR_DEPTH)
 
     def call(self, c: ast.Call, bound: frozenset[str], depth: int, statement: bool) -> None:
         """Only `self.<api>(args)` with the API's argument counts and keywords."""
-        f = c.func
-        if isinstance(f, ast.Name):
-            what = f.id
-            if _is_dunder(what):
-                raise UnsafeRuleError(_line(c), "dunder names are not allowed")
-            kind = "builtin " if what in _DANGEROUS_CALLS else ""
-            raise UnsafeRuleError(_line(c), f"calling {kind}{what} is not allowed "
-                                            "(only self.<rule api>)")
-        if not (isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name)
-                and f.value.id == "self"):
-            if isinstance(f, ast.Attribute):
-                raise _attribute_error(f)
-            raise UnsafeRuleError(_line(c), "only self.<rule api> may be called")
+        f = _callee(c)
         spec = API.get(f.attr)
         if spec is None:
             if _is_dunder(f.attr):
                 raise UnsafeRuleError(_line(c), "dunder names are not allowed")
+            if f.attr in VALUE_API:
+                raise UnsafeRuleError(_line(c), f"self.{f.attr} is a value, not a call")
             raise UnsafeRuleError(_line(c), f"self.{f.attr} is not part of the rule API")
         if f.attr in ACTION_API and not statement:
             raise UnsafeRuleError(_line(c), f"self.{f.attr}() gives no value; call it alone")
@@ -383,9 +393,59 @@ class _Checker:
         for a in c.args:
             self.expr(a, bound, depth)
         for kw in c.keywords:
-            if kw.arg is None or kw.arg not in keywords:
+            if kw.arg is None:
+                raise UnsafeRuleError(_line(c), "** arguments are not allowed")
+            if kw.arg not in keywords:
                 raise UnsafeRuleError(_line(c), f"self.{f.attr} has no keyword {kw.arg!r}")
             self.expr(kw.value, bound, depth)
+        if f.attr == "check_condition":
+            _check_condition_call(c)
+
+
+def _callee(c: ast.Call) -> ast.Attribute:
+    """The `self.<name>` a call calls; anything else is refused."""
+    f = c.func
+    if isinstance(f, ast.Name):
+        what = f.id
+        if _is_dunder(what):
+            raise UnsafeRuleError(_line(c), "dunder names are not allowed")
+        kind = "builtin " if what in _DANGEROUS_CALLS else ""
+        raise UnsafeRuleError(_line(c), f"calling {kind}{what} is not allowed "
+                                        "(only self.<rule api>)")
+    if not (isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name)
+            and f.value.id == "self"):
+        if isinstance(f, ast.Attribute):
+            raise _attribute_error(f)
+        raise UnsafeRuleError(_line(c), "only self.<rule api> may be called")
+    return f
+
+
+def _check_condition_call(c: ast.Call) -> None:
+    """MARCER's form: one condition sentence, and `type` / `function` as literal words."""
+    kw = {str(k.arg): k.value for k in c.keywords}
+    if kw and len(c.args) != 1:
+        raise UnsafeRuleError(_line(c), "self.check_condition(text, type=..., function=...) "
+                                        "takes one condition sentence")
+    for name, v in kw.items():
+        if not (isinstance(v, ast.Constant) and isinstance(v.value, str)):
+            raise UnsafeRuleError(_line(c), f"check_condition's {name}= must be a literal "
+                                            "string")
+    try:
+        kind = kind_of(kw["type"].value) if "type" in kw else None  # type: ignore[attr-defined]
+        text = condition_text(c.args[0]) if len(c.args) == 1 else None
+        if text is not None:
+            parse_condition(text, kind)
+    except ConditionError as exc:
+        raise UnsafeRuleError(_line(c), str(exc)) from None
+
+
+def condition_text(e: ast.expr) -> str | None:
+    """A condition sentence as written: a literal, or an f-string with SLOT for each value."""
+    if isinstance(e, ast.Constant) and isinstance(e.value, str):
+        return e.value
+    if isinstance(e, ast.JoinedStr):
+        return "".join(str(p.value) if isinstance(p, ast.Constant) else SLOT for p in e.values)
+    return None
 
 
 _EXPR_CHECKS: dict[type[ast.expr], Callable[[_Checker, Any, frozenset[str], int], None]] = {
