@@ -36,7 +36,8 @@ def test_check_json_and_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture
     bad = tmp_path / "bad.py"
     bad.write_text("def r(self):\n    if self.check_condition():\n        import os\n")
     assert _json(capsys, ["rules", "check", str(bad), "--json"]) == (
-        1, {"ok": False, "error": "UNSAFE_RULE", "line": 3, "reason": "import is not allowed"})
+        1, {"ok": False, "error": "UNSAFE_RULE", "line": 3, "reason": "import is not allowed",
+            "function": "r"})
     good = tmp_path / "good.py"
     good.write_text(SRC)
     code, out = _json(capsys, ["rules", "check", str(good), "--json"])

@@ -11,17 +11,22 @@ import json
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from marcer.atomic import write_atomic
+from marcer.rules.marcer_file import RuleFileError, read_rules, split_functions, write_rules
 from marcer.rules.model import Rule
 from marcer.rules.monitor import RuleMonitor
 from marcer.rules.sandbox import UnsafeRuleError, validate
 from marcer.rules.store import FILENAME, RuleStore, StoreError
 
+if TYPE_CHECKING:
+    from marcer.scene.graph import SceneGraph
+
 EXIT_OK, EXIT_FAILED, EXIT_UNUSABLE = 0, 1, 2
+FORMATS = ("yaml", "marcer")
 
 
 class _Unusable(Exception):
@@ -50,11 +55,21 @@ def add_parser(sub: Any, func: Callable[[argparse.Namespace], int]) -> None:
         cmd(name, f"{name} a rule", "name")
     cmd("move", "move a rule to a priority position (0 = first)", "name").add_argument(
         "position", type=int)
-    cmd("export", "write the rules as YAML (with their programs)", json_flag=False).add_argument(
-        "file", nargs="?", help="default: stdout")
-    cmd("import", "add rules from an exported YAML file", "file").add_argument(
-        "--replace", action="store_true", help="replace rules with the same names")
-    cmd("check", "validate a rule program file (UNSAFE_RULE, line, reason)", "file")
+    export = cmd("export", "write the rules as YAML (with their programs), or as a MARCER "
+                 "rule file", json_flag=False)
+    export.add_argument("file", nargs="?", help="default: stdout")
+    export.add_argument("--format", choices=FORMATS, default="yaml",
+                        help="yaml (default) or marcer: a Python file of rule functions")
+    imp = cmd("import", "add rules from an exported YAML file or a MARCER rule file (.py)",
+              "file")
+    imp.add_argument("--replace", action="store_true", help="replace rules with the same names")
+    imp.add_argument("--format", choices=FORMATS,
+                     help="default: marcer for a .py file, else yaml")
+    imp.add_argument("--scene", help="the scene a MARCER rule file's names are resolved in "
+                     "(required for one)")
+    cmd("check", "validate a rule program file, or a MARCER file of rule functions "
+        "(UNSAFE_RULE, line, reason)", "file").add_argument(
+        "--scene", help="also resolve its names in this scene and infer each rule's trigger")
 
 
 def run_command(args: argparse.Namespace) -> int:
@@ -65,8 +80,8 @@ def run_command(args: argparse.Namespace) -> int:
         with _open_store(args) as store:
             monitor = RuleMonitor(store)
             return _COMMANDS[args.rules_command](monitor, args)
-    except (_Unusable, StoreError, UnsafeRuleError) as exc:
-        code = EXIT_FAILED if isinstance(exc, UnsafeRuleError) else EXIT_UNUSABLE
+    except (_Unusable, StoreError, UnsafeRuleError, RuleFileError) as exc:
+        code = EXIT_FAILED if isinstance(exc, UnsafeRuleError | RuleFileError) else EXIT_UNUSABLE
         if getattr(args, "json", False):
             _print_json({"ok": False, "error": _error_name(exc), "reason": str(exc)})
         sys.stderr.write(f"marcer rules {args.rules_command}: {exc}\n")
@@ -74,7 +89,7 @@ def run_command(args: argparse.Namespace) -> int:
 
 
 def _error_name(exc: Exception) -> str:
-    return "UNSAFE_RULE" if isinstance(exc, UnsafeRuleError) else "UNUSABLE"
+    return "UNSAFE_RULE" if isinstance(exc, UnsafeRuleError | RuleFileError) else "UNUSABLE"
 
 
 def _open_store(args: argparse.Namespace) -> RuleStore:
@@ -99,19 +114,38 @@ def _check(args: argparse.Namespace) -> int:
         sys.stderr.write(f"marcer rules check: cannot read {args.file}: {exc}\n")
         return EXIT_UNUSABLE
     try:
-        program = validate(source)
-    except UnsafeRuleError as exc:
+        functions = split_functions(source, args.file)
+        programs = [fn.validate(args.file) for fn in functions]
+        rules = read_rules(source, args.file, _scene(args)) if args.scene else []
+    except RuleFileError as exc:
         if args.json:
-            _print_json(exc.to_json())
+            _print_json({"ok": False, "error": "UNSAFE_RULE", "line": exc.line,
+                         "reason": exc.reason, "function": exc.function})
         else:
-            print(f"{args.file}:{exc.line or 0}: UNSAFE_RULE: {exc.reason}")
+            who = f" (function {exc.function})" if exc.function else ""
+            print(f"{args.file}:{exc.line or 0}: UNSAFE_RULE: {exc.reason}{who}")
         return EXIT_FAILED
     if args.json:
         _print_json({"ok": True, "error": None, "line": None, "reason": None,
-                     "name": program.name})
-    else:
-        print(f"ok  {args.file}: rule program {program.name} ({program.nodes} nodes)")
+                     "name": programs[0].name, "functions": [p.name for p in programs],
+                     "rules": [r.to_json() for r in rules]})
+        return EXIT_OK
+    for p in programs:
+        print(f"ok  {args.file}: rule program {p.name} ({p.nodes} nodes)")
+    for r in rules:
+        print(f"    {r.name}: [{r.trigger.cls}, {r.repeat}] {r.describe()}")
     return EXIT_OK
+
+
+def _scene(args: argparse.Namespace) -> SceneGraph:
+    """The scene graph of --scene, for resolving a MARCER rule file's names."""
+    from marcer.scene.graph import SceneGraph
+    from marcer.scene.spec import SceneError, load_scene
+
+    try:
+        return SceneGraph(load_scene(args.scene))
+    except (OSError, SceneError) as exc:
+        raise _Unusable(f"cannot load scene {args.scene}: {exc}") from None
 
 
 def _rule(monitor: RuleMonitor, name: str) -> Rule:
@@ -171,8 +205,14 @@ def _export_one(rule: Rule) -> dict[str, Any]:
 
 
 def _export(monitor: RuleMonitor, args: argparse.Namespace) -> int:
-    text = yaml.safe_dump({"rules": [_export_one(r) for r in monitor.rules()]},
-                          sort_keys=False, allow_unicode=True)
+    if args.format == "marcer":
+        try:
+            text = write_rules(monitor.rules())
+        except ValueError as exc:
+            raise _Unusable(str(exc)) from None
+    else:
+        text = yaml.safe_dump({"rules": [_export_one(r) for r in monitor.rules()]},
+                              sort_keys=False, allow_unicode=True)
     if args.file:
         try:
             write_atomic(args.file, text)
@@ -185,11 +225,15 @@ def _export(monitor: RuleMonitor, args: argparse.Namespace) -> int:
 
 
 def _import(monitor: RuleMonitor, args: argparse.Namespace) -> int:
-    try:
-        data = yaml.safe_load(Path(args.file).read_text())
-        rules = [Rule.from_json(d) for d in (data or {}).get("rules") or []]
-    except (OSError, yaml.YAMLError, ValueError, TypeError, AttributeError) as exc:
-        raise _Unusable(f"cannot read rules from {args.file}: {exc}") from None
+    fmt = args.format or ("marcer" if Path(args.file).suffix == ".py" else "yaml")
+    if fmt == "marcer":
+        rules = _read_marcer(args)
+    else:
+        try:
+            data = yaml.safe_load(Path(args.file).read_text())
+            rules = [Rule.from_json(d) for d in (data or {}).get("rules") or []]
+        except (OSError, yaml.YAMLError, ValueError, TypeError, AttributeError) as exc:
+            raise _Unusable(f"cannot read rules from {args.file}: {exc}") from None
     for r in rules:  # check everything first, so an import adds all rules or none
         if r.source:
             validate(r.source)
@@ -204,6 +248,18 @@ def _import(monitor: RuleMonitor, args: argparse.Namespace) -> int:
     else:
         print(f"imported {len(rules)} rules")
     return EXIT_OK
+
+
+def _read_marcer(args: argparse.Namespace) -> list[Rule]:
+    """The rules of a MARCER rule file, resolved in --scene (RuleFileError when it is bad)."""
+    if not args.scene:
+        raise _Unusable(f"{args.file}: a MARCER rule file's names are resolved in a scene: "
+                        "give --scene SCENE.yaml")
+    try:
+        text = Path(args.file).read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _Unusable(f"cannot read {args.file}: {exc}") from None
+    return read_rules(text, args.file, _scene(args))
 
 
 _COMMANDS: dict[str, Callable[[RuleMonitor, argparse.Namespace], int]] = {

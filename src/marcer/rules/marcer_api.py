@@ -213,6 +213,25 @@ def one_object(graph: SceneGraph, words: str) -> str:
     return found[0]
 
 
+def resolve_words(graph: SceneGraph, words: str, object_only: bool) -> str | None:
+    """A scene name for MARCER's argument forms: a name or alias, then place words ("the
+    table on the right") unless only an object fits, then a noun phrase ("cup"); None when
+    nothing fits, NameError_ (AMBIGUOUS_REFERENCE) when several objects do."""
+    node = graph.resolve(words)
+    if node is not None:
+        return node
+    if not object_only:
+        node = place_name(graph, words)
+        if node is not None:
+            return node
+    try:
+        return one_object(graph, words)
+    except NameError_ as exc:
+        if exc.code is ErrorCode.AMBIGUOUS_REFERENCE:
+            raise
+        return None
+
+
 def has_property(graph: SceneGraph, name: str, prop: str) -> bool:
     """The object is what the words say: a category ("snack"), a kind ("cup") or a colour."""
     b = graph.object(name)

@@ -33,9 +33,9 @@ from marcer.rules.marcer_api import (
     has_property,
     kind_of,
     object_names,
-    one_object,
     parse_condition,
     place_name,
+    resolve_words,
 )
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger
 from marcer.rules.sandbox import Program
@@ -348,22 +348,12 @@ class _Interpreter:
         return node
 
     def _resolve(self, kind: ArgKind, words: str) -> str | None:
-        """A scene name for MARCER's argument forms: a name or alias, then place words ("the
-        table on the right") unless only an object fits, then a noun phrase ("cup")."""
-        node = self.graph.resolve(words)
-        if node is not None:
-            return node
-        if kind.object_only is None:
-            node = place_name(self.graph, words)
-            if node is not None:
-                return node
+        """The scene name MARCER's words mean (`marcer_api.resolve_words`)."""
         try:
-            return one_object(self.graph, words)
+            return resolve_words(self.graph, words, object_only=kind.object_only is not None)
         except NameError_ as exc:
-            if exc.code is ErrorCode.AMBIGUOUS_REFERENCE:
-                raise _Fail(exc.code, words, f"{words} could be {', '.join(exc.candidates)}"
-                            ) from None
-            return None
+            raise _Fail(exc.code, words, f"{words} could be {', '.join(exc.candidates)}"
+                        ) from None
 
     @staticmethod
     def _xy(v: Value) -> tuple[float, float]:
