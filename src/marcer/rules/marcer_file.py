@@ -68,7 +68,7 @@ if TYPE_CHECKING:
 HEADER = "# marcer: "
 """The comment line above a function that carries its rule's trigger, repeat and words."""
 MAX_FILE_CHARS = 50 * MAX_SOURCE_CHARS
-_HEADER = re.compile(r"^# marcer: (?P<json>\{.*\})\s*$")
+_HEADER = re.compile(r"^# marcer:(?P<json>.*)$")
 
 
 class RuleFileError(ValueError):
