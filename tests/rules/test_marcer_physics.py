@@ -1,0 +1,95 @@
+"""MARCER-style rules in physics: imported from a MARCER rule file, they fire on their
+inferred trigger in the simulated kitchen and the objects end where the rules say."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import pytest
+
+from marcer.config import Settings
+from marcer.rules import EventKind, Rule
+from marcer.rules.marcer_file import read_rules
+from marcer.scene.spec import load_scene
+from marcer.system import System
+from tests.conftest import SCENES
+from tests.rules.test_marcer_api import AT_NINE, ISSUE_EXAMPLE, PROPERTY_LOOP, ZONE_AND_TIME
+
+
+@pytest.fixture
+def system() -> Iterator[System]:
+    sys_ = System(load_scene(SCENES / "kitchen.yaml"),
+                  Settings(start_time="2026-12-14 08:59:40"))
+    yield sys_
+    sys_.close()
+
+
+def _add(system: System, source: str) -> Rule:
+    """Import one rule function as `marcer rules import` does, into the running system."""
+    (rule,) = read_rules(source, "rules.py", system.graph)
+    return system.rules.add(rule, now_s=system.now_s)
+
+
+def _fired(system: System) -> list[tuple[str, float]]:
+    return [(e.rule, round(e.time_s, 1)) for e in system.rules.events
+            if e.kind is EventKind.FIRED]
+
+
+def _finished_ok(system: System, rule: str) -> bool:
+    return any(e.kind is EventKind.FINISHED and e.rule == rule for e in system.rules.events)
+
+
+def test_the_issue_example_tidies_the_cup(system: System) -> None:
+    _add(system, ISSUE_EXAMPLE)
+    system.advance(2.0)
+    assert _fired(system) == []  # the glass (a cup) is not in zone 2 yet
+    system.move_object("glass", "zone 2")
+    assert system.run_until_idle(180.0)
+    system.advance(5.0)
+    # Once: the right table's free spot may be inside zone 2 again, but that entry comes
+    # while the firing still runs, and is skipped rather than queued (no tidy loop).
+    assert _fired(system) == [("tidy_cup", 2.0)]
+    assert _finished_ok(system, "tidy_cup"), list(system.rules.events)
+    assert system.action_log == [("pick", "glass"), ("place", "right table")]
+    truth = system.relations()
+    assert truth.support_of("glass") == "right table" and truth.holding() is None
+
+
+def test_a_property_loop_runs_at_once_and_moves_every_condiment(system: System) -> None:
+    rule = _add(system, PROPERTY_LOOP)
+    assert rule.trigger.cls == "none"
+    assert system.run_until_idle(180.0)
+    assert _fired(system)[:1] == [("condiments_down", 0.0)]
+    assert _finished_ok(system, "condiments_down"), list(system.rules.events)
+    assert system.action_log == [("pick", "mustard"), ("place", "bottom shelf")]
+    truth = system.relations()
+    assert truth.support_of("mustard") == "bottom shelf" and truth.holding() is None
+    assert not system.rules.get("condiments_down").enabled  # once, as MARCER's `none`
+
+
+def test_a_zone_and_time_rule_waits_for_the_dwell(system: System) -> None:
+    rule = _add(system, ZONE_AND_TIME)
+    assert rule.trigger.cls == "zone_time"
+    system.advance(1.0)
+    system.move_object("sponge", "dish area")
+    system.advance(6.0)
+    assert _fired(system) == []  # 6 s of the 8 it must stay
+    system.advance(3.0)
+    assert system.run_until_idle(180.0)
+    (fired,) = _fired(system)
+    assert fired[0] == "sponge_dwell" and 8.9 <= fired[1] <= 9.5
+    assert system.action_log == [("pick", "sponge"), ("place", "bottom shelf")]
+    truth = system.relations()
+    assert truth.support_of("sponge") == "bottom shelf" and truth.holding() is None
+
+
+def test_a_time_of_day_rule_checks_its_place_when_it_fires(system: System) -> None:
+    rule = _add(system, AT_NINE)
+    assert rule.trigger.cls == "time"
+    system.advance(15.0)
+    assert _fired(system) == [] and system.action_log == []
+    system.advance(6.0)
+    assert system.run_until_idle(180.0)
+    assert _fired(system)[:1] == [("mustard_at_nine", 20.0)]  # 09:00 from 08:59:40
+    assert system.action_log[:2] == [("pick", "mustard"), ("place", "bottom shelf")]
+    assert system.relations().support_of("mustard") == "bottom shelf"
