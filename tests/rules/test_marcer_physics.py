@@ -27,7 +27,7 @@ def system() -> Iterator[System]:
 def _add(system: System, source: str) -> Rule:
     """Import one rule function as `marcer rules import` does, into the running system."""
     (rule,) = read_rules(source, "rules.py", system.graph)
-    return system.rules.add(rule, now_s=system.now_s)
+    return system.rules.add(rule, now_s=system.now_s())
 
 
 def _fired(system: System) -> list[tuple[str, float]]:
