@@ -246,3 +246,26 @@ def test_check_import_export_round_trip_on_the_command_line(
     assert main(["rules", "check", str(bad), "--scene", KITCHEN]) == 1
     assert "bad.py:7: UNSAFE_RULE: 'table on the roof' names nothing in the scene " \
         "(function tidy_cup)" in capsys.readouterr().out
+
+
+def test_huge_loops_over_the_object_list_hit_the_step_budget(kitchen: SceneGraph) -> None:
+    body = "".join("    " * (i + 1) + f"for x{i} in self.object_list:\n" for i in range(6))
+    src = ("def r(self):\n" + body + "    " * 7
+           + "if self.check_condition(f'{x0} is in zone 1', type='location'):\n"
+           + "    " * 8 + "self.wave()\n")
+    result = run(validate(src), kitchen)
+    assert result.failure is not None and result.failure.code is ErrorCode.UNSAFE_RULE
+    assert "budget" in result.failure.detail and result.actions == ()
+
+
+def test_a_sentence_in_a_variable_is_read_when_it_runs(kitchen: SceneGraph) -> None:
+    src = ("def r(self):\n    for s in ['glass is in zone 2', 'it is teatime']:\n"
+           "        if self.check_condition(s):\n            self.wave()\n")
+    result = run(validate(src), kitchen)
+    # Not a time: read as a property of "it", which names nothing here.
+    assert result.failure is not None and result.failure.code is ErrorCode.UNKNOWN_OBJECT
+    assert result.failure.detail == "it is teatime"
+    typed = src.replace("check_condition(s)", "check_condition(s, type='location')")
+    result = run(validate(typed), kitchen)
+    assert result.failure is not None and result.failure.code is ErrorCode.NOT_UNDERSTOOD
+    assert "cannot read condition 'it is teatime'" in result.failure.detail
