@@ -19,45 +19,24 @@ from marcer.rules.marcer_api import (
     kind_of,
     parse_condition,
 )
-from marcer.rules.marcer_file import RuleFileError, read_rules, write_rules
+from marcer.rules.marcer_file import RuleFileError, read_rules, split_functions, write_rules
 from marcer.rules.model import Repeat
 from marcer.scene.graph import SceneGraph
-from tests.conftest import SCENES
+from tests.conftest import ROOT, SCENES
 from tests.rules.conftest import put
 
 KITCHEN = str(SCENES / "kitchen.yaml")
 
-ISSUE_EXAMPLE = '''def tidy_cup(self):
-    if self.check_condition('cup is in zone 2', type='location', function='tidy_cup'):
-        self.pick('cup')
-        self.place('table on the right')
-    self.done()
-'''
-PROPERTY_LOOP = '''def condiments_down(self):
-    # MARCER's loop over the scene: every condiment goes to the bottom shelf
-    for object in self.object_list:
-        if self.check_condition(f'{object} is condiment', type='property',
-                                function='condiments_down'):
-            self.pick(object)
-            self.place('the bottom shelf')
-    return
-'''
-ZONE_AND_TIME = '''def sponge_dwell(self):
-    """A zone + time rule: the sponge has stayed in the dish area for 8 seconds."""
-    if self.check_condition('the sponge has been in the dish area for 8 seconds',
-                            type='zone', function='sponge_dwell'):
-        self.pick('sponge')
-        self.place('bottom shelf')
-    self.done()
-'''
-AT_NINE = '''def mustard_at_nine(self):
-    if self.check_condition('the time is 9 am', type='time', function='mustard_at_nine'):
-        if self.check_condition('mustard is on the table on the right', type='location',
-                                function='mustard_at_nine'):
-            self.stack('mustard', 'bottom shelf')
-'''
-MARCER_FILE = '"""Rules as a MARCER user wrote them."""\n\n\n' + "\n\n".join(
-    [ISSUE_EXAMPLE, PROPERTY_LOOP, ZONE_AND_TIME, AT_NINE])
+EXAMPLE = ROOT / "examples" / "rules" / "marcer_kitchen.py"
+MARCER_FILE = EXAMPLE.read_text()
+"""The README's example: the issue's rule, a property loop, a zone + time and a timed rule."""
+SOURCES = {f.name: f.source for f in split_functions(MARCER_FILE, str(EXAMPLE))}
+ISSUE_EXAMPLE = SOURCES["tidy_cup"]
+PROPERTY_LOOP = SOURCES["condiments_down"]
+ZONE_AND_TIME = SOURCES["sponge_dwell"]
+AT_NINE = SOURCES["mustard_at_nine"]
+PLACE_LINE = next(i for i, line in enumerate(MARCER_FILE.splitlines(), 1)
+                  if "'table on the right'" in line)
 
 
 def _actions(source: str, graph: SceneGraph, trigger: object = None) -> list[list[str]]:
@@ -241,10 +220,10 @@ def test_check_import_export_round_trip_on_the_command_line(
     bad = tmp_path / "bad.py"
     bad.write_text(MARCER_FILE.replace("'table on the right'", "'table on the roof'"))
     assert main([*second, "import", str(bad), "--scene", KITCHEN, "--replace"]) == 1
-    assert "bad.py:7: function tidy_cup: 'table on the roof' names nothing" in \
+    assert f"bad.py:{PLACE_LINE}: function tidy_cup: 'table on the roof' names nothing" in \
         capsys.readouterr().err
     assert main(["rules", "check", str(bad), "--scene", KITCHEN]) == 1
-    assert "bad.py:7: UNSAFE_RULE: 'table on the roof' names nothing in the scene " \
+    assert f"bad.py:{PLACE_LINE}: UNSAFE_RULE: 'table on the roof' names nothing in the scene " \
         "(function tidy_cup)" in capsys.readouterr().out
 
 
