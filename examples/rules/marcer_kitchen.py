@@ -38,7 +38,7 @@ def sponge_dwell(self):
 
 # Trigger: time (every day at 9:00); the location is checked when it fires.
 def mustard_at_nine(self):
-    if self.check_condition('the time is 9 am', type='time', function='mustard_at_nine'):
-        if self.check_condition('mustard is on the table on the right', type='location',
-                                function='mustard_at_nine'):
-            self.stack('mustard', 'bottom shelf')
+    if self.check_condition('the time is 9 am', type='time', function='mustard_at_nine') \
+            and self.check_condition('mustard is on the table on the right', type='location',
+                                     function='mustard_at_nine'):
+        self.stack('mustard', 'bottom shelf')
