@@ -426,12 +426,14 @@ def _check_condition_call(c: ast.Call) -> None:
     if kw and len(c.args) != 1:
         raise UnsafeRuleError(_line(c), "self.check_condition(text, type=..., function=...) "
                                         "takes one condition sentence")
+    words: dict[str, str] = {}
     for name, v in kw.items():
         if not (isinstance(v, ast.Constant) and isinstance(v.value, str)):
             raise UnsafeRuleError(_line(c), f"check_condition's {name}= must be a literal "
                                             "string")
+        words[name] = v.value
     try:
-        kind = kind_of(kw["type"].value) if "type" in kw else None  # type: ignore[attr-defined]
+        kind = kind_of(words["type"]) if "type" in words else None
         text = condition_text(c.args[0]) if len(c.args) == 1 else None
         if text is not None:
             parse_condition(text, kind)
