@@ -57,6 +57,8 @@ def _actions(source: str, graph: SceneGraph, trigger: object = None) -> list[lis
     ("the glass is a cup", "category", (ConditionKind.PROPERTY, "glass", None, "cup")),
     ("the time is 9 am", "time", (ConditionKind.TIME, None, None, "09:00")),
     ("it is half past nine", None, (ConditionKind.TIME, None, None, "09:30")),
+    ("at 7:15 pm", "time", (ConditionKind.TIME, None, None, "19:15")),
+    ("cup in zone 2", "zone_time", (ConditionKind.LOCATION, "cup", "zone 2", None)),
 ])
 def test_condition_sentences(text: str, kind: str | None,
                              want: tuple[ConditionKind, str | None, str | None, object]) -> None:

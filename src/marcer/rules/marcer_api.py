@@ -39,7 +39,8 @@ class ConditionKind(StrEnum):
 
 CONDITION_KINDS: dict[str, ConditionKind] = {
     "location": ConditionKind.LOCATION, "zone": ConditionKind.LOCATION,
-    "place": ConditionKind.LOCATION, "property": ConditionKind.PROPERTY,
+    "place": ConditionKind.LOCATION, "zone_time": ConditionKind.LOCATION,
+    "property": ConditionKind.PROPERTY,
     "category": ConditionKind.PROPERTY, "time": ConditionKind.TIME,
 }
 """The words MARCER programs pass as `type=`, and what each means."""
@@ -50,7 +51,7 @@ SLOT = "\x00"
 
 _VERB = r"(?:is|are|was|has been|have been|stays|remains|sits|stands|lies)(?: still| now)?"
 _PREP = r"(?:in|on|inside|at|on top of|within|in the middle of)"
-_LOCATION = re.compile(rf"^(?P<s>.+?) {_VERB} {_PREP} (?P<p>.+?)"
+_LOCATION = re.compile(rf"^(?P<s>.+?) (?:{_VERB} )?{_PREP} (?P<p>.+?)"
                        r"(?: for (?P<d>.+?))?$")
 _THERE = re.compile(rf"^there {_VERB} (?P<s>.+?) {_PREP} (?P<p>.+?)(?: for (?P<d>.+?))?$")
 _PROPERTY = re.compile(r"^(?P<s>.+?) (?:is|are) (?:a |an |one of the |of kind )?"
@@ -133,9 +134,8 @@ def parse_condition(text: str, kind: ConditionKind | None = None) -> Condition:
 
 def _time(t: str, text: str) -> Condition | None:
     m = _TIME.match(t)
-    if m is None:
-        return None
-    at = parse_clock(m.group("t") or m.group("t2") or "")
+    said = (m.group("t") or m.group("t2") or "") if m is not None else t.removeprefix("at ")
+    at = parse_clock(said)
     return Condition(ConditionKind.TIME, text, at=at) if at is not None else None
 
 
