@@ -88,7 +88,7 @@ class RuleFunction:
     name: str
     source: str
     line: int
-    """The file line of its `def`."""
+    """The file line its source starts at (its `def`, or the comments right above it)."""
     header: dict[str, Any] | None
     """The `# marcer:` comment above it, read as JSON, if there is one."""
 
@@ -123,6 +123,9 @@ def split_functions(text: str, file: str) -> list[RuleFunction]:
                 type(stmt), "only rule functions (def name(self): ...) may stand at the top "
                 "level"))
         start = min([stmt.lineno, *(d.lineno for d in stmt.decorator_list)])
+        while start > 1 and lines[start - 2].startswith("#") and not _HEADER.match(
+                lines[start - 2]):
+            start -= 1  # the comments right above a function travel with its source
         end = stmt.end_lineno or stmt.lineno
         if any(f.name == stmt.name for f in found):
             raise RuleFileError(file, stmt.lineno, stmt.name, "a second function of that name")
