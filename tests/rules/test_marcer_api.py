@@ -224,6 +224,9 @@ def test_check_import_export_round_trip_on_the_command_line(
     assert main([*second, "import", str(bad), "--scene", KITCHEN, "--replace"]) == 1
     assert f"bad.py:{PLACE_LINE}: function tidy_cup: 'table on the roof' names nothing" in \
         capsys.readouterr().err
+    code, out = _json(capsys, [*second, "import", str(bad), "--scene", KITCHEN, "--json"])
+    assert code == 1 and (out["error"], out["line"], out["function"]) == (
+        "UNSAFE_RULE", PLACE_LINE, "tidy_cup")
     assert main(["rules", "check", str(bad), "--scene", KITCHEN]) == 1
     assert f"bad.py:{PLACE_LINE}: UNSAFE_RULE: 'table on the roof' names nothing in the scene " \
         "(function tidy_cup)" in capsys.readouterr().out

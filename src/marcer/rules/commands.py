@@ -83,7 +83,9 @@ def run_command(args: argparse.Namespace) -> int:
     except (_Unusable, StoreError, UnsafeRuleError, RuleFileError) as exc:
         code = EXIT_FAILED if isinstance(exc, UnsafeRuleError | RuleFileError) else EXIT_UNUSABLE
         if getattr(args, "json", False):
-            _print_json({"ok": False, "error": _error_name(exc), "reason": str(exc)})
+            where = {"file": exc.file, "line": exc.line, "function": exc.function} \
+                if isinstance(exc, RuleFileError) else {}
+            _print_json({"ok": False, "error": _error_name(exc), "reason": str(exc), **where})
         sys.stderr.write(f"marcer rules {args.rules_command}: {exc}\n")
         return code
 
