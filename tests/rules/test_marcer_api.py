@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
+import yaml
 
 from marcer.actions import Action
 from marcer.cli import main
@@ -17,7 +19,9 @@ from marcer.rules.marcer_api import (
     ConditionError,
     ConditionKind,
     kind_of,
+    object_names,
     parse_condition,
+    place_name,
 )
 from marcer.rules.marcer_file import RuleFileError, read_rules, split_functions, write_rules
 from marcer.rules.model import Repeat
@@ -35,6 +39,7 @@ ISSUE_EXAMPLE = SOURCES["tidy_cup"]
 PROPERTY_LOOP = SOURCES["condiments_down"]
 ZONE_AND_TIME = SOURCES["sponge_dwell"]
 AT_NINE = SOURCES["mustard_at_nine"]
+CONDITIONS = Path(__file__).with_name("marcer_conditions.yaml")
 PLACE_LINE = next(i for i, line in enumerate(MARCER_FILE.splitlines(), 1)
                   if "'table on the right'" in line)
 
@@ -253,3 +258,32 @@ def test_a_sentence_in_a_variable_is_read_when_it_runs(kitchen: SceneGraph) -> N
     result = run(validate(typed), kitchen)
     assert result.failure is not None and result.failure.code is ErrorCode.NOT_UNDERSTOOD
     assert "cannot read condition 'it is teatime'" in result.failure.detail
+
+
+def _meaning(case: dict[str, Any], graph: SceneGraph) -> tuple[dict[str, Any], dict[str, Any]]:
+    """What the sentence was read as, and what the corpus says it means."""
+    cond = parse_condition(case["text"].replace("{x}", SLOT),
+                           kind_of(case["type"]) if case["type"] else None)
+    got: dict[str, Any] = {"kind": cond.kind.value}
+    want: dict[str, Any] = {"kind": "location" if "place" in case else "property"
+                            if "prop" in case else "time"}
+    if cond.kind is ConditionKind.LOCATION:
+        got |= {"place": place_name(graph, cond.place or ""), "seconds": cond.seconds}
+    elif cond.kind is ConditionKind.PROPERTY:
+        got["prop"] = cond.prop
+    else:
+        got["at"] = cond.at
+    if cond.subject is not None or "objects" in case:
+        got["objects"] = [] if cond.subject is None else object_names(graph, cond.subject)
+    want |= {k: case.get(k) for k in got if k != "kind"}
+    want["objects"] = case.get("objects", [])
+    got.setdefault("objects", [])
+    return got, want
+
+
+def test_the_condition_corpus_reads_as_meant(kitchen: SceneGraph) -> None:
+    corpus = yaml.safe_load(CONDITIONS.read_text())
+    assert len(corpus["written_first"]) >= 45 and len(corpus["unseen"]) >= 30
+    for case in corpus["written_first"] + corpus["unseen"]:
+        got, want = _meaning(case, kitchen)
+        assert (got != want) == bool(case.get("miss")), (case["text"], got, want)

@@ -49,15 +49,24 @@ CHECK_CONDITION_KEYWORDS = frozenset({"type", "function"})
 SLOT = "\x00"
 """Stands for an f-string's formatted value while the text is read without running it."""
 
-_VERB = r"(?:is|are|was|has been|have been|stays|remains|sits|stands|lies)(?: still| now)?"
+_VERB = (r"(?:is|are|was|has been|have been|stays|stay|remains|remain|sits|stands|lies)"
+         r"(?: still| now)?(?: (?:placed|put|located|sitting|lying|standing|kept|left|"
+         r"resting|sat))?")
 _PREP = r"(?:in|on|inside|at|on top of|within|in the middle of)"
-_LOCATION = re.compile(rf"^(?P<s>.+?) (?:{_VERB} )?{_PREP} (?P<p>.+?)"
-                       r"(?: for (?P<d>.+?))?$")
-_THERE = re.compile(rf"^there {_VERB} (?P<s>.+?) {_PREP} (?P<p>.+?)(?: for (?P<d>.+?))?$")
-_PROPERTY = re.compile(r"^(?P<s>.+?) (?:is|are) (?:a |an |one of the |of kind )?"
+_FOR = r"(?: for (?:more than |over |at least |longer than )?(?P<d>.+?))?"
+_LOCATION = re.compile(rf"^(?P<s>.+?) (?:{_VERB} )?{_PREP} (?P<p>.+?){_FOR}$")
+_THERE = re.compile(rf"^there {_VERB} (?P<s>.+?) {_PREP} (?P<p>.+?){_FOR}$")
+# "zone 1 contains the cheezit", "zone 2 has a cup in it": the place first, when it is
+# named by a place noun (so "the sponge has been in ..." stays an object first).
+_PLACE_FIRST = re.compile(r"^(?P<p>(?:the )?(?:\S+ )*?(?:zone|table|shelf|area|tray|counter|"
+                          r"board)(?: \S+)?) (?:contains|holds|has(?! been)) (?P<s>.+?)"
+                          rf"(?: (?:in|on) it)?{_FOR}$")
+_PROPERTY = re.compile(r"^(?P<s>.+?) (?:(?:is|are)(?: one of the| one of| a| an)?"
+                       r"(?: (?:in|of) (?:the )?(?:category|kind|type|group)(?: of)?|"
+                       r" (?:kind|type|sort) of)?|belongs? to(?: the)?(?: category)?) "
                        r"(?P<p>.+)$")
-_TIME = re.compile(r"^(?:the )?(?:time|clock)(?: of day)?(?: now)? (?:is|says|reads)"
-                   r"(?: now)?(?: at)? (?P<t>.+)$|^it is (?:now )?(?P<t2>.+)$")
+_TIME = re.compile(r"^(?:the )?(?:current )?(?:time|clock)(?: of day)?(?: now)?"
+                   r"(?: is| says| reads)?(?: now)?(?: at)? (?P<t>.+)$|^it is (?:now )?(?P<t2>.+)$")
 _EXPECTED = {
     ConditionKind.LOCATION: "'<object> is in <place>' (or '... for <duration>')",
     ConditionKind.PROPERTY: "'<object> is <category, kind or colour>'",
@@ -140,7 +149,7 @@ def _time(t: str, text: str) -> Condition | None:
 
 
 def _location(t: str, text: str) -> Condition | None:
-    m = _THERE.match(t) or _LOCATION.match(t)
+    m = _THERE.match(t) or _PLACE_FIRST.match(t) or _LOCATION.match(t)
     if m is None:
         return None
     place = _words(m.group("p"))
@@ -156,6 +165,7 @@ def _location(t: str, text: str) -> Condition | None:
 
 
 def _property(t: str, text: str) -> Condition | None:
+    t = re.sub(r" (?:is|are) in (?:the )?(\S+) (?:category|group)$", r" is \1", t)
     m = _PROPERTY.match(t)
     if m is None or re.match(rf"{_PREP} ", m.group("p")):
         return None
