@@ -59,7 +59,8 @@ _THERE = re.compile(rf"^there {_VERB} (?P<s>.+?) {_PREP} (?P<p>.+?){_FOR}$")
 # "zone 1 contains the cheezit", "zone 2 has a cup in it": the place first, when it is
 # named by a place noun (so "the sponge has been in ..." stays an object first).
 _PLACE_FIRST = re.compile(r"^(?P<p>(?:the )?(?:\S+ )*?(?:zone|table|shelf|area|tray|counter|"
-                          r"board)(?: \S+)?) (?:contains|holds|has(?! been)) (?P<s>.+?)"
+                          r"board)(?: \S+| on the (?:left|right))?) "
+                          r"(?:contains|holds|has(?! been)) (?P<s>.+?)"
                           rf"(?: (?:in|on) it)?{_FOR}$")
 _PROPERTY = re.compile(r"^(?P<s>.+?) (?:(?:is|are)(?: one of the| one of| a| an)?"
                        r"(?: (?:in|of) (?:the )?(?:category|kind|type|group)(?: of)?|"
