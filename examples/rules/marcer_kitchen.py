@@ -32,7 +32,7 @@ def sponge_dwell(self):
     if self.check_condition('the sponge has been in the dish area for 8 seconds',
                             type='zone', function='sponge_dwell'):
         self.pick('sponge')
-        self.place('bottom shelf')
+        self.place('the table on the left')
     self.done()
 
 

@@ -125,7 +125,7 @@ def test_time_and_dwell_conditions_follow_the_trigger(kitchen: SceneGraph) -> No
     assert _actions(ZONE_AND_TIME, kitchen, trig) == []
     put(kitchen, "sponge", "dish area")
     assert _actions(ZONE_AND_TIME, kitchen, trig) == [["pick", "sponge"],
-                                                     ["place", "bottom shelf"]]
+                                                     ["place", "left table"]]
 
 
 def test_a_marcer_file_becomes_rules_with_inferred_triggers(kitchen: SceneGraph) -> None:
@@ -141,7 +141,7 @@ def test_a_marcer_file_becomes_rules_with_inferred_triggers(kitchen: SceneGraph)
         "tidy_cup": "When a cup is in zone 2, I will move it to the table on the right.",
         "condiments_down": "Right now, I will move each condiment to the bottom shelf.",
         "sponge_dwell": "When the sponge has been in the dish area for 8 seconds, I will "
-                        "move it to the bottom shelf.",
+                        "move it to the table on the left.",
         "mustard_at_nine": "Every day at 9 am, if mustard is on the table on the right, I "
                            "will move it to the bottom shelf.",
     }
