@@ -3,9 +3,27 @@ file names one, and the simulator, the interface and ROS build from it."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from marcer.registry import Registry
+
+
+@dataclass(frozen=True)
+class RosControllers:
+    """The ROS names and safety margins a real (or simulated) controller is reached by."""
+
+    arm_action: str = "/arm_controller/follow_joint_trajectory"
+    """control_msgs/FollowJointTrajectory action server for the arm joints."""
+    gripper_action: str = "/gripper_controller/gripper_cmd"
+    """control_msgs/GripperCommand action server for the gripper."""
+    joint_states: str = "/joint_states"
+    """sensor_msgs/JointState topic the arm's current positions are read from."""
+    speed_scale: float = 0.3
+    """Fraction of the velocity/acceleration limits trajectories are timed for on this path."""
+    start_tolerance_rad: float = 0.05
+    """A goal whose first point is farther than this from /joint_states (any joint) is refused."""
+    joint_states_timeout_s: float = 0.5
+    """No /joint_states for this long aborts the running goal."""
 
 
 @dataclass(frozen=True)
@@ -31,6 +49,10 @@ class RobotModel:
     """The ready pose, arm joints in radians."""
     reach_m: float
     """Horizontal distance from the base within which objects may be placed in a scene."""
+    acceleration_limits: tuple[float, ...] = ()
+    """rad/s^2, per arm joint (empty: not known)."""
+    ros: RosControllers = field(default_factory=RosControllers)
+    """How the ROS controller interface reaches this arm."""
 
 
 _ROBOTS: Registry[RobotModel] = Registry("robot")
@@ -65,4 +87,6 @@ PANDA = register(RobotModel(
     finger_force_n=40.0,
     home=(0.0, -0.6, 0.0, -2.4, 0.0, 1.8, 0.785),
     reach_m=0.85,
+    # Franka's published joint acceleration limits.
+    acceleration_limits=(15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0),
 ))
