@@ -4,7 +4,7 @@
 set -euo pipefail
 VENV=${1:-.venv}
 PKGS="ros-core python3-rospy python3-std-msgs python3-geometry-msgs python3-sensor-msgs \
-python3-visualization-msgs python3-trajectory-msgs python3-tf2-msgs python3-genpy python3-genmsg \
+python3-visualization-msgs python3-trajectory-msgs python3-tf2-msgs python3-genpy python3-genmsg python3-actionlib python3-actionlib-msgs \
 iproute2"
 missing=""
 for p in $PKGS; do
@@ -19,5 +19,5 @@ fi
 site=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 # Appended after the venv's own packages, so pinned versions there always win.
 echo /usr/lib/python3/dist-packages > "$site/marcer-ros-debian.pth"
-"$VENV/bin/python" -c 'import rospy, std_msgs.msg, sensor_msgs.msg, visualization_msgs.msg, trajectory_msgs.msg, tf2_msgs.msg, genpy.dynamic'
+"$VENV/bin/python" -c 'import rospy, std_msgs.msg, sensor_msgs.msg, visualization_msgs.msg, trajectory_msgs.msg, tf2_msgs.msg, actionlib, actionlib_msgs.msg, genpy.dynamic'
 echo "rospy is importable from $VENV"
