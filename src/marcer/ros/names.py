@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 # speech ⇄ language
 USER_INPUT = "/user_input/speech"
 USER_OUTPUT = "/user_output/speech"
@@ -41,6 +43,33 @@ JOINT_STATES = "/joint_states"
 TF = "/tf"
 MARKERS = "/scene/markers"
 PLANNED_TRAJECTORY = "/sim/planned_trajectory"
+# robot_driver: plans and executes over a controller interface (control_msgs actions)
+DRIVER_PLAN = "/robot_driver/plan"
+DRIVER_START = "/robot_driver/start"
+DRIVER_PREEMPT = "/robot_driver/preempt"
+DRIVER_STATE = "/robot_driver/state"
+# robot_sim: the simulated hardware behind those interfaces, and its fault injection
+ROBOT_SIM_FAULT = "/robot_sim/fault"
+MOCAP_PREFIX = "/vicon"
+"""vicon_bridge's convention: a tracked body's pose on /vicon/<subject>/<segment>."""
+
+
+@dataclass(frozen=True)
+class MotionLink:
+    """Where the dispatcher's motion port reaches a motion server: the sim or the driver."""
+
+    plan: str
+    start: str
+    preempt: str
+    state: str
+    state_kind: str
+    peer: str
+    """The node that serves it, for log lines."""
+
+
+SIM_MOTION = MotionLink(SIM_PLAN, SIM_START, SIM_PREEMPT, SIM_STATE, "sim_state", "sim")
+DRIVER_MOTION = MotionLink(DRIVER_PLAN, DRIVER_START, DRIVER_PREEMPT, DRIVER_STATE,
+                           "driver_state", "robot_driver")
 
 
 def rule_service(name: str) -> str:
@@ -52,5 +81,6 @@ SERVICE_KINDS = {
     GENERATOR_APPROVE: "approve", GRAPH_QUERY: "query", GRAPH_REFRESH: "refresh",
     SET_ZONE: "set_zone", REMOVE_ZONE: "remove_zone", DETECT: "detect", SIM_PLAN: "plan",
     SIM_START: "start", SIM_PREEMPT: "preempt", SIM_MOVE_OBJECT: "move_object",
-    SIM_TRUTH: "truth", **{rule_service(n): f"rules/{n}" for n in RULE_SERVICES}}
+    SIM_TRUTH: "truth", DRIVER_PLAN: "plan", DRIVER_START: "start", DRIVER_PREEMPT: "preempt",
+    ROBOT_SIM_FAULT: "fault", **{rule_service(n): f"rules/{n}" for n in RULE_SERVICES}}
 """Every JSON service and the payload kind of its requests."""

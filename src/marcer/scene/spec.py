@@ -6,7 +6,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from marcer.yamlio import load_yaml
 
@@ -192,6 +199,25 @@ class SceneSpec(_Model):
     surfaces: list[SurfaceSpec] = Field(min_length=1)
     zones: list[ZoneSpec] = []
     objects: list[ObjectSpec] = []
+    mocap: dict[str, str] = {}
+    """Motion-capture topics (geometry_msgs/TransformStamped) by object name, for a robot
+    reached over ROS; an object not listed is on /vicon/<name>/<name> (spaces as _)."""
+
+    @field_validator("mocap")
+    @classmethod
+    def _mocap_topics(cls, v: dict[str, str]) -> dict[str, str]:
+        for name, topic in v.items():
+            if not topic.startswith("/"):
+                raise ValueError(f"the topic for {name!r} must start with / (got {topic!r})")
+        return v
+
+    @model_validator(mode="after")
+    def _mocap_objects(self) -> SceneSpec:
+        known = {o.name for o in self.objects}
+        unknown = sorted(set(self.mocap) - known)
+        if unknown:
+            raise ValueError(f"mocap names objects the scene does not have: {unknown}")
+        return self
 
 
 class SceneError(ValueError):
