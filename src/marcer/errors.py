@@ -33,6 +33,10 @@ class ErrorCode(StrEnum):
     NOT_HOLDING = "NOT_HOLDING"
     """An action that needs something, a sponge or a container in the hand without it (what:
     what it needs)."""
+    ROBOT_FAULT = "ROBOT_FAULT"
+    """A real (or simulated) arm's controller interface failed during a motion: the
+    controller aborted or refused it, its joint states went silent, or the arm was not where
+    the motion starts (what: which, in words)."""
 
 
 # {what} is the object, place or words involved; sentences stay short enough to speak.
@@ -59,6 +63,7 @@ _SENTENCES: dict[ErrorCode, str] = {
                                "Your rules keep running; I will save them when I can."),
     ErrorCode.HAND_FULL: "I am already holding {what}.",
     ErrorCode.NOT_HOLDING: "I need to hold {what} first.",
+    ErrorCode.ROBOT_FAULT: "I stopped the arm: {what}.",
 }
 
 _DEFAULT_WHAT: dict[ErrorCode, str] = {
@@ -83,6 +88,7 @@ _DEFAULT_WHAT: dict[ErrorCode, str] = {
     ErrorCode.STORAGE_FAILED: "not writable",
     ErrorCode.HAND_FULL: "something",
     ErrorCode.NOT_HOLDING: "something",
+    ErrorCode.ROBOT_FAULT: "its controller reported a fault",
 }
 
 

@@ -61,11 +61,37 @@ def handle(cmd: dict[str, Any]) -> dict[str, Any]:
             seen[topic] = [0, ""]
             rospy.Subscriber(topic, rospy.AnyMsg, _count, callback_args=topic)
         return {"ok": True, "count": seen[topic][0], "type": seen[topic][1]}
+    if op == "stop_and_time":
+        return _stop_and_time(cmd)
     if op == "node_uri":
         import rosgraph
 
         return {"ok": True, "uri": rosgraph.Master(rospy.get_name()).lookupNode(cmd["node"])}
     return {"ok": False, "error": f"unknown op {op!r}"}
+
+
+def _stop_and_time(cmd: dict[str, Any]) -> dict[str, Any]:
+    """Publish a stop, then time how long until every arm joint stays below a speed."""
+    from marcer.ros.env import sensor_msgs
+
+    speeds: list[tuple[float, float]] = []
+    sub = rospy.Subscriber(cmd["joint_states"], sensor_msgs.JointState,
+                           lambda m: speeds.append((time.monotonic(),
+                                                    max(abs(v) for v in m.velocity[:7]))))
+    time.sleep(0.3)
+    moving = max((v for _, v in speeds), default=0.0)
+    out = handle({"op": "publish", "topic": cmd["topic"], "text": cmd["text"]})
+    t0 = time.monotonic()
+    quiet_s, limit = float(cmd.get("quiet_s", 0.3)), float(cmd["threshold"])
+    while time.monotonic() - t0 < 5.0:
+        time.sleep(0.05)
+        after = [(t, v) for t, v in speeds if t > t0]
+        last_fast = max((t for t, v in after if v >= limit), default=t0)
+        if after and after[-1][0] - last_fast >= quiet_s:
+            sub.unregister()
+            return {"ok": out["ok"], "moving_rad_s": moving, "halt_s": last_fast - t0}
+    sub.unregister()
+    return {"ok": False, "error": "the arm did not halt within 5 s", "moving_rad_s": moving}
 
 
 def main() -> None:

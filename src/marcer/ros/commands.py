@@ -12,8 +12,11 @@ from typing import Any
 from marcer.plugins import PERCEPTION_MODES
 
 NODES = ("speech", "rule_generator", "rule_monitor", "action_dispatcher", "scene_graph",
-         "perception", "sim", "all")
-NEEDS_SCENE = {"scene_graph", "perception", "sim", "all"}
+         "perception", "sim", "robot_driver", "robot_sim", "all")
+NEEDS_SCENE = {"scene_graph", "perception", "sim", "robot_driver", "robot_sim", "all"}
+ROBOT_INTERFACES = ("sim", "ros")
+"""How the parts reach the robot: the sim node's executor, or a real arm's controller
+interfaces through the robot_driver (control_msgs actions, /joint_states, mocap topics)."""
 
 
 def add_parser(sub: Any, func: Callable[[argparse.Namespace], int]) -> None:
@@ -33,12 +36,16 @@ def add_parser(sub: Any, func: Callable[[argparse.Namespace], int]) -> None:
                      help=f"perception: {PERCEPTION_MODES.help()}")
     ros.add_argument("--perception-rate", type=float, default=None,
                      help="Hz (perception; default: the mode's own)")
+    ros.add_argument("--robot-interface", choices=ROBOT_INTERFACES, default="sim",
+                     help="sim: the sim node runs plans; ros: the robot_driver sends them to "
+                          "a FollowJointTrajectory / GripperCommand controller (a real arm or "
+                          "the robot_sim node), perception reads mocap topics (docs/ros.md)")
     ros.add_argument("--name", help="the ROS node name (default: marcer_<node>)")
     ros.set_defaults(func=func)
 
 
 def parts_for(args: argparse.Namespace) -> list[Any]:
-    """The parts one process runs; the sim first, as it keeps the main thread."""
+    """The parts one process runs; the sim (or driver) first, as it keeps the main thread."""
     from marcer.config import load_settings
     from marcer.rules.store import default_path
     from marcer.scene.spec import load_scene
@@ -47,19 +54,28 @@ def parts_for(args: argparse.Namespace) -> list[Any]:
     node = args.node
     spec = load_scene(args.scene) if node in NEEDS_SCENE else None
     parts: list[Any] = []
-    if node in ("sim", "all"):
+    real = args.robot_interface == "ros"
+    if node == "robot_sim":
+        from marcer.ros.parts.robot_sim import RobotSimPart
+        parts.append(RobotSimPart(spec))  # type: ignore[arg-type]
+    if node == "sim" or node == "all" and not real:
         from marcer.ros.parts.sim import SimPart
         parts.append(SimPart(spec, settings))  # type: ignore[arg-type]
+    if node == "robot_driver" or node == "all" and real:
+        from marcer.ros.parts.robot_driver import RobotDriverPart
+        parts.append(RobotDriverPart(spec, settings))  # type: ignore[arg-type]
     if node in ("scene_graph", "all"):
         from marcer.ros.parts.scene_graph import SceneGraphPart
         parts.append(SceneGraphPart(spec))  # type: ignore[arg-type]
     if node in ("perception", "all"):
         from marcer.ros.parts.perception import PerceptionPart
         parts.append(PerceptionPart(spec, args.perception or settings.perception,  # type: ignore[arg-type]
-                                    rate_hz=args.perception_rate or settings.perception_rate_hz))
+                                    rate_hz=args.perception_rate or settings.perception_rate_hz,
+                                    robot_interface=args.robot_interface))
     if node in ("action_dispatcher", "all"):
+        from marcer.ros import names
         from marcer.ros.parts.dispatcher import DispatcherPart
-        parts.append(DispatcherPart())
+        parts.append(DispatcherPart(names.DRIVER_MOTION if real else names.SIM_MOTION))
     if node in ("rule_monitor", "all"):
         from marcer.ros.parts.rule_monitor import RuleMonitorPart
         store = Path(args.data_dir) / "rules.sqlite3" if args.data_dir else default_path(settings)
@@ -90,7 +106,7 @@ def cmd_ros(args: argparse.Namespace) -> int:
         from marcer.ros.node import run
 
         parts = parts_for(args)
-    except (ImportError, SceneError, OSError) as exc:
+    except (ImportError, SceneError, OSError, ValueError) as exc:
         print(f"marcer ros {args.node}: {exc}", file=sys.stderr)
         return 2
     run(args.name or f"marcer_{args.node}", parts)

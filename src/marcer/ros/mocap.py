@@ -55,6 +55,10 @@ class MocapFeed:
         self._lock = threading.Lock()
         self.heard = 0.0
         """time.monotonic() of the last message."""
+        self.held: str | None = None
+        """What the hand holds (the robot_driver says)."""
+        self.ee: tuple[float, float, float] | None = None
+        """Not known here: the held object is tracked by its own markers."""
 
     @property
     def layout(self) -> Layout:

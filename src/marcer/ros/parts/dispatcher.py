@@ -1,7 +1,8 @@
 """The action_dispatcher node: goals in, feedback / result / state out (actionlib-like).
 
 The ActionDispatcher runs here unchanged; its motion port is the sim node's /sim/plan,
-/sim/start and /sim/state, its perception port the scene_graph node's /scene_graph/refresh.
+/sim/start and /sim/state (or, with `--robot-interface ros`, the robot_driver's
+/robot_driver/*), its perception port the scene_graph node's /scene_graph/refresh.
 """
 
 from __future__ import annotations
@@ -35,9 +36,11 @@ SIM_SILENT_S = 5.0
 
 
 class RemoteMotion:
-    """The dispatcher's MotionPort over the sim node's services and state topic."""
+    """The dispatcher's MotionPort over a motion server's services and state topic: the sim
+    node's, or the robot_driver's in front of a real arm's controllers."""
 
-    def __init__(self) -> None:
+    def __init__(self, link: names.MotionLink = names.SIM_MOTION) -> None:
+        self.link = link
         self.sim: dict[str, Any] | None = None
         self._heard = 0.0
         self.current: int | None = None
@@ -50,7 +53,7 @@ class RemoteMotion:
     def plan(self, action: Action, graph: SceneGraph) -> object | Failure:
         """Ask the sim node to plan over our belief."""
         try:
-            r = call(names.SIM_PLAN, "plan", {"action": action_to_wire(action),
+            r = call(self.link.plan, "plan", {"action": action_to_wire(action),
                                               "belief": state_to_wire(belief_state(graph))},
                      timeout_s=60.0)
         except CallError as exc:
@@ -66,7 +69,7 @@ class RemoteMotion:
         self._failure = None
         self.current = int(solution)  # type: ignore[call-overload]
         try:
-            call(names.SIM_START, "start", {"plan": self.current})
+            call(self.link.start, "start", {"plan": self.current})
         except CallError as exc:
             self._failure = Failure(ErrorCode.MOTION_PLANNING_FAILED, "", str(exc))
 
@@ -80,7 +83,7 @@ class RemoteMotion:
             return ExecStatus.FAILED
         if time.monotonic() - self._heard > SIM_SILENT_S:
             self._failure = Failure(ErrorCode.MOTION_PLANNING_FAILED, "",
-                                    f"no {names.SIM_STATE} for {SIM_SILENT_S:.0f} s")
+                                    f"no {self.link.state} for {SIM_SILENT_S:.0f} s")
             return ExecStatus.FAILED
         ex = self._execution()
         return ExecStatus(ex["status"]) if ex else ExecStatus.RUNNING
@@ -93,7 +96,7 @@ class RemoteMotion:
     def preempt(self) -> None:
         """Stop the arm now."""
         try:
-            call(names.SIM_PREEMPT, "preempt", {})
+            call(self.link.preempt, "preempt", {})
         except CallError as exc:
             rospy.logerr("could not preempt: %s", exc)
 
@@ -114,9 +117,9 @@ class DispatcherPart(Part):
     name = "action_dispatcher"
     rate_hz = 50.0
 
-    def __init__(self) -> None:
+    def __init__(self, link: names.MotionLink = names.SIM_MOTION) -> None:
         self.mirror = GraphMirror()
-        self.motion = RemoteMotion()
+        self.motion = RemoteMotion(link)
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
         self.dispatcher: ActionDispatcher | None = None
         self.requests: dict[int, str] = {}
@@ -127,12 +130,13 @@ class DispatcherPart(Part):
         """Changes when the node restarts, so senders know their goals are gone."""
         self.peers = [self.mirror.ready] + [
             Awaited(f"service {service} (the {peer} node)", partial(service_up, service))
-            for service, peer in ((names.SIM_PLAN, "sim"), (names.GRAPH_REFRESH, "scene_graph"))]
+            for service, peer in ((link.plan, link.peer), (names.GRAPH_REFRESH, "scene_graph"))]
 
     def start(self) -> None:
         """Topics; the dispatcher is built once the scene is known."""
         self.mirror.start()
-        subscribe(names.SIM_STATE, "sim_state", self.motion.take, queue_size=1)
+        subscribe(self.motion.link.state, self.motion.link.state_kind, self.motion.take,
+                  queue_size=1)
         subscribe(names.DISPATCH_GOAL, "goal", self._on_goal)
         subscribe(names.DISPATCH_CANCEL, "cancel", lambda d: self.inbox.put(("cancel", d)))
         self.feedback_pub = JsonPublisher(names.DISPATCH_FEEDBACK, "feedback", queue_size=50)

@@ -1,7 +1,9 @@
 """The perception node: detections at the mode's rate, from what the sim node publishes.
 
 mocap: in the lab, motion capture streams rigid-body poses; here the sim node's /sim/state
-carries the true poses and the mode adds its noise and dropout. rgbd: the RGB-D pipeline on
+carries the true poses and the mode adds its noise and dropout. With `--robot-interface ros`
+the poses come from TransformStamped topics per object (`ros/mocap.py`), as from a real
+mocap system or the robot_sim node. rgbd: the RGB-D pipeline on
 the sim's camera topics. Either way the tracker keeps identities (and carries the held
 object with the hand), exactly as in one process.
 """
@@ -17,6 +19,7 @@ from marcer.plugins import PERCEPTION_MODES
 from marcer.ros import names
 from marcer.ros.codec import detection_to_wire, state_from_wire
 from marcer.ros.env import rospy, sensor_msgs
+from marcer.ros.mocap import MocapFeed, mocap_topics
 from marcer.ros.node import Part
 from marcer.ros.parts import camera
 from marcer.ros.parts.camera import CameraFeed
@@ -35,7 +38,7 @@ class SimFeed:
         self._layout = layout
         self.world: WorldState | None = None
         self.held: str | None = None
-        self.ee: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self.ee: tuple[float, float, float] | None = (0.0, 0.0, 0.0)
 
     @property
     def layout(self) -> Layout:
@@ -47,6 +50,11 @@ class SimFeed:
         if self.world is None:
             raise RuntimeError("no /sim/state received yet")
         return self.world
+
+    @property
+    def ready(self) -> bool:
+        """Whether a /sim/state came."""
+        return self.world is not None
 
     def take(self, d: dict[str, Any]) -> None:
         """Keep one /sim/state message."""
@@ -62,10 +70,16 @@ class PerceptionPart(Part):
     name = "perception"
 
     def __init__(self, spec: SceneSpec, mode: str = PERCEPTION_MODES.default,
-                 rate_hz: float | None = None, noise_m: float = 0.0):
+                 rate_hz: float | None = None, noise_m: float = 0.0, robot_interface: str = "sim"):
         layout = Layout(spec)
-        self.feed = SimFeed(layout)
+        self.feed: SimFeed | MocapFeed = SimFeed(layout)
         self.camera: CameraFeed | None = None
+        self.mocap: MocapFeed | None = None
+        if robot_interface == "ros":
+            if mode != "mocap":
+                raise ValueError(f"perception {mode!r} has no feed with --robot-interface ros "
+                                 "(only mocap: the TransformStamped topics)")
+            self.feed = self.mocap = MocapFeed(layout, mocap_topics(spec))
         # Each mode reads its own feed here: a new mode needs its topics wired in this node.
         if mode == "rgbd":
             self.camera = CameraFeed(layout)
@@ -80,8 +94,11 @@ class PerceptionPart(Part):
         self.tracker = Tracker()
         self.tracker.seed(SceneGraph(spec, layout).detections())
         self.lock = threading.Lock()
-        self.sim_up = Awaited(f"{names.SIM_STATE} (the sim node)",
-                              lambda: self.feed.world is not None)
+        self.sim_up = (
+            Awaited(f"{names.SIM_STATE} (the sim node)", lambda: self.feed.ready)
+            if self.mocap is None else
+            Awaited(f"a pose of every object on {names.MOCAP_PREFIX}/... (mocap)",
+                    lambda: self.feed.ready))
         self.frames_up = Awaited(f"frames on {camera.COLOR} and {camera.DEPTH} (the sim node)",
                                  lambda: self.camera is None or self.camera.frame is not None)
         self._used = 0
@@ -90,12 +107,20 @@ class PerceptionPart(Part):
     def start(self) -> None:
         """Topics and the detect service."""
         self.pub = JsonPublisher(names.DETECTIONS, "detections", queue_size=2)
-        subscribe(names.SIM_STATE, "sim_state", self.feed.take, queue_size=1)
+        if self.mocap is not None:
+            self.mocap.start()
+            subscribe(names.DRIVER_STATE, "driver_state", self._on_driver, queue_size=1)
+        else:
+            subscribe(names.SIM_STATE, "sim_state", self.feed.take, queue_size=1)
         if self.camera is not None:
             for topic, depth in ((camera.COLOR, False), (camera.DEPTH, True)):
                 rospy.Subscriber(topic, sensor_msgs.Image, self._on_image, callback_args=depth,
                                  queue_size=1, buff_size=2**24)
         serve(names.DETECT, "detect", self._detect)
+
+    def _on_driver(self, d: dict[str, Any]) -> None:
+        """What the hand holds, by the robot_driver (mocap still sees the held object)."""
+        self.feed.held = d.get("held")
 
     def _on_image(self, msg: Any, depth: bool) -> None:
         assert self.camera is not None
@@ -127,7 +152,7 @@ class PerceptionPart(Part):
             if self.camera is not None:
                 self._used = self.camera.frames
                 self.camera.time_s = world.time_s
-            if held:
+            if held and self.feed.ee is not None:
                 self.tracker.carry(held, self.feed.ee, world.time_s)
             detections: list[Detection] = self.tracker.update(
                 self.mode.detect(), world.time_s, keep=[held] if held else [])

@@ -1,0 +1,133 @@
+"""`--robot-interface ros`: the system drives the robot_sim node through control_msgs actions.
+
+A real roscore; robot_sim (PyBullet with physics behind FollowJointTrajectory and
+GripperCommand servers, /joint_states, mocap topics) and `marcer ros all --robot-interface
+ros` as processes. Outcomes are read from robot_sim's physics; faults are injected there.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from marcer.robots import PANDA
+from marcer.ros import names
+from marcer.ros.envelope import encode
+from tests.ros.conftest import RosGraph
+
+pytestmark = pytest.mark.slow
+
+HALT_RAD_S = 0.05
+"""Every arm joint slower than this (for 0.3 s): the arm has halted."""
+
+
+@pytest.fixture(scope="module")
+def robot(tmp_path_factory: pytest.TempPathFactory) -> Iterator[RosGraph]:
+    """A master, the simulated robot and every part in one node against its interfaces."""
+    graph = RosGraph(tmp_path_factory.mktemp("robot_ros"))
+    try:
+        graph.start_master()
+        graph.node("robot_sim")
+        graph.node("all", "--robot-interface", "ros")
+        graph.wait(lambda: graph.try_call(names.SIM_TRUTH)["ok"], 90, "the robot_sim node")
+        graph.wait(lambda: "action dispatcher ready" in graph.log("all"), 120,
+                   "the dispatcher against the robot driver")
+        for topic in (names.DISPATCH_RESULT, names.DRIVER_STATE, names.DISPATCH_STATE):
+            graph.latest(topic)  # subscribe now: results are not latched
+        yield graph
+    finally:
+        graph.close()
+
+
+def _say(ros: RosGraph, text: str) -> None:
+    ros.publish_raw(names.USER_INPUT, encode("user_input", {"text": text, "source": "text"}))
+
+
+def _goal(ros: RosGraph, goal_id: str, *actions: dict[str, Any]) -> None:
+    ros.publish_raw(names.DISPATCH_GOAL, encode("goal", {
+        "id": goal_id, "source": "test",
+        "actions": [{"op": "pick", "target": None, "xy": None, "goal": None, **a}
+                    for a in actions]}))
+
+
+def _result(ros: RosGraph, goal_id: str, timeout_s: float = 120) -> dict[str, Any]:
+    def mine() -> dict[str, Any] | None:
+        text = ros.latest(names.DISPATCH_RESULT)
+        data = json.loads(text)["data"] if text else {}
+        return data if data.get("id") == goal_id else None
+    return dict(ros.wait(mine, timeout_s, f"the result of goal {goal_id}"))
+
+
+def _moving(ros: RosGraph) -> None:
+    def running() -> bool:
+        text = ros.latest(names.DRIVER_STATE)
+        ex = json.loads(text)["data"]["execution"] if text else None
+        return bool(ex and ex["status"] == "running" and ex["progress"] > 0.05)
+    ros.wait(running, 60, "the arm to be moving", every_s=0.1)
+
+
+def _idle(ros: RosGraph) -> None:
+    ros.wait(lambda: '"busy":false' in ros.latest(names.DISPATCH_STATE), 60,
+             "the dispatcher to be idle")
+
+
+def test_stack_two_through_the_action_servers(robot: RosGraph) -> None:
+    """examples/scenarios/stack_two.yaml, spoken as text; the blocks end stacked in physics."""
+    _say(robot, "put the green block on the blue block")
+    robot.settled_support("green block", "blue block", timeout_s=240)
+    assert robot.support("blue block") == "red block"
+    _idle(robot)
+    _say(robot, "now stack the yellow block on the green one")
+    robot.settled_support("yellow block", "green block", timeout_s=240)
+    assert "trajectory of" in robot.log("robot_sim")  # the motion went through the server
+    assert "succeeded" in robot.log("all")
+
+
+def test_stop_cancels_the_goal_and_the_arm_halts(robot: RosGraph) -> None:
+    """'stop' mid-motion: the FollowJointTrajectory goal is canceled, the arm at rest in 0.5 s."""
+    _idle(robot)
+    _goal(robot, "t-stop", {"target": "yellow block"})
+    _moving(robot)
+    out = robot._ask({"op": "stop_and_time", "topic": names.DISPATCH_CANCEL,
+                      "text": encode("cancel", {}), "joint_states": PANDA.ros.joint_states,
+                      "threshold": HALT_RAD_S})
+    assert out["ok"], out
+    print(f"halt after stop: {out['halt_s']:.3f} s (moving at {out['moving_rad_s']:.2f} rad/s)")
+    assert out["moving_rad_s"] > HALT_RAD_S  # it was moving when stopped
+    assert out["halt_s"] < 0.5
+    assert _result(robot, "t-stop")["error"] == "PREEMPTED"
+    robot.wait(lambda: "trajectory canceled" in robot.log("robot_sim"), 10, "the cancel")
+
+
+@pytest.mark.parametrize("fault, what", [
+    ({"abort_after_s": 0.3}, "the arm controller aborted the motion"),
+    ({"nudge_rad": 0.2}, "the arm is not where the motion starts"),
+    ({"silence_s": 1.5}, "no joint states for 0.5 seconds"),
+])
+def test_a_fault_ends_in_a_clear_failure(robot: RosGraph, fault: dict[str, float],
+                                         what: str) -> None:
+    """A controller abort, a start off the current state, silent joint states: ROBOT_FAULT."""
+    _idle(robot)
+    goal_id = f"t-fault-{next(iter(fault))}"
+    if "silence_s" not in fault:
+        robot.call(names.ROBOT_SIM_FAULT, fault)
+    _goal(robot, goal_id, {"target": "yellow block"})
+    if "silence_s" in fault:
+        _moving(robot)
+        robot.call(names.ROBOT_SIM_FAULT, fault)
+    result = _result(robot, goal_id)
+    assert result["error"] == "ROBOT_FAULT", result
+    assert result["what"] == what
+    assert f"I stopped the arm: {what}." in result["message"]
+
+
+def test_after_the_faults_the_robot_still_works(robot: RosGraph) -> None:
+    """Nothing else broke: a pick and a place still run and end right in physics."""
+    _idle(robot)
+    _goal(robot, "t-after", {"target": "yellow block"}, {"op": "place", "target": "table"})
+    result = _result(robot, "t-after", timeout_s=180)
+    assert result["ok"], result
+    robot.settled_support("yellow block", "table", timeout_s=30)
