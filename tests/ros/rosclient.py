@@ -61,8 +61,6 @@ def handle(cmd: dict[str, Any]) -> dict[str, Any]:
             seen[topic] = [0, ""]
             rospy.Subscriber(topic, rospy.AnyMsg, _count, callback_args=topic)
         return {"ok": True, "count": seen[topic][0], "type": seen[topic][1]}
-    if op == "stop_and_time":
-        return _stop_and_time(cmd)
     if op == "node_uri":
         import rosgraph
 
@@ -96,7 +94,11 @@ def _stop_and_time(cmd: dict[str, Any]) -> dict[str, Any]:
 
 def main() -> None:
     """Serve commands until stdin closes."""
-    client.serve("marcer_test_client", lambda: handle)
+    client.serve("marcer_test_client", lambda: _handle_any)
+
+
+def _handle_any(cmd: dict[str, Any]) -> dict[str, Any]:
+    return _stop_and_time(cmd) if cmd["op"] == "stop_and_time" else handle(cmd)
 
 
 if __name__ == "__main__":

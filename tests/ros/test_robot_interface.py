@@ -61,6 +61,13 @@ def _result(ros: RosGraph, goal_id: str, timeout_s: float = 120) -> dict[str, An
     return dict(ros.wait(mine, timeout_s, f"the result of goal {goal_id}"))
 
 
+def _free_block(ros: RosGraph) -> str:
+    """A block with nothing on it, in physics now (the tests run in any order)."""
+    objects = ros.truth()["objects"]
+    under = {o["support"] for o in objects.values()}
+    return min(name for name in objects if name not in under)
+
+
 def _moving(ros: RosGraph) -> None:
     def running() -> bool:
         text = ros.latest(names.DRIVER_STATE)
@@ -89,7 +96,7 @@ def test_stack_two_through_the_action_servers(robot: RosGraph) -> None:
 def test_stop_cancels_the_goal_and_the_arm_halts(robot: RosGraph) -> None:
     """'stop' mid-motion: the FollowJointTrajectory goal is canceled, the arm at rest in 0.5 s."""
     _idle(robot)
-    _goal(robot, "t-stop", {"target": "yellow block"})
+    _goal(robot, "t-stop", {"target": _free_block(robot)})
     _moving(robot)
     out = robot._ask({"op": "stop_and_time", "topic": names.DISPATCH_CANCEL,
                       "text": encode("cancel", {}), "joint_states": PANDA.ros.joint_states,
@@ -114,7 +121,7 @@ def test_a_fault_ends_in_a_clear_failure(robot: RosGraph, fault: dict[str, float
     goal_id = f"t-fault-{next(iter(fault))}"
     if "silence_s" not in fault:
         robot.call(names.ROBOT_SIM_FAULT, fault)
-    _goal(robot, goal_id, {"target": "yellow block"})
+    _goal(robot, goal_id, {"target": _free_block(robot)})
     if "silence_s" in fault:
         _moving(robot)
         robot.call(names.ROBOT_SIM_FAULT, fault)
@@ -122,12 +129,18 @@ def test_a_fault_ends_in_a_clear_failure(robot: RosGraph, fault: dict[str, float
     assert result["error"] == "ROBOT_FAULT", result
     assert result["what"] == what
     assert f"I stopped the arm: {what}." in result["message"]
+    if "silence_s" in fault:  # the robot speaks again: the next test has joint states
+        robot.seen(PANDA.ros.joint_states)
+        count = robot.wait(lambda: robot.seen(PANDA.ros.joint_states)[0], 10, "joint states")
+        robot.wait(lambda: robot.seen(PANDA.ros.joint_states)[0] > count + 50, 10,
+                   "joint states flowing again")
 
 
 def test_after_the_faults_the_robot_still_works(robot: RosGraph) -> None:
     """Nothing else broke: a pick and a place still run and end right in physics."""
     _idle(robot)
-    _goal(robot, "t-after", {"target": "yellow block"}, {"op": "place", "target": "table"})
+    block = _free_block(robot)
+    _goal(robot, "t-after", {"target": block}, {"op": "place", "target": "table"})
     result = _result(robot, "t-after", timeout_s=180)
     assert result["ok"], result
-    robot.settled_support("yellow block", "table", timeout_s=30)
+    robot.settled_support(block, "table", timeout_s=30)

@@ -72,7 +72,8 @@ class PerceptionPart(Part):
     def __init__(self, spec: SceneSpec, mode: str = PERCEPTION_MODES.default,
                  rate_hz: float | None = None, noise_m: float = 0.0, robot_interface: str = "sim"):
         layout = Layout(spec)
-        self.feed: SimFeed | MocapFeed = SimFeed(layout)
+        self.sim_feed = SimFeed(layout)
+        self.feed: SimFeed | MocapFeed = self.sim_feed
         self.camera: CameraFeed | None = None
         self.mocap: MocapFeed | None = None
         if robot_interface == "ros":
@@ -111,7 +112,7 @@ class PerceptionPart(Part):
             self.mocap.start()
             subscribe(names.DRIVER_STATE, "driver_state", self._on_driver, queue_size=1)
         else:
-            subscribe(names.SIM_STATE, "sim_state", self.feed.take, queue_size=1)
+            subscribe(names.SIM_STATE, "sim_state", self.sim_feed.take, queue_size=1)
         if self.camera is not None:
             for topic, depth in ((camera.COLOR, False), (camera.DEPTH, True)):
                 rospy.Subscriber(topic, sensor_msgs.Image, self._on_image, callback_args=depth,

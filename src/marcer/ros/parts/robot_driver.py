@@ -85,6 +85,8 @@ class _Run:
     segment: int = 0
     sent_at: float | None = None
     """time.monotonic() when the current segment's goal went out (None: not sent yet)."""
+    fresh_after: float = 0.0
+    """The next goal waits for a /joint_states newer than this (the last goal's end)."""
     canceled: bool = False
     hold_width: float = 0.0
     done: queue.Queue[tuple[int, Any]] = field(default_factory=queue.Queue)
@@ -253,7 +255,8 @@ class RobotDriverPart(Part):
             return
         seg = run.solution.segments[run.segment]
         if run.sent_at is None:
-            self._send(run, seg)
+            if self.heard > run.fresh_after:  # compare the start with the state after the last
+                self._send(run, seg)
             return
         if self.held is not None and seg.kind != "gripper" and \
                 self.width < run.hold_width - SLIP_M:
@@ -342,6 +345,7 @@ class RobotDriverPart(Part):
                 self.held = None
         run.segment += 1
         run.sent_at = None
+        run.fresh_after = time.monotonic()
         assert self.execution is not None
         total = sum(run.durations)
         self.execution["progress"] = round(sum(run.durations[:run.segment]) / total, 3) \

@@ -157,7 +157,7 @@ class ArmController:
         q[0] += self.faults.nudge_rad
         rospy.logwarn("injected fault: the arm is pushed %.2f rad", self.faults.nudge_rad)
         self.faults.nudge_rad = 0.0
-        self.robot.command_arm(q, [0.0] * len(q))
+        self.robot.reset(q)  # a sudden bump; the controller then holds where it was pushed
 
     def _feedback(self, q_des: list[float]) -> None:
         fb = self.msgs.FollowJointTrajectoryFeedback()
