@@ -12,7 +12,6 @@ from typing import Any
 
 from marcer.ros import names
 from marcer.ros.env import geometry_msgs, rospy
-from marcer.ros.visual import frame_name
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneSpec
 from marcer.scene.state import ObjectState, WorldState
@@ -22,7 +21,7 @@ def mocap_topics(spec: SceneSpec) -> dict[str, str]:
     """Every object's pose topic: the scene's table, else /vicon/<name>/<name>."""
     out = {}
     for obj in spec.objects:
-        subject = frame_name(obj.name)
+        subject = names.frame_name(obj.name)
         out[obj.name] = spec.mocap.get(obj.name, f"{names.MOCAP_PREFIX}/{subject}/{subject}")
     return out
 

@@ -72,6 +72,11 @@ DRIVER_MOTION = MotionLink(DRIVER_PLAN, DRIVER_START, DRIVER_PREEMPT, DRIVER_STA
                            "driver_state", "robot_driver")
 
 
+def frame_name(name: str) -> str:
+    """A TF child frame (or mocap subject) for an object: its name with spaces as underscores."""
+    return name.replace(" ", "_")
+
+
 def rule_service(name: str) -> str:
     """The rule monitor's service of that name."""
     return f"/rule_monitor/{name}"

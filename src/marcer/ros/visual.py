@@ -21,6 +21,7 @@ from marcer.ros.env import (
     trajectory_msgs,
     visualization_msgs,
 )
+from marcer.ros.names import frame_name
 from marcer.scene.bodies import RGBA, static_boxes
 from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.spec import ROUND_KINDS, Vec3
@@ -141,11 +142,6 @@ def joint_state(names: Sequence[str], positions: Sequence[float],
         raise ValueError(f"{len(names)} joint names but {len(positions)} positions")
     return sensor_msgs.JointState(header=_header(stamp, ""), name=list(names),
                                   position=[float(q) for q in positions])
-
-
-def frame_name(name: str) -> str:
-    """A TF child frame for an object: its name with spaces as underscores."""
-    return name.replace(" ", "_")
 
 
 def object_transforms(state: WorldState, stamp: rospy.Time | None = None,

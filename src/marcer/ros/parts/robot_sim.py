@@ -24,7 +24,6 @@ from marcer.ros import control_msgs, names
 from marcer.ros.env import actionlib, geometry_msgs, rospy, sensor_msgs, std_msgs
 from marcer.ros.mocap import mocap_topics, transform
 from marcer.ros.parts.sim import PERIODS_S, WorldPart
-from marcer.ros.visual import frame_name
 from marcer.ros.wire import serve
 from marcer.scene.spec import SceneSpec
 from marcer.sim.world import Robot, World
@@ -280,7 +279,7 @@ class RobotSimPart(WorldPart):
             for name, pub in self.mocap_pubs.items():
                 pose = self.world.object_pose(name)
                 pub.publish(transform(pose.position, pose.orientation, stamp,
-                                      frame_name(name)))
+                                      names.frame_name(name)))
 
     def _fault(self, d: dict[str, Any]) -> dict[str, Any]:
         """{"abort_after_s"?, "silence_s"?, "nudge_rad"?}: faults to inject from now on."""
