@@ -267,6 +267,7 @@ class RobotDriverPart(Part):
         try:
             state, result = run.done.get_nowait()
         except queue.Empty:
+            self._progress(run, min(now - run.sent_at, run.durations[run.segment]))
             if now - run.sent_at > run.durations[run.segment] + RESULT_GRACE_S:
                 self._cancel(run)
                 self._fault(run, "the controller did not finish the motion",
@@ -346,14 +347,18 @@ class RobotDriverPart(Part):
         run.segment += 1
         run.sent_at = None
         run.fresh_after = time.monotonic()
-        assert self.execution is not None
-        total = sum(run.durations)
-        self.execution["progress"] = round(sum(run.durations[:run.segment]) / total, 3) \
-            if total > 0 else 1.0
+        self._progress(run, 0.0)
         if run.segment >= len(run.solution.segments):
             self.manipulator.commit(run.solution)
             self.held = self.manipulator.memory.held
             self._end(run, "succeeded", None)
+
+    def _progress(self, run: _Run, into_segment_s: float) -> None:
+        """0..1 through the plan's re-timed duration, for the dispatcher's feedback."""
+        assert self.execution is not None
+        total = sum(run.durations)
+        done = sum(run.durations[:run.segment]) + into_segment_s
+        self.execution["progress"] = round(min(1.0, done / total), 3) if total > 0 else 1.0
 
     def _cancel(self, run: _Run) -> None:
         if run.sent_at is not None:
