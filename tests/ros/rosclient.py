@@ -75,7 +75,7 @@ def _stop_and_time(cmd: dict[str, Any]) -> dict[str, Any]:
     speeds: list[tuple[float, float]] = []
     sub = rospy.Subscriber(cmd["joint_states"], sensor_msgs.JointState,
                            lambda m: speeds.append((time.monotonic(),
-                                                    max(abs(v) for v in m.velocity[:7]))))
+                                                    max(map(abs, m.velocity), default=0.0))))
     time.sleep(0.3)
     moving = max((v for _, v in speeds), default=0.0)
     out = handle({"op": "publish", "topic": cmd["topic"], "text": cmd["text"]})

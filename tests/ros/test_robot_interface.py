@@ -93,20 +93,27 @@ def test_stack_two_through_the_action_servers(robot: RosGraph) -> None:
     assert "succeeded" in robot.log("all")
 
 
-def test_stop_cancels_the_goal_and_the_arm_halts(robot: RosGraph) -> None:
-    """'stop' mid-motion: the FollowJointTrajectory goal is canceled, the arm at rest in 0.5 s."""
+@pytest.mark.parametrize("how", ["said", "cancel topic"])
+def test_stop_cancels_the_goal_and_the_arm_halts(robot: RosGraph, how: str) -> None:
+    """'stop' mid-motion (said, or on the dispatcher's cancel topic): the FollowJointTrajectory
+    goal is canceled and the arm is at rest within 0.5 s."""
     _idle(robot)
-    _goal(robot, "t-stop", {"target": _free_block(robot)})
+    goal_id = f"t-stop-{how.split()[0]}"
+    _goal(robot, goal_id, {"target": _free_block(robot)})
     _moving(robot)
-    out = robot._ask({"op": "stop_and_time", "topic": names.DISPATCH_CANCEL,
-                      "text": encode("cancel", {}), "joint_states": PANDA.ros.joint_states,
-                      "threshold": HALT_RAD_S})
+    canceled = robot.log("robot_sim").count("trajectory canceled")
+    topic, text = ((names.USER_INPUT, encode("user_input", {"text": "stop", "source": "text"}))
+                   if how == "said" else (names.DISPATCH_CANCEL, encode("cancel", {})))
+    out = robot._ask({"op": "stop_and_time", "topic": topic, "text": text,
+                      "joint_states": PANDA.ros.joint_states, "threshold": HALT_RAD_S})
     assert out["ok"], out
-    print(f"halt after stop: {out['halt_s']:.3f} s (moving at {out['moving_rad_s']:.2f} rad/s)")
+    print(f"halt after stop ({how}): {out['halt_s']:.3f} s "
+          f"(moving at {out['moving_rad_s']:.2f} rad/s)")
     assert out["moving_rad_s"] > HALT_RAD_S  # it was moving when stopped
     assert out["halt_s"] < 0.5
-    assert _result(robot, "t-stop")["error"] == "PREEMPTED"
-    robot.wait(lambda: "trajectory canceled" in robot.log("robot_sim"), 10, "the cancel")
+    assert _result(robot, goal_id)["error"] == "PREEMPTED"
+    robot.wait(lambda: robot.log("robot_sim").count("trajectory canceled") > canceled, 10,
+               "robot_sim to cancel the trajectory")
 
 
 @pytest.mark.parametrize("fault, what", [
