@@ -136,6 +136,7 @@ def test_a_fault_ends_in_a_clear_failure(robot: RosGraph, fault: dict[str, float
     assert result["error"] == "ROBOT_FAULT", result
     assert result["what"] == what
     assert f"I stopped the arm: {what}." in result["message"]
+    assert all(proc.poll() is None for proc in robot.procs.values())  # no node went down
     if "silence_s" in fault:  # the robot speaks again: the next test has joint states
         robot.seen(PANDA.ros.joint_states)
         count = robot.wait(lambda: robot.seen(PANDA.ros.joint_states)[0], 10, "joint states")
