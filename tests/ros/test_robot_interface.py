@@ -13,12 +13,15 @@ from typing import Any
 
 import pytest
 
-from marcer.robots import PANDA
+from marcer import robots
 from marcer.ros import names
 from marcer.ros.envelope import encode
 from tests.ros.conftest import RosGraph
 
 pytestmark = pytest.mark.slow
+
+PANDA = robots.get("panda")
+"""The ROS tests run the Panda (its names and limits come from its profile)."""
 
 HALT_RAD_S = 0.05
 """Every arm joint slower than this (for 0.3 s): the arm has halted."""

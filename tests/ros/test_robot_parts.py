@@ -7,11 +7,14 @@ import pytest
 
 pytest.importorskip("rospy")
 
-from marcer.robots import PANDA  # noqa: E402
+from marcer import robots  # noqa: E402
 from marcer.ros.mocap import mocap_topics  # noqa: E402
 from marcer.ros.parts.robot_driver import retime  # noqa: E402
 from marcer.scene.spec import SceneError, load_scene, parse_scene  # noqa: E402
 from tests.ros.conftest import SCENE  # noqa: E402
+
+PANDA = robots.get("panda")
+"""The ROS tests run the Panda (its names and limits come from its profile)."""
 
 # A free move, a straight line, a corner and a long sweep of the base joint.
 PATHS = {
