@@ -75,7 +75,7 @@ def _moving(ros: RosGraph) -> None:
     def running() -> bool:
         text = ros.latest(names.DRIVER_STATE)
         ex = json.loads(text)["data"]["execution"] if text else None
-        return bool(ex and ex["status"] == "running" and ex["progress"] > 0.05)
+        return bool(ex and ex["status"] == "running" and ex["progress"] > 0.2)
     ros.wait(running, 60, "the arm to be moving", every_s=0.1)
 
 
