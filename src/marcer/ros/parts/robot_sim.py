@@ -227,7 +227,8 @@ class RobotSimPart(WorldPart):
     """The World behind control_msgs action servers, /joint_states and mocap topics."""
 
     name = "robot_sim"
-    rate_hz = 120.0
+    rate_hz = 200.0
+    """Twice the joint states' rate, so a late loop does not drop one."""
     periods_s = {**PERIODS_S, "joints": 0.01, "mocap": 0.02}
     """/joint_states at 100 Hz (as ros_control publishes it), mocap at 50 Hz."""
 

@@ -40,9 +40,10 @@ MAX_CATCH_UP_STEPS = 48
 """Physics steps per loop at most (0.2 s): after a stall the sim slows rather than jumps."""
 KEEP_PLANS = 16
 """Plans kept for /sim/start; the dispatcher starts the one it just asked for."""
-PERIODS_S = {"joints": 1 / 30, "state": 1 / 20, "markers": 0.5, "camera": 1 / camera.CAMERA_HZ}
-"""How often each output goes out: /joint_states and /tf, /sim/state, /scene/markers, and
-the camera's frames (only while subscribed)."""
+PERIODS_S = {"joints": 1 / 30, "tf": 1 / 30, "state": 1 / 20, "markers": 0.5,
+             "camera": 1 / camera.CAMERA_HZ}
+"""How often each output goes out: /joint_states, /tf, /sim/state, /scene/markers, and the
+camera's frames (only while subscribed)."""
 
 
 def holding(world: World) -> str | None:
@@ -139,14 +140,17 @@ class WorldPart(Part):
 
     def _publish(self) -> None:
         now = time.monotonic()
-        due = [w for w in ("joints", "state", "markers") if self._due(w, now)]
+        due = [w for w in ("joints", "tf", "state", "markers") if self._due(w, now)]
         if not due:
             return
         stamp = rospy.Time.now()
-        world = self.world.state()
-        held = holding(self.world)
         if "joints" in due:
             self.joint_pub.publish(self._joint_message(stamp))
+        if due == ["joints"]:
+            return  # the joint states alone go out fast; the rest needs the world's contacts
+        world = self.world.state()
+        held = holding(self.world)
+        if "tf" in due:
             self.tf_pub.publish(visual.object_transforms(world, stamp))
         if "state" in due:
             self.state_pub.publish({
