@@ -129,10 +129,10 @@ def test_a_fault_ends_in_a_clear_failure(robot: RosGraph, fault: dict[str, float
     """A controller abort, a start off the current state, silent joint states: ROBOT_FAULT."""
     _idle(robot)
     goal_id = f"t-fault-{next(iter(fault))}"
-    if "silence_s" not in fault:
+    if "nudge_rad" in fault:  # the bump comes after the next trajectory: set before the goal
         robot.call(names.ROBOT_SIM_FAULT, fault)
     _goal(robot, goal_id, {"target": _free_block(robot)})
-    if "silence_s" in fault:
+    if "nudge_rad" not in fault:  # the controller fails, the joint states stop, mid-motion
         _moving(robot)
         robot.call(names.ROBOT_SIM_FAULT, fault)
     result = _result(robot, goal_id)

@@ -9,7 +9,7 @@ and on /tf. Names come from the robot model's `ros` block. /sim/truth and /sim/m
 work as on the sim node, so tests read outcomes from physics.
 
 /robot_sim/fault injects what real hardware does wrong, for tests: a controller that
-aborts the next trajectory, a silent /joint_states, an arm pushed off its trajectory.
+aborts the trajectory it runs, a silent /joint_states, an arm pushed off its trajectory.
 """
 
 from __future__ import annotations
@@ -43,8 +43,9 @@ FEEDBACK_PERIOD_S = 0.05
 class Faults:
     """What robot_sim does wrong on request (tests only; a real arm needs no help)."""
 
-    abort_after_s: float | None = None
-    """The next (or running) trajectory is aborted this long after it started."""
+    abort_at_s: float | None = None
+    """Sim time from which the controller fails: the trajectory running then (or the next
+    one to start) is aborted."""
     silent_until: float = 0.0
     """time.monotonic() until which no /joint_states goes out."""
     nudge_rad: float = 0.0
@@ -57,7 +58,6 @@ class _Trajectory:
     times: list[float]
     positions: list[list[float]]
     start_s: float
-    aborts_at: float | None
     last_feedback: float = -1.0
 
 
@@ -98,9 +98,7 @@ class ArmController:
         positions = [[float(p.positions[i]) for i in order] for p in traj.points]
         if times[0] > 0:  # as joint_trajectory_controller: start from where the arm is
             times, positions = [0.0, *times], [self.robot.joint_positions(), *positions]
-        aborts = self.faults.abort_after_s
-        self.faults.abort_after_s = None
-        self.active = _Trajectory(goal, times, positions, now_s, aborts)
+        self.active = _Trajectory(goal, times, positions, now_s)
         rospy.loginfo("trajectory of %d points, %.2f s", len(times), times[-1])
 
     def _hold(self) -> None:
@@ -123,7 +121,8 @@ class ArmController:
             rospy.loginfo("trajectory canceled; holding position")
             return
         t = now_s - traj.start_s
-        if traj.aborts_at is not None and t >= traj.aborts_at:
+        if self.faults.abort_at_s is not None and now_s >= self.faults.abort_at_s:
+            self.faults.abort_at_s = None
             self._hold()
             self.active = None
             srv.set_aborted(self._result(R.PATH_TOLERANCE_VIOLATED,
@@ -286,15 +285,11 @@ class RobotSimPart(WorldPart):
         """{"abort_after_s"?, "silence_s"?, "nudge_rad"?}: faults to inject from now on."""
         with self.lock:
             if "abort_after_s" in d:
-                self.faults.abort_after_s = float(d["abort_after_s"])
+                self.faults.abort_at_s = self.world.time_s + float(d["abort_after_s"])
             if "silence_s" in d:
                 self.faults.silent_until = time.monotonic() + float(d["silence_s"])
             if "nudge_rad" in d:
                 self.faults.nudge_rad = float(d["nudge_rad"])
-            if self.arm.active is not None and self.faults.abort_after_s is not None:
-                self.arm.active.aborts_at = (self.world.time_s - self.arm.active.start_s
-                                             + self.faults.abort_after_s)
-                self.faults.abort_after_s = None
         rospy.logwarn("fault injected: %s", d)
         return {}
 
