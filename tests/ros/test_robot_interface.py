@@ -155,3 +155,29 @@ def test_after_the_faults_the_robot_still_works(robot: RosGraph) -> None:
     result = _result(robot, "t-after", timeout_s=180)
     assert result["ok"], result
     robot.settled_support(block, "table", timeout_s=30)
+
+
+def test_each_part_its_own_node_against_the_robot(
+        tmp_path_factory: pytest.TempPathFactory) -> None:
+    """robot_sim, robot_driver, scene_graph and `perception` / `action_dispatcher` with
+    `--robot-interface ros`, each its own process (as `ROBOT_INTERFACE=ros make ros-demo`):
+    a pick and a place end right in physics."""
+    graph = RosGraph(tmp_path_factory.mktemp("robot_nodes"))
+    try:
+        graph.start_master()
+        for node in ("robot_sim", "robot_driver", "scene_graph"):
+            graph.node(node)
+        for node in ("perception", "action_dispatcher"):
+            graph.node(node, "--robot-interface", "ros")
+        graph.wait(lambda: "action dispatcher ready" in graph.log("action_dispatcher"), 150,
+                   "the dispatcher against the robot_driver node")
+        graph.latest(names.DISPATCH_RESULT)
+        block = _free_block(graph)
+        _goal(graph, "t-nodes", {"target": block}, {"op": "place", "target": "table"})
+        result = _result(graph, "t-nodes", timeout_s=180)
+        assert result["ok"], result
+        graph.settled_support(block, "table", timeout_s=30)
+        assert "trajectory of" in graph.log("robot_sim")  # through the action server
+        assert "plan 2 succeeded" in graph.log("robot_driver")
+    finally:
+        graph.close()
