@@ -59,6 +59,8 @@ class Detection(BoxGeometry):
     """0..1: how sure the mode is that this object is really there."""
     timestamp_s: float = 0.0
     """Simulation time of the frame the detection came from (s)."""
+    camera: str = ""
+    """The scene camera whose view gave this detection (the best of several); "" for mocap."""
 
     def with_id(self, new_id: str) -> Detection:
         """The same detection under another id."""
