@@ -1,17 +1,21 @@
 """The RGB-D pipeline (the Baxter stacker's): render, deproject, crop, remove planes, cluster, fit.
 
-render RGB + depth → deproject to world points → crop the work volume (pass-through) →
-RANSAC-remove each support plane and the shelves' panels → HSV saturation gate →
-per-colour voxel connected components → per object: top face, yaw (minimum-area
-rectangle), size (height above its support, which may be another object), colour, kind.
+Per fixed camera of the scene: render RGB + depth → deproject to world points → crop the
+work volume (pass-through) → RANSAC-remove each support plane and the shelves' panels →
+split what stands above them: saturated points by colour (per-colour voxel connected
+components), the rest (white, grey, black, glass-like; the robot's own pixels filtered
+out) by depth alone → per object: top face, yaw (minimum-area rectangle), size (height
+above its support, which may be another object), colour, kind. The cameras' detections
+are then fused into one list: the same object seen twice is one detection, from the
+better view. The wrist camera is rendered only on request (`look_closely`).
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
-from typing import Protocol
+from dataclasses import dataclass, replace
+from typing import Protocol, runtime_checkable
 
 import cv2
 import numpy as np
@@ -29,7 +33,7 @@ from marcer.perception.segment import (
     outline_rect,
     voxel_components,
 )
-from marcer.scene.detection import Detection
+from marcer.scene.detection import Detection, Vec3
 from marcer.scene.layout import (
     BOARD_THICKNESS_M,
     SHELF_PANEL_M,
@@ -37,7 +41,8 @@ from marcer.scene.layout import (
     Layout,
     Region,
 )
-from marcer.sim.camera import CameraImage, CameraSpec
+from marcer.scene.spec import NAMED_COLORS, CameraSpecEntry
+from marcer.sim.camera import CameraImage, CameraSpec, fov_of
 
 
 class CameraSource(Protocol):
@@ -87,16 +92,67 @@ def head_camera(layout: Layout, toward_xy: tuple[float, float] = (1.0, 0.0), *,
                       height=height)
 
 
+OVERHEAD_ELEVATION_DEG = 80.0
+"""The overhead camera: nearly straight down (exactly down leaves the view's up undefined),
+leaning toward the person so that the arm, on the other side, hides less."""
+
+
+def fixed_camera(layout: Layout, entry: CameraSpecEntry) -> CameraSpec:
+    """The CameraSpec of a scene's fixed camera (placed by name, or by eye and target)."""
+    if entry.kind != "fixed":
+        raise ValueError(f"camera {entry.name!r} is a wrist camera: it has no fixed pose")
+    width, height = entry.resolution
+    sensor = {"name": entry.name, "intrinsics": entry.intrinsics,
+              "depth_noise_m": entry.noise.depth_sd, "dropout": entry.noise.dropout}
+    if entry.place is not None:
+        elevation = HEAD_ELEVATION_DEG if entry.place == "person" else OVERHEAD_ELEVATION_DEG
+        cam = head_camera(layout, layout.spec.user.position, elevation_deg=elevation,
+                          fov_deg=entry.fov, width=width, height=height)
+        return replace(cam, **sensor)  # type: ignore[arg-type]
+    assert entry.eye is not None and entry.target is not None  # the scene model checks it
+    return CameraSpec(eye=entry.eye, target=entry.target, fov_deg=entry.fov, width=width,
+                      height=height, **sensor)  # type: ignore[arg-type]
+
+
+def scene_cameras(layout: Layout) -> list[CameraSpec]:
+    """The scene's fixed cameras (its declared ones, or the default set-up), in file order."""
+    return [fixed_camera(layout, c) for c in layout.spec.camera_set if c.kind == "fixed"]
+
+
+def wrist_entry(layout: Layout) -> CameraSpecEntry | None:
+    """The scene's wrist camera, if it has one."""
+    return next((c for c in layout.spec.camera_set if c.kind == "wrist"), None)
+
+
+def wrist_camera(entry: CameraSpecEntry, tcp_position: Vec3,
+                 tcp_orientation: tuple[float, float, float, float]) -> CameraSpec:
+    """Where the wrist camera is with the TCP at this pose: offset in the TCP frame, looking
+    along its approach (+z) axis, image up along the TCP's x axis."""
+    import pybullet as p  # pure math, as in camera_matrices
+
+    rot = np.asarray(p.getMatrixFromQuaternion(tcp_orientation), dtype=np.float64).reshape(3, 3)
+    eye = np.asarray(tcp_position) + rot @ np.asarray(entry.offset)
+    width, height = entry.resolution
+    return CameraSpec(eye=tuple(eye.tolist()), target=tuple((eye + rot[:, 2]).tolist()),
+                      up=tuple(rot[:, 0].tolist()), fov_deg=entry.fov, width=width,
+                      height=height, near_m=0.02, name=entry.name, intrinsics=entry.intrinsics,
+                      depth_noise_m=entry.noise.depth_sd, dropout=entry.noise.dropout)
+
+
 @dataclass(frozen=True)
 class RgbdConfig:
-    """Settings of the pipeline; the defaults suit 640 x 480 frames of tabletop blocks."""
+    """Settings of the pipeline; the defaults suit tabletop objects at 320 x 240 to 640 x 480."""
 
     camera: CameraSpec | None = None
-    """Where the sensor is; None: a head camera framing the scene from the person's side."""
+    """The camera `RgbdPipeline.camera` names; None: the scene's first fixed camera."""
     depth_noise_m: float = 0.0
-    """Standard deviation of Gaussian noise added to each depth pixel (a real sensor's)."""
+    """Standard deviation of Gaussian noise added to each depth pixel; 0: the camera's own."""
     voxel_m: tuple[float, float, float] = (0.004, 0.004, 0.008)
-    """Voxel extents x, y, z for connected components: objects 8 mm apart may merge."""
+    """Smallest voxel extents x, y, z for connected components: objects 8 mm apart may merge."""
+    voxel_pixels: tuple[float, float] = (1.4, 2.5)
+    """Voxels at least this many pixel footprints wide (x, y) and tall (z) at the camera's
+    working distance: a coarse frame's points are farther apart, and would fall into
+    voxels that do not touch (one object split in two)."""
     min_points: int = 40
     """Smallest cluster reported as an object."""
     saturation_min: int = 120
@@ -109,7 +165,16 @@ class RgbdConfig:
     """How far from a surface's nominal height its plane is searched for."""
     max_height_m: float = 0.45
     """Top of the work volume above the highest surface."""
+    pale_min_points: int = 60
+    """Smallest cluster of unsaturated points reported: depth alone has no colour to agree."""
+    merge_m: float = 0.03
+    """Detections of two cameras closer than this (and of one colour) are one object."""
     seed: int = 0
+
+
+ROUND_FILL = 0.9
+"""A top face filling less of its rectangle than this is round: a disc's outline fills about
+0.79 of it (0.81-0.86 sampled at 320 x 240), a rectangle's 0.95 and more."""
 
 
 @dataclass
@@ -135,7 +200,7 @@ class RgbdPipeline:
         self.layout = layout
         self.config = config or RgbdConfig()
         self.rng = np.random.default_rng(self.config.seed)
-        self.camera = self.config.camera or head_camera(layout, layout.spec.user.position)
+        self.camera = self.config.camera or scene_cameras(layout)[0]
         self.planes: dict[str, Plane] = {}
         self._ray_cache: tuple[object, np.ndarray, np.ndarray] | None = None
         self.regions = layout.support_regions()
@@ -149,10 +214,10 @@ class RgbdPipeline:
         if self._ray_cache is None or self._ray_cache[0] != key:
             h, w = image.depth_m.shape
             proj, view = image.projection, image.view
-            # Pixel sampling as in CameraImage.points_world (TinyRenderer's corners), for a
-            # symmetric pinhole as computeProjectionMatrixFOV makes.
-            xs = (np.arange(w) / w * 2.0 - 1.0) / proj[0, 0]
-            ys = (1.0 - (np.arange(h) + 1.0) / h * 2.0) / proj[1, 1]
+            # Pixel sampling as in CameraImage.points_world (TinyRenderer's corners); the
+            # principal point's offset (proj[0, 2], proj[1, 2]) is 0 for a symmetric pinhole.
+            xs = (np.arange(w) / w * 2.0 - 1.0 + proj[0, 2]) / proj[0, 0]
+            ys = (1.0 - (np.arange(h) + 1.0) / h * 2.0 + proj[1, 2]) / proj[1, 1]
             rot = view[:3, :3]
             cam = np.stack([np.broadcast_to(xs[None, :], (h, w)),
                             np.broadcast_to(ys[:, None], (h, w)), -np.ones((h, w))], axis=-1)
@@ -161,12 +226,22 @@ class RgbdPipeline:
             self._ray_cache = (key, centre, rays)
         return self._ray_cache[1], self._ray_cache[2]
 
-    def _cloud(self, image: CameraImage) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Points (N x 3), their pixels' HSV (N x 3) and RGB (N x 3), cropped to the work volume."""
+    def _sigma(self, image: CameraImage) -> float:
+        """The depth noise the frame carries: the setting's, else the camera's own."""
+        return self.config.depth_noise_m or image.spec.depth_noise_m
+
+    def _cloud(self, image: CameraImage
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Points (N x 3), their pixels' HSV (N x 3) and RGB (N x 3), cropped to the work volume,
+        and whether each is the robot's own (self filter)."""
         cfg = self.config
         depth = image.depth_m
-        if cfg.depth_noise_m > 0:
-            depth = depth + self.rng.normal(0.0, cfg.depth_noise_m, depth.shape).astype(np.float32)
+        sigma = self._sigma(image)
+        if sigma > 0:
+            depth = depth + self.rng.normal(0.0, sigma, depth.shape).astype(np.float32)
+        if image.spec.dropout > 0:  # pixels the sensor returned nothing for
+            depth = np.where(self.rng.random(depth.shape) < image.spec.dropout,
+                             np.float32(image.spec.far_m), depth)
         centre, rays = self._rays(image)
         # Whole-image arithmetic first, one gather at the end: cheaper than masking early.
         x = centre[0] + depth * rays[0]
@@ -182,12 +257,15 @@ class RgbdPipeline:
         rows, cols = np.nonzero(keep)
         pts = np.stack([x[rows, cols], y[rows, cols], z[rows, cols]], axis=1)
         hsv = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2HSV)[rows, cols]
-        return pts, hsv, image.rgb[rows, cols]
+        robot = [b for b, n in image.labels.items() if n == "robot"]
+        own = (np.isin(image.segmentation[rows, cols], robot) if robot
+               else np.zeros(len(rows), dtype=bool))
+        return pts, hsv, image.rgb[rows, cols], own
 
-    def _remove_planes(self, pts: np.ndarray) -> np.ndarray:
+    def _remove_planes(self, pts: np.ndarray, sigma: float) -> np.ndarray:
         """Fit each support surface's plane by RANSAC; a mask of the points not on any surface."""
         cfg = self.config
-        thr = cfg.plane_threshold_m + 3.0 * cfg.depth_noise_m
+        thr = cfg.plane_threshold_m + 3.0 * sigma
         keep = np.ones(len(pts), dtype=bool)
         for r in self.regions:
             foot = _in_footprint(pts, r, 0.008)
@@ -215,9 +293,9 @@ class RgbdPipeline:
             on_board |= _in_footprint(pts, self.layout.regions[name], -0.003 - SHELF_PANEL_M / 4)
         return foot & ~on_board
 
-    def _blob(self, pts: np.ndarray, eye: np.ndarray, pixel_rad: float, color: str) -> _Blob:
+    def _blob(self, pts: np.ndarray, eye: np.ndarray, pixel_rad: float, color: str,
+              sigma: float) -> _Blob:
         """Measure one cluster: its top face (if seen), footprint rectangle, heights, shape."""
-        sigma = self.config.depth_noise_m
         z = pts[:, 2]
         z_hi = float(np.quantile(z, 0.98))
         top = z >= z_hi - max(0.004, 4.0 * sigma)
@@ -238,7 +316,7 @@ class RgbdPipeline:
         # A face, not the top edge of a side face: it fills its rectangle and has some depth.
         top_visible = (len(top_xy) >= 20 and min(rect.extents) >= 0.01
                        and pixel_area.sum() / area >= 0.5)
-        is_round = top_visible and hull_fill(top_xy, rect) < 0.86
+        is_round = top_visible and hull_fill(top_xy, rect) < ROUND_FILL
         if not top_visible:
             rect = self._side_footprint(pts[:, :2], eye)
             # A side face reaches up to the (hidden) top edge: take its highest points.
@@ -296,22 +374,47 @@ class RgbdPipeline:
         return (blob.min_z if best is None else best), None
 
     # -- the whole frame ------------------------------------------------------------------
-    def run(self, image: CameraImage, timestamp_s: float = 0.0) -> list[Detection]:
-        """Detect the coloured objects in one frame."""
+    def _voxel(self, image: CameraImage, pixel_rad: float) -> tuple[float, float, float]:
+        """Voxel extents for this frame: the setting's, grown with the pixel footprint."""
         cfg = self.config
-        pts, hsv, rgb = self._cloud(image)
-        keep = self._remove_planes(pts)
-        keep &= (hsv[:, 1] >= cfg.saturation_min) & (hsv[:, 2] >= cfg.value_min)
-        pts, rgb = pts[keep], rgb[keep]
-        classes = color_classes(rgb) if len(rgb) else np.zeros(0, dtype=np.int64)
+        spec = image.spec
+        footprint = math.dist(spec.eye, spec.target) * pixel_rad
+        vx, vy, vz = cfg.voxel_m
+        wide, tall = cfg.voxel_pixels[0] * footprint, cfg.voxel_pixels[1] * footprint
+        return (max(vx, wide), max(vy, wide), max(vz, tall))
+
+    def run(self, image: CameraImage, timestamp_s: float = 0.0) -> list[Detection]:
+        """Detect the objects in one frame: coloured ones by colour, pale ones by depth."""
+        return [_detection(b, timestamp_s, image.spec.name) for b in self._blobs(image)]
+
+    def _blobs(self, image: CameraImage) -> list[_Blob]:
+        cfg = self.config
+        sigma = self._sigma(image)
+        pts, hsv, rgb, own = self._cloud(image)
+        above = self._remove_planes(pts, sigma)
+        saturated = hsv[:, 1] >= cfg.saturation_min
+        colored = above & saturated & (hsv[:, 2] >= cfg.value_min)
+        # What stands above a surface and has no colour to go by (white, grey, black,
+        # glass-like): depth finds it. Only where the robot's own pixels are known (a URDF
+        # self filter; the sim's frames), else the grey arm would be taken for objects.
+        self_filter = "robot" in image.labels.values()
+        pale = above & ~saturated & ~own if self_filter else np.zeros_like(above)
         eye = np.asarray(image.spec.eye, dtype=np.float64)
-        pixel_rad = 2.0 * math.tan(math.radians(image.spec.fov_deg) / 2) / image.spec.height
+        pixel_rad = 2.0 * math.tan(math.radians(fov_of(image.spec)) / 2) / image.spec.height
+        voxel = self._voxel(image, pixel_rad)
         blobs: list[_Blob] = []
+        cpts, crgb = pts[colored], rgb[colored]
+        classes = color_classes(crgb) if len(crgb) else np.zeros(0, dtype=np.int64)
         for k in np.unique(classes):
             sel = np.flatnonzero(classes == k)
-            for comp in voxel_components(pts[sel], cfg.voxel_m, cfg.min_points):
-                blobs.append(self._blob(pts[sel[comp]].astype(np.float64), eye, pixel_rad,
-                                        SATURATED_COLORS[int(k)]))
+            for comp in voxel_components(cpts[sel], voxel, cfg.min_points):
+                blobs.append(self._blob(cpts[sel[comp]].astype(np.float64), eye, pixel_rad,
+                                        SATURATED_COLORS[int(k)], sigma))
+        ppts, prgb = pts[pale], rgb[pale]
+        for comp in voxel_components(ppts, voxel, cfg.pale_min_points):
+            blob = self._blob(ppts[comp].astype(np.float64), eye, pixel_rad,
+                              pale_color(prgb[comp]), sigma)
+            blobs.append(blob)
         below: dict[int, _Blob] = {}
         for blob in sorted(blobs, key=lambda b: b.min_z):
             blob.support_z, under = self._support(blob, blobs)
@@ -319,7 +422,73 @@ class RgbdPipeline:
                 below[id(under)] = under
         for blob in below.values():
             blob.rect = _covered_footprint(blob, eye)
-        return [_detection(b, timestamp_s) for b in blobs]
+        return blobs
+
+    def run_many(self, images: list[CameraImage], timestamp_s: float = 0.0) -> list[Detection]:
+        """Detect in each camera's frame and fuse: one detection per object, the best view's."""
+        seen = [(b, img.spec.name) for img in images for b in self._blobs(img)]
+        return fuse([(_detection(b, timestamp_s, name), _view_weight(b)) for b, name in seen],
+                    self.config.merge_m)
+
+
+PALE_COLORS = ("white", "gray", "black")
+"""The named colours without a hue: what a cluster found by depth alone is called."""
+_PALE_VALUE = np.array([max(NAMED_COLORS[n]) for n in PALE_COLORS])
+LIT_FACE_GAIN = 1.0
+"""How bright TinyRenderer draws a face lit head on, against the surface's own colour."""
+
+
+def pale_color(rgb: np.ndarray) -> str:
+    """Name an unsaturated cluster white, gray or black by the brightness of its lit faces.
+
+    Shading darkens a face by its angle to the light, so the brightest tenth of the
+    pixels (the faces lit head on) carries the surface's own lightness.
+    """
+    value = float(np.quantile(rgb.max(axis=1), 0.9)) / 255.0 if len(rgb) else 0.0
+    return PALE_COLORS[int(np.argmin(np.abs(_PALE_VALUE - value / LIT_FACE_GAIN)))]
+
+
+def _view_weight(blob: _Blob) -> float:
+    """How much one camera's view of an object counts when cameras are fused: its points,
+    doubled when its top face was seen (the footprint and height are measured on it)."""
+    return blob.n_points * (2.0 if blob.top_visible else 1.0)
+
+
+def fuse(seen: list[tuple[Detection, float]], merge_m: float) -> list[Detection]:
+    """One detection per object from several cameras' (detection, weight) pairs.
+
+    Detections of one colour whose centres lie within merge_m (or inside each other's
+    footprint) are one object; the heaviest view gives kind, size and yaw, and the
+    position is the weighted mean over the views that agree with it on size (a view
+    that saw only part of the object would pull the centre its way).
+    """
+    order = sorted(range(len(seen)), key=lambda i: -seen[i][1])
+    used = [False] * len(seen)
+    out: list[Detection] = []
+    for i in order:
+        if used[i]:
+            continue
+        best, w_best = seen[i]
+        used[i] = True
+        members = [(best, w_best)]
+        for j in order:
+            d, w = seen[j]
+            if used[j] or d.color != best.color or d.camera == best.camera:
+                continue
+            gap = math.dist(d.position[:2], best.position[:2])
+            reach = max(merge_m, min(max(best.size_m[:2]), max(d.size_m[:2])) / 2)
+            rise = abs(d.position[2] - best.position[2])
+            if gap > reach or rise > max(merge_m, best.size_m[2] / 2):
+                continue
+            used[j] = True
+            if all(abs(a - b) <= 0.2 * max(b, 0.01)
+                   for a, b in zip(d.size_m, best.size_m, strict=True)):
+                members.append((d, w))
+        total = sum(w for _, w in members)
+        pos = tuple(sum(d.position[k] * w for d, w in members) / total for k in range(3))
+        conf = max(d.confidence for d, _ in members)
+        out.append(replace(best, position=pos, confidence=conf))  # type: ignore[arg-type]
+    return out
 
 
 def _covered_footprint(blob: _Blob, eye: np.ndarray) -> Rect:
@@ -379,7 +548,7 @@ def classify_kind(size_m: tuple[float, float, float], is_round: bool) -> str:
     return "box"
 
 
-def _detection(blob: _Blob, timestamp_s: float) -> Detection:
+def _detection(blob: _Blob, timestamp_s: float, camera: str = "") -> Detection:
     height = max(blob.top_z - blob.support_z, 0.005)
     yaw, (sx, sy) = canonical_yaw(blob.rect.yaw_deg, blob.rect.extents)
     if blob.round:
@@ -388,29 +557,61 @@ def _detection(blob: _Blob, timestamp_s: float) -> Detection:
     size = (sx, sy, height)
     pos = (blob.rect.center[0], blob.rect.center[1], blob.support_z + height / 2)
     return Detection("", classify_kind(size, blob.round), blob.color, pos, yaw, size,
-                     min(1.0, blob.n_points / 150.0), timestamp_s)
+                     min(1.0, blob.n_points / 150.0), timestamp_s, camera)
+
+
+@runtime_checkable
+class _Hand(Protocol):
+    def ee_pose(self) -> object: ...
 
 
 class RgbdPerception(PerceptionMode):
-    """Renders the world's camera and runs the pipeline; detections come without ids."""
+    """Renders the scene's fixed cameras and fuses their detections; detections come without ids.
+
+    cameras: the fixed cameras to render (default: the scene's, see `scene_cameras`); a
+    source that streams one camera (the ROS feed) passes that one.
+    """
 
     default_rate_hz = 5.0
-    """A render and the pipeline take about 0.1 s of CPU a frame."""
+    """Two 320 x 240 renders and the pipeline take about 0.15 s of CPU a frame."""
 
     def __init__(self, world: CameraSource, *, config: RgbdConfig | None = None,
-                 rate_hz: float | None = None):
+                 rate_hz: float | None = None, cameras: list[CameraSpec] | None = None):
         super().__init__(rate_hz)
         self.world = world
         self.pipeline = RgbdPipeline(world.layout, config)
+        self.cameras = cameras or ([config.camera] if config and config.camera
+                                   else scene_cameras(world.layout))
+        self.wrist = wrist_entry(world.layout)
+        self.last_images: list[CameraImage] = []
         self.last_image: CameraImage | None = None
         self.last_render_ms = 0.0
         self.last_pipeline_ms = 0.0
 
     def detect(self) -> list[Detection]:
-        """Render a frame (zones hidden: a real camera does not see them) and detect objects."""
-        image = self.world.render(self.pipeline.camera, hide_zones=True)
+        """Render each fixed camera (zones hidden: a real camera does not see them), detect
+        in each frame and fuse the views into one detection per object."""
+        images = [self.world.render(cam, hide_zones=True) for cam in self.cameras]
         t0 = time.perf_counter()
-        out = self.pipeline.run(image, self.world.time_s)
+        out = self.pipeline.run_many(images, self.world.time_s)
         self.last_pipeline_ms = (time.perf_counter() - t0) * 1000
-        self.last_image, self.last_render_ms = image, image.render_ms
+        self.last_images, self.last_image = images, images[0]
+        self.last_render_ms = sum(i.render_ms for i in images)
         return out
+
+    def look_closely(self, near: Vec3, radius_m: float = 0.06) -> Detection | None:
+        """Render the wrist camera where the hand is now and return the object it sees nearest
+        to near (within radius_m): a close view refines the pose of what is about to be
+        grasped or was just placed. None without a wrist camera, or when nothing is there."""
+        robot = getattr(self.world, "robot", None)
+        if self.wrist is None or not isinstance(robot, _Hand):
+            return None
+        pose = robot.ee_pose()
+        cam = wrist_camera(self.wrist, pose.position, pose.orientation)  # type: ignore[attr-defined]
+        image = self.world.render(cam, hide_zones=True)
+        dets = self.pipeline.run(image, self.world.time_s)
+        near_xy = near[:2]
+        best = min(dets, key=lambda d: math.dist(d.position[:2], near_xy), default=None)
+        if best is None or math.dist(best.position[:2], near_xy) > radius_m:
+            return None
+        return best

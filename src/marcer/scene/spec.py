@@ -190,8 +190,77 @@ class ObjectSpec(_Model):
         return (s[0], s[1], s[2])
 
 
+CameraKind = Literal["fixed", "wrist"]
+CameraPlace = Literal["person", "overhead"]
+
+
+class CameraNoiseSpec(_Model):
+    """What a depth sensor gets wrong: Gaussian noise per pixel, and pixels with no reading."""
+
+    depth_sd: float = Field(default=0.0, ge=0.0, le=0.05)
+    dropout: float = Field(default=0.0, ge=0.0, lt=1.0)
+
+
+class CameraSpecEntry(_Model):
+    """An RGB-D camera: fixed (looking at the surfaces) or on the robot's wrist (its TCP)."""
+
+    name: str
+    kind: CameraKind = "fixed"
+    place: CameraPlace | None = None
+    """A fixed camera framed automatically: at the person's side, or (nearly) overhead."""
+    eye: Vec3 | None = None
+    target: Vec3 | None = None
+    """Look-at pose of a fixed camera (world frame), instead of place."""
+    offset: Vec3 = (0.0, 0.0, -0.10)
+    """A wrist camera's position in the TCP frame (m): behind the fingertips, looking along
+    the approach axis."""
+    resolution: tuple[int, int] = (320, 240)
+    fov: float = Field(default=55.0, gt=5.0, lt=150.0)
+    """Vertical field of view (deg), square pixels, principal point at the centre."""
+    intrinsics: tuple[float, float, float, float] | None = None
+    """fx, fy, cx, cy in pixels (overrides fov)."""
+    noise: CameraNoiseSpec = CameraNoiseSpec()
+
+    _name = field_validator("name")(_clean_name)
+
+    @field_validator("resolution")
+    @classmethod
+    def _pixels(cls, v: tuple[int, int]) -> tuple[int, int]:
+        if not (16 <= v[0] <= 4096 and 16 <= v[1] <= 4096):
+            raise ValueError("width and height must each be 16..4096 pixels")
+        return v
+
+    @field_validator("intrinsics")
+    @classmethod
+    def _focal(cls, v: tuple[float, float, float, float] | None
+               ) -> tuple[float, float, float, float] | None:
+        if v is not None and min(v[0], v[1]) <= 0:
+            raise ValueError("fx and fy must be positive")
+        return v
+
+    def model_post_init(self, __context: Any) -> None:
+        """A fixed camera needs a place or an eye and a target; a wrist camera needs neither."""
+        if self.kind == "fixed":
+            if self.place is None and (self.eye is None or self.target is None):
+                raise ValueError("a fixed camera needs place (person or overhead), or eye and "
+                                 "target")
+            if self.place is not None and (self.eye is not None or self.target is not None):
+                raise ValueError("a fixed camera has place or eye and target, not both")
+        elif self.place is not None or self.eye is not None or self.target is not None:
+            raise ValueError("a wrist camera moves with the hand: it takes offset, not place, "
+                             "eye or target")
+
+
+DEFAULT_CAMERAS: tuple[CameraSpecEntry, ...] = (
+    CameraSpecEntry(name="person", place="person"),
+    CameraSpecEntry(name="overhead", place="overhead"),
+    CameraSpecEntry(name="wrist", kind="wrist"),
+)
+"""The set-up of a scene that declares no cameras: the person's side, overhead, and the wrist."""
+
+
 class SceneSpec(_Model):
-    """A whole workspace: the robot, the person, surfaces, zones and objects."""
+    """A whole workspace: the robot, the person, surfaces, zones, objects and cameras."""
 
     name: str = "scene"
     robot: str = "panda"
@@ -218,6 +287,26 @@ class SceneSpec(_Model):
         if unknown:
             raise ValueError(f"mocap names objects the scene does not have: {unknown}")
         return self
+    cameras: list[CameraSpecEntry] = []
+    """The RGB-D cameras; none declared: DEFAULT_CAMERAS."""
+
+    @field_validator("cameras")
+    @classmethod
+    def _unique_cameras(cls, v: list[CameraSpecEntry]) -> list[CameraSpecEntry]:
+        names = [c.name for c in v]
+        for n in names:
+            if names.count(n) > 1:
+                raise ValueError(f"camera name {n!r} is used twice")
+        if sum(c.kind == "wrist" for c in v) > 1:
+            raise ValueError("a robot has one wrist camera")
+        if v and not any(c.kind == "fixed" for c in v):
+            raise ValueError("at least one camera must be fixed (the wrist one only looks closely)")
+        return v
+
+    @property
+    def camera_set(self) -> tuple[CameraSpecEntry, ...]:
+        """The cameras declared, or the default set-up when none are."""
+        return tuple(self.cameras) or DEFAULT_CAMERAS
 
 
 class SceneError(ValueError):

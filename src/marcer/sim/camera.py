@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -9,7 +10,7 @@ import numpy as np
 
 @dataclass(frozen=True)
 class CameraSpec:
-    """A pinhole camera by eye, target and field of view, in the world frame."""
+    """A pinhole camera by eye, target and field of view (or intrinsics), in the world frame."""
 
     eye: tuple[float, float, float] = (1.35, 0.0, 0.75)
     target: tuple[float, float, float] = (0.45, 0.0, 0.0)
@@ -19,6 +20,15 @@ class CameraSpec:
     height: int = 480
     near_m: float = 0.05
     far_m: float = 4.0
+    name: str = "camera"
+    """The scene's name for the camera (a detection says which camera gave it)."""
+    intrinsics: tuple[float, float, float, float] | None = None
+    """fx, fy, cx, cy in pixels (a calibrated camera's K); None: square pixels from fov_deg,
+    principal point at the centre."""
+    depth_noise_m: float = 0.0
+    """Standard deviation of the sensor's Gaussian depth noise (m)."""
+    dropout: float = 0.0
+    """Fraction of depth pixels the sensor returns no reading for (0..1)."""
 
     @classmethod
     def facing(cls, position_xy: tuple[float, float], target_xy: tuple[float, float] = (0.45, 0.0),
@@ -33,11 +43,28 @@ def camera_matrices(cam: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
     """The 4 x 4 view (world → camera) and OpenGL projection matrices, row-major."""
     import pybullet as p  # pure math here: no physics client is needed
 
-    view = p.computeViewMatrix(cam.eye, cam.target, cam.up)
-    proj = p.computeProjectionMatrixFOV(cam.fov_deg, cam.width / cam.height, cam.near_m,
-                                        cam.far_m)
-    return (np.asarray(view, dtype=np.float64).reshape(4, 4).T,
-            np.asarray(proj, dtype=np.float64).reshape(4, 4).T)
+    view = np.asarray(p.computeViewMatrix(cam.eye, cam.target, cam.up),
+                      dtype=np.float64).reshape(4, 4).T
+    if cam.intrinsics is None:
+        proj = np.asarray(p.computeProjectionMatrixFOV(cam.fov_deg, cam.width / cam.height,
+                                                       cam.near_m, cam.far_m),
+                          dtype=np.float64).reshape(4, 4).T
+        return view, proj
+    # The OpenGL matrix of K: image x to the right, image y down (hence the signs on cy).
+    fx, fy, cx, cy = cam.intrinsics
+    n, f, w, h = cam.near_m, cam.far_m, cam.width, cam.height
+    proj = np.array([[2 * fx / w, 0.0, 1.0 - 2 * cx / w, 0.0],
+                     [0.0, 2 * fy / h, 2 * cy / h - 1.0, 0.0],
+                     [0.0, 0.0, -(f + n) / (f - n), -2 * f * n / (f - n)],
+                     [0.0, 0.0, -1.0, 0.0]])
+    return view, proj
+
+
+def fov_of(cam: CameraSpec) -> float:
+    """The vertical field of view (deg) the camera really has (from fy where intrinsics are set)."""
+    if cam.intrinsics is None:
+        return cam.fov_deg
+    return math.degrees(2.0 * math.atan(cam.height / (2.0 * cam.intrinsics[1])))
 
 
 @dataclass
