@@ -84,7 +84,8 @@ def test_rgbd_finds_every_block(worlds: dict[str, World], scene: str) -> None:
         assert d.color == w.layout.objects[name].color_name
         assert d.kind == "block"
         assert float(np.linalg.norm(np.subtract(d.position, truth[name].position))) < 0.005
-        assert all(abs(a - b) < 0.006 for a, b in zip(d.size_m, truth[name].dims, strict=True))
+        # 320 x 240 frames: a pixel is 6-7 mm on the table, and a face's span a part of one short.
+        assert all(abs(a - b) < 0.0075 for a, b in zip(d.size_m, truth[name].dims, strict=True))
     assert mode.last_pipeline_ms > 0 and mode.last_render_ms > 0
 
 
@@ -93,11 +94,11 @@ def test_rgbd_sees_objects_not_zones_or_shelves(worlds: dict[str, World]) -> Non
     dets = RgbdPerception(w).detect()
     truth = w.state().objects
     pairs = dict(match(truth, dets))
-    # The glass is pale (below the saturation gate); everything else is found, nothing more.
-    assert set(pairs) == set(truth) - {"glass"} and len(dets) == len(pairs)
+    # The glass is pale (below the saturation gate): depth finds it. Nothing more is found.
+    assert set(pairs) == set(truth) and len(dets) == len(pairs)
     kinds = {name: dets[j].kind for name, j in pairs.items()}
     assert kinds == {"cheezit": "box", "pringles": "cylinder", "bottle": "bottle",
-                     "mustard": "bottle", "sponge": "sponge"}
+                     "mustard": "bottle", "sponge": "sponge", "glass": "cup"}
     assert w.zone_bodies  # the zones are there for people, hidden only from the camera
 
 
