@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
-from marcer.perception.rgbd import RgbdConfig, RgbdPipeline
+from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline
 from marcer.perception.segment import canonical_yaw
 from marcer.perception.tracker import Tracker
 from marcer.scene.detection import Detection
@@ -372,10 +372,54 @@ def scale_metrics(sizes: list[int], seeds: list[int], progress: Progress, *,
     return out
 
 
+TICK_OBJECTS = 16
+"""Objects on the table in the real-time check (issue 16: two cameras, 16 objects, 5 Hz)."""
+TICK_TARGET_MS = 100.0
+
+
+def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> list[Metric]:
+    """Milliseconds per perception tick as the rgbd mode runs one: every fixed camera of the
+    default set-up rendered, each frame's pipeline, the cameras' fusion, the tracker and the
+    scene graph's update, on wide-table scenes of TICK_OBJECTS objects."""
+    total, cpu, render, perceive, cams = [], [], [], [], 0
+    for seed in seeds:
+        spec = random_scene(seed, n_objects=TICK_OBJECTS, wide=True)
+        with World(spec) as world:
+            mode = RgbdPerception(world, config=RgbdConfig(seed=seed))
+            cams = len(mode.cameras)
+            graph = SceneGraph(spec, world.layout)
+            tracker = Tracker()
+            tracker.seed(graph.detections())
+            for frame in range(frames):
+                time_s = frame / SCALE_RATE_HZ
+                t0, c0 = time.perf_counter(), time.process_time()
+                dets = mode.detect()
+                graph.update(tracker.update(dets, time_s), time_s)
+                ms = (time.perf_counter() - t0) * 1000
+                total.append(ms)
+                cpu.append((time.process_time() - c0) * 1000)
+                render.append(mode.last_render_ms)
+                perceive.append(ms - mode.last_render_ms)
+        progress.advance()
+    p = {"objects": TICK_OBJECTS, "cameras": cams, "rate_hz": SCALE_RATE_HZ,
+         "target_ms": TICK_TARGET_MS}
+
+    def med(v: list[float]) -> float:
+        """Median rounded to 2 places."""
+        return round(statistics.median(v), 2)
+
+    return [Metric("tick_ms_median", med(total), "ms", p),
+            Metric("tick_cpu_ms_median", med(cpu), "ms", p),
+            Metric("tick_render_ms_median", med(render), "ms", p),
+            # What a real camera's frames would cost: everything but the simulated render.
+            Metric("tick_without_render_ms_median", med(perceive), "ms", p)]
+
+
 @suite("perception")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Recall, precision and pose errors of rgbd at 0, 1, 2 mm depth noise; tracker id switches;
-    then the same at 16 and 64 objects, with the tracker's and the scene graph's frame times."""
+    the whole tick's time with two cameras and 16 objects; then the scores at 16 and 64
+    objects, with the tracker's and the scene graph's frame times."""
     n_scenes = 4 if opts.quick else 50
     noises = [0.0, 2.0] if opts.quick else [0.0, 1.0, 2.0]
     frames = 20 if opts.quick else 200
@@ -384,6 +428,9 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     progress.start("tracking", frames)
     switches = id_switches(opts.seed + 1000, frames, progress)
     metrics.append(Metric("id_switches", float(switches), "count", {"frames": frames}))
+    tick_seeds = [opts.seed + 3000 + i for i in range(2 if opts.quick else SCALE_SCENES)]
+    progress.start("tick", len(tick_seeds))
+    metrics += tick_metrics(tick_seeds, progress)
     if not opts.quick:
         seeds = [opts.seed + 2000 + i for i in range(SCALE_SCENES)]
         progress.start("scale", len(SCALE_SIZES) * len(seeds))

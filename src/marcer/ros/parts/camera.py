@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from marcer.perception.rgbd import head_camera
+from marcer.perception.rgbd import scene_cameras
 from marcer.ros.env import sensor_msgs, std_msgs
 from marcer.scene.layout import Layout
 from marcer.sim.camera import CameraImage, CameraSpec, camera_matrices
@@ -26,18 +26,19 @@ CAMERA_HZ = 5.0
 
 
 def scene_camera(layout: Layout) -> CameraSpec:
-    """The camera the sim renders and the rgbd pipeline expects: the person's head camera."""
-    return head_camera(layout, layout.spec.user.position)
+    """The camera the sim renders and the rgbd pipeline expects: the scene's first fixed one
+    (the person's, in the default set-up); one camera is streamed."""
+    return scene_cameras(layout)[0]
 
 
 def camera_info(cam: CameraSpec, header: Any) -> Any:
-    """Pinhole intrinsics of a camera (pybullet's field of view is vertical; square pixels)."""
+    """Pinhole intrinsics of a camera (its K, else from the vertical field of view)."""
     f = (cam.height / 2) / math.tan(math.radians(cam.fov_deg) / 2)
-    cx, cy = cam.width / 2, cam.height / 2
+    fx, fy, cx, cy = cam.intrinsics or (f, f, cam.width / 2, cam.height / 2)
     return sensor_msgs.CameraInfo(
         header=header, width=cam.width, height=cam.height, distortion_model="plumb_bob",
-        D=[0.0] * 5, K=[f, 0, cx, 0, f, cy, 0, 0, 1], R=[1, 0, 0, 0, 1, 0, 0, 0, 1],
-        P=[f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0])
+        D=[0.0] * 5, K=[fx, 0, cx, 0, fy, cy, 0, 0, 1], R=[1, 0, 0, 0, 1, 0, 0, 0, 1],
+        P=[fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0])
 
 
 def image_messages(image: CameraImage, stamp: Any) -> tuple[Any, Any, Any]:
@@ -101,7 +102,7 @@ class CameraFeed:
                hide_zones: bool = False) -> CameraImage:
         """The newest frame (the sim renders without zones, as a real camera sees)."""
         if camera is not None and camera != self.camera:
-            raise ValueError("the sim's camera is the scene's head camera; no other is streamed")
+            raise ValueError(f"the sim streams the scene's camera {self.camera.name!r}; no other")
         if self.frame is None:
             raise RuntimeError(f"no camera frame received yet on {COLOR} and {DEPTH}")
         return self.frame

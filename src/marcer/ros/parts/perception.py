@@ -84,7 +84,8 @@ class PerceptionPart(Part):
         # Each mode reads its own feed here: a new mode needs its topics wired in this node.
         if mode == "rgbd":
             self.camera = CameraFeed(layout)
-            self.mode = create_mode(mode, self.camera, rate_hz=camera.CAMERA_HZ)
+            self.mode = create_mode(mode, self.camera, rate_hz=camera.CAMERA_HZ,
+                                    cameras=[self.camera.camera])
             self.rate_hz = 2 * camera.CAMERA_HZ  # look for a new image twice a camera frame
         elif mode == "mocap":
             self.mode = create_mode(mode, self.feed, rate_hz=rate_hz, noise_m=noise_m)
