@@ -128,6 +128,7 @@ class System:
         self.tracker.seed(self.graph.detections())
         self.motion = SimMotion(self.world, Manipulator(spec, self.layout,
                                                                seed=self.settings.seed))
+        self.motion.on_look = self._look_closely
         self.dispatcher = ActionDispatcher(DispatchPorts(
             self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback))
         self.interpreter = Interpreter(self.graph, wake_word=self.settings.wake_word,
@@ -190,6 +191,12 @@ class System:
         held = self.motion.holding()
         if held != self.graph.held() and (held is None or held in self.graph.objects()):
             self.graph.set_held(held)
+
+    def _look_closely(self, name: str) -> None:
+        """A close look (the wrist camera's, in rgbd) at an object about to be grasped or just
+        placed; the next frame fuses it. Mocap does nothing."""
+        if name in self.graph.objects():
+            self.perception.look_closely(self.graph.object(name).position)
 
     def _mark_stale(self) -> None:
         """Flag the belief stale when frames stop, and tell the person once each way."""

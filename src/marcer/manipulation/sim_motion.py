@@ -8,6 +8,8 @@ the dispatcher's node reaches it through `ros.parts.dispatcher.RemoteMotion`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from marcer.actions import Action
 from marcer.errors import Failure
 from marcer.execution import ExecStatus
@@ -29,6 +31,19 @@ def task_request(action: Action) -> TaskRequest:
     return TaskRequest(action.op, target=action.target, xy=action.xy)
 
 
+def grasp_looks(solution: Solution) -> dict[int, str]:
+    """Segment index → object, for each grasp: the approach that ends in it (the hand above
+    the object, nothing in the way yet), else the grasp segment itself."""
+    out = {}
+    for e in solution.events:
+        if e.kind != "attach":
+            continue
+        k = e.after_segment
+        approach = [i for i in range(k + 1) if solution.segments[i].kind == "approach"]
+        out[approach[-1] if approach else k] = e.object
+    return out
+
+
 class SimMotion:
     """The MotionPort over the simulated World: plans with a Manipulator, runs an Executor."""
 
@@ -37,6 +52,10 @@ class SimMotion:
         self.executor: Executor | None = None
         self.last_solution: Solution | None = None
         """The plan being executed, for the UI's preview."""
+        self.on_look: Callable[[str], None] | None = None
+        """Called with an object's name as the hand reaches the start of its grasp approach
+        and once it has set it down and retreated: where a close (wrist) look pays."""
+        self._looks: dict[int, str] = {}
 
     def plan(self, action: Action, graph: SceneGraph) -> object | Failure:
         """Plan one action over the belief from the robot's current joint state."""
@@ -59,6 +78,7 @@ class SimMotion:
         assert isinstance(solution, Solution)
         self.last_solution = solution
         self.executor = Executor(self.world, solution, held=self.manipulator.memory.held)
+        self._looks = grasp_looks(solution)
 
     def step(self) -> ExecStatus:
         """One executor step; commit what the hand holds when it ends."""
@@ -66,9 +86,15 @@ class SimMotion:
         if ex is None:
             return ExecStatus.FAILED
         status = ex.step()
+        look = self._looks.pop(ex.report.segment, None)
+        if look is not None and status is ExecStatus.RUNNING and self.on_look is not None:
+            self.on_look(look)
         if status is ExecStatus.SUCCEEDED:
             assert self.last_solution is not None
             self.manipulator.commit(self.last_solution)
+            placed = [e.object for e in self.last_solution.events if e.kind == "detach"]
+            if placed and self.on_look is not None:
+                self.on_look(placed[-1])
         elif status is not ExecStatus.RUNNING:
             self.manipulator.set_held(ex.report.holding)
         return status

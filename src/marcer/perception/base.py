@@ -6,7 +6,7 @@ from abc import ABC, abstractmethod
 from typing import Any, ClassVar
 
 from marcer.plugins import PERCEPTION_MODES
-from marcer.scene.detection import Detection
+from marcer.scene.detection import Detection, Vec3
 
 
 class PerceptionMode(ABC):
@@ -32,6 +32,13 @@ class PerceptionMode(ABC):
             return False
         self._last_s = time_s
         return True
+
+    def look_closely(self, near: Vec3) -> Detection | None:
+        """Look at the object near a point with a close camera (the wrist's) and let the next
+        frame use that view; the detection, or None. Modes without one (mocap, whose poses
+        are exact) do nothing."""
+        del near
+        return None
 
     def close(self) -> None:  # noqa: B027  (a documented no-op hook)
         """Release anything the mode holds (hook; nothing by default)."""

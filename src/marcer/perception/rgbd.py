@@ -424,12 +424,22 @@ class RgbdPipeline:
             blob.rect = _covered_footprint(blob, eye)
         return blobs
 
-    def run_many(self, images: list[CameraImage], timestamp_s: float = 0.0) -> list[Detection]:
-        """Detect in each camera's frame and fuse: one detection per object, the best view's."""
-        seen = [(b, img.spec.name) for img in images for b in self._blobs(img)]
-        return fuse([(_detection(b, timestamp_s, name), _view_weight(b)) for b, name in seen],
-                    self.config.merge_m)
+    def run_many(self, images: list[CameraImage], timestamp_s: float = 0.0,
+                 extra: list[tuple[Detection, float]] | None = None) -> list[Detection]:
+        """Detect in each camera's frame and fuse: one detection per object, the best view's
+        (extra: other views with their weights, e.g. the wrist's close look)."""
+        seen = [(_detection(b, timestamp_s, img.spec.name), _view_weight(b))
+                for img in images for b in self._blobs(img)]
+        # A close look adds to what the frames show; alone it is no new object.
+        out = fuse([*seen, *(extra or [])], self.config.merge_m,
+                   {img.spec.name for img in images}, frozenset(d.camera for d, _ in extra or []))
+        return [replace(d, timestamp_s=timestamp_s) for d in out]
 
+
+CLOSE_LOOK_S = 1.0
+"""How long (simulated s) a wrist look stays fresh enough to be fused into a frame."""
+CLOSE_LOOK_GAIN = 4.0
+"""How much more a wrist view's points count than a fixed camera's (it is 3-5x closer)."""
 
 PALE_COLORS = ("white", "gray", "black")
 """The named colours without a hue: what a cluster found by depth alone is called."""
@@ -454,15 +464,20 @@ def _view_weight(blob: _Blob) -> float:
     return blob.n_points * (2.0 if blob.top_visible else 1.0)
 
 
-def fuse(seen: list[tuple[Detection, float]], merge_m: float) -> list[Detection]:
+def fuse(seen: list[tuple[Detection, float]], merge_m: float,
+         seen_by: set[str] | None = None, pose_only: frozenset[str] = frozenset()
+         ) -> list[Detection]:
     """One detection per object from several cameras' (detection, weight) pairs.
 
     Detections of one colour whose centres lie within merge_m (or inside each other's
     footprint) are one object; the heaviest view gives kind, size and yaw, and the
     position is the weighted mean over the views that agree with it on size (a view
-    that saw only part of the object would pull the centre its way).
+    that saw only part of the object would pull the centre its way). With seen_by, an
+    object none of those cameras saw is left out; views of pose_only cameras add to the
+    position only (a close look past the fingers sees a part of the top: the class and
+    the size are the whole view's).
     """
-    order = sorted(range(len(seen)), key=lambda i: -seen[i][1])
+    order = sorted(range(len(seen)), key=lambda i: (seen[i][0].camera in pose_only, -seen[i][1]))
     used = [False] * len(seen)
     out: list[Detection] = []
     for i in order:
@@ -471,6 +486,7 @@ def fuse(seen: list[tuple[Detection, float]], merge_m: float) -> list[Detection]
         best, w_best = seen[i]
         used[i] = True
         members = [(best, w_best)]
+        cameras = {best.camera}
         for j in order:
             d, w = seen[j]
             if used[j] or d.color != best.color or d.camera == best.camera:
@@ -481,9 +497,12 @@ def fuse(seen: list[tuple[Detection, float]], merge_m: float) -> list[Detection]
             if gap > reach or rise > max(merge_m, best.size_m[2] / 2):
                 continue
             used[j] = True
+            cameras.add(d.camera)
             if all(abs(a - b) <= 0.2 * max(b, 0.01)
                    for a, b in zip(d.size_m, best.size_m, strict=True)):
                 members.append((d, w))
+        if seen_by is not None and not cameras & seen_by:
+            continue
         total = sum(w for _, w in members)
         pos = tuple(sum(d.position[k] * w for d, w in members) / total for k in range(3))
         conf = max(d.confidence for d, _ in members)
@@ -583,6 +602,10 @@ class RgbdPerception(PerceptionMode):
         self.cameras = cameras or ([config.camera] if config and config.camera
                                    else scene_cameras(world.layout))
         self.wrist = wrist_entry(world.layout)
+        self.close_look: tuple[Detection, float] | None = None
+        """The wrist's last close view and its weight, fused into the next frame's."""
+        self.looks: list[Detection] = []
+        """Every close look's detection, in order (what the wrist camera refined)."""
         self.last_images: list[CameraImage] = []
         self.last_image: CameraImage | None = None
         self.last_render_ms = 0.0
@@ -593,7 +616,10 @@ class RgbdPerception(PerceptionMode):
         in each frame and fuse the views into one detection per object."""
         images = [self.world.render(cam, hide_zones=True) for cam in self.cameras]
         t0 = time.perf_counter()
-        out = self.pipeline.run_many(images, self.world.time_s)
+        extra, self.close_look = ([self.close_look] if self.close_look is not None
+                                  and self.world.time_s - self.close_look[0].timestamp_s
+                                  <= CLOSE_LOOK_S else []), None
+        out = self.pipeline.run_many(images, self.world.time_s, extra)
         self.last_pipeline_ms = (time.perf_counter() - t0) * 1000
         self.last_images, self.last_image = images, images[0]
         self.last_render_ms = sum(i.render_ms for i in images)
@@ -609,9 +635,13 @@ class RgbdPerception(PerceptionMode):
         pose = robot.ee_pose()
         cam = wrist_camera(self.wrist, pose.position, pose.orientation)  # type: ignore[attr-defined]
         image = self.world.render(cam, hide_zones=True)
-        dets = self.pipeline.run(image, self.world.time_s)
+        seen = [(_detection(b, self.world.time_s, cam.name), _view_weight(b))
+                for b in self.pipeline._blobs(image)]
         near_xy = near[:2]
-        best = min(dets, key=lambda d: math.dist(d.position[:2], near_xy), default=None)
-        if best is None or math.dist(best.position[:2], near_xy) > radius_m:
+        best = min(seen, key=lambda s: math.dist(s[0].position[:2], near_xy), default=None)
+        if best is None or math.dist(best[0].position[:2], near_xy) > radius_m:
             return None
-        return best
+        # Closer than the fixed cameras by several times: its view outweighs theirs.
+        self.close_look = (best[0], best[1] * CLOSE_LOOK_GAIN)
+        self.looks.append(best[0])
+        return best[0]
