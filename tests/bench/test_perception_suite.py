@@ -10,6 +10,8 @@ from marcer.bench.perception import random_scene
 NAMES = {"recall", "precision", "color_accuracy", "position_error_mm_mean",
          "position_error_mm_max", "yaw_error_deg_mean", "size_error_mm_mean",
          "pipeline_ms_median", "render_ms_median", "pipeline_cpu_ms_median"}
+TICK_NAMES = {"tick_ms_median", "tick_cpu_ms_median", "tick_render_ms_median",
+              "tick_without_render_ms_median"}
 
 
 def test_random_scenes_have_twins_and_stacks() -> None:
@@ -30,9 +32,16 @@ def test_quick_suite_reports_every_metric() -> None:
     metrics = SUITES["perception"](BenchOptions(quick=True), Progress())
     by_noise: dict[float, set[str]] = {}
     for m in metrics:
-        if m.name != "id_switches":
+        if m.name != "id_switches" and not m.name.startswith("tick_"):
             by_noise.setdefault(m.params["noise_mm"], set()).add(m.name)
     assert by_noise == {0.0: NAMES, 2.0: NAMES}
+    ticks = {m.name: m for m in metrics if m.name.startswith("tick_")}
+    assert set(ticks) == TICK_NAMES
+    assert ticks["tick_ms_median"].params == {"objects": 16, "cameras": 2, "rate_hz": 5.0,
+                                              "target_ms": 100.0}
+    # The parts add up: the whole tick is the render and the rest.
+    assert ticks["tick_render_ms_median"].value > 0
+    assert ticks["tick_without_render_ms_median"].value < ticks["tick_ms_median"].value
     rows = {(m.name, m.params.get("noise_mm")): m.value for m in metrics}
     assert rows[("recall", 0.0)] >= 0.95
     assert rows[("position_error_mm_mean", 0.0)] <= 3.0
