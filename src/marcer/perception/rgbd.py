@@ -172,6 +172,8 @@ class RgbdConfig:
     seed: int = 0
 
 
+RAY_CACHE_SIZE = 8
+"""Camera poses whose pixel rays are kept."""
 ROUND_FILL = 0.9
 """A top face filling less of its rectangle than this is round: a disc's outline fills about
 0.79 of it (0.81-0.86 sampled at 320 x 240), a rectangle's 0.95 and more."""
@@ -202,16 +204,17 @@ class RgbdPipeline:
         self.rng = np.random.default_rng(self.config.seed)
         self.camera = self.config.camera or scene_cameras(layout)[0]
         self.planes: dict[str, Plane] = {}
-        self._ray_cache: tuple[object, np.ndarray, np.ndarray] | None = None
+        self._ray_cache: dict[object, tuple[np.ndarray, np.ndarray]] = {}
         self.regions = layout.support_regions()
         tops = [r.top for r in self.regions] or [0.0]
         self.z_range = (min(tops) - 0.05, max(tops) + self.config.max_height_m)
 
     # -- stages ---------------------------------------------------------------------------
     def _rays(self, image: CameraImage) -> tuple[np.ndarray, np.ndarray]:
-        """The camera centre and, per pixel, the world ray reaching unit optical depth (cached)."""
+        """The camera centre and, per pixel, the world ray reaching unit optical depth (cached
+        per camera pose: the fixed cameras' rays are computed once)."""
         key = (image.spec, image.view.tobytes(), image.projection.tobytes())
-        if self._ray_cache is None or self._ray_cache[0] != key:
+        if key not in self._ray_cache:
             h, w = image.depth_m.shape
             proj, view = image.projection, image.view
             # Pixel sampling as in CameraImage.points_world (TinyRenderer's corners); the
@@ -223,8 +226,10 @@ class RgbdPipeline:
                             np.broadcast_to(ys[:, None], (h, w)), -np.ones((h, w))], axis=-1)
             rays = np.einsum("hwk,kj->jhw", cam, rot).astype(np.float32)
             centre = (-rot.T @ view[:3, 3]).astype(np.float32)
-            self._ray_cache = (key, centre, rays)
-        return self._ray_cache[1], self._ray_cache[2]
+            if len(self._ray_cache) >= RAY_CACHE_SIZE:  # wrist views: a new pose each look
+                self._ray_cache.pop(next(iter(self._ray_cache)))
+            self._ray_cache[key] = (centre, rays)
+        return self._ray_cache[key]
 
     def _sigma(self, image: CameraImage) -> float:
         """The depth noise the frame carries: the setting's, else the camera's own."""
@@ -444,8 +449,6 @@ CLOSE_LOOK_GAIN = 4.0
 PALE_COLORS = ("white", "gray", "black")
 """The named colours without a hue: what a cluster found by depth alone is called."""
 _PALE_VALUE = np.array([max(NAMED_COLORS[n]) for n in PALE_COLORS])
-LIT_FACE_GAIN = 1.0
-"""How bright TinyRenderer draws a face lit head on, against the surface's own colour."""
 
 
 def pale_color(rgb: np.ndarray) -> str:
@@ -455,7 +458,7 @@ def pale_color(rgb: np.ndarray) -> str:
     pixels (the faces lit head on) carries the surface's own lightness.
     """
     value = float(np.quantile(rgb.max(axis=1), 0.9)) / 255.0 if len(rgb) else 0.0
-    return PALE_COLORS[int(np.argmin(np.abs(_PALE_VALUE - value / LIT_FACE_GAIN)))]
+    return PALE_COLORS[int(np.argmin(np.abs(_PALE_VALUE - value)))]
 
 
 def _view_weight(blob: _Blob) -> float:
