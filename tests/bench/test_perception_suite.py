@@ -32,13 +32,15 @@ def test_quick_suite_reports_every_metric() -> None:
     metrics = SUITES["perception"](BenchOptions(quick=True), Progress())
     by_noise: dict[float, set[str]] = {}
     for m in metrics:
-        if m.name != "id_switches" and not m.name.startswith("tick_"):
+        if m.name != "id_switches" and not m.name.startswith(("tick_", "hard_")):
             by_noise.setdefault(m.params["noise_mm"], set()).add(m.name)
     assert by_noise == {0.0: NAMES, 2.0: NAMES}
     ticks = {m.name: m for m in metrics if m.name.startswith("tick_")}
     assert set(ticks) == TICK_NAMES
     assert ticks["tick_ms_median"].params == {"objects": 16, "cameras": 2, "rate_hz": 5.0,
                                               "target_ms": 100.0}
+    hard = {m.name: m.value for m in metrics if m.name.startswith("hard_")}
+    assert hard["hard_recall"] == 1.0 and hard["hard_kind_accuracy"] == 1.0
     # The parts add up: the whole tick is the render and the rest.
     assert ticks["tick_render_ms_median"].value > 0
     assert ticks["tick_without_render_ms_median"].value < ticks["tick_ms_median"].value

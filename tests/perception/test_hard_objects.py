@@ -2,8 +2,9 @@
 found by depth above the support planes and told apart by size and shape.
 
 The situations were written before any tuning: random placements and yaws of a fixed set
-of hard objects on one table, the example kitchen, the arm reaching low over the objects
-(its own pixels must not become objects), and a frame without the robot's pixels known.
+of hard objects on one table (`bench.perception.hard_scene`), the example kitchen, the arm
+reaching low over the objects (its own pixels must not become objects), and a frame
+without the robot's pixels known.
 """
 
 from __future__ import annotations
@@ -17,39 +18,12 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from marcer.bench.perception import match
+from marcer.bench.perception import hard_scene, match
 from marcer.perception import RgbdPerception
 from marcer.perception.rgbd import RgbdPipeline
-from marcer.scene.spec import SceneSpec, load_scene, parse_scene
+from marcer.scene.spec import load_scene
 from marcer.sim.world import World
 from tests.conftest import SCENES
-
-HARD: list[dict[str, Any]] = [
-    {"name": "glass", "kind": "cup", "color": [0.7, 0.85, 0.95], "size": [0.065, 0.10]},
-    {"name": "white mug", "kind": "cup", "color": "white", "size": [0.08, 0.09]},
-    {"name": "grey can", "kind": "cylinder", "color": "gray", "size": [0.066, 0.12]},
-    {"name": "black box", "kind": "box", "color": "black", "size": [0.06, 0.09, 0.12]},
-    {"name": "sponge", "kind": "sponge", "color": "yellow", "size": [0.09, 0.06, 0.025]},
-    {"name": "grey sponge", "kind": "sponge", "color": "gray", "size": [0.08, 0.055, 0.03]},
-    {"name": "white bottle", "kind": "bottle", "color": "white", "size": [0.05, 0.16]},
-    {"name": "black block", "kind": "block", "color": "black", "size": 0.05},
-    {"name": "red block", "kind": "block", "color": "red", "size": 0.05},
-]
-TABLE = {"name": "table", "kind": "table", "center": [0.55, 0.0], "size": [0.6, 0.9]}
-
-
-def hard_scene(seed: int, spacing_m: float = 0.13) -> SceneSpec:
-    """The hard objects at random spots and yaws on one table, at least spacing_m apart."""
-    rng = np.random.default_rng(seed)
-    spots: list[tuple[float, float]] = []
-    while len(spots) < len(HARD):
-        x, y = float(rng.uniform(0.35, 0.72)), float(rng.uniform(-0.34, 0.34))
-        if all(math.hypot(x - a, y - b) > spacing_m for a, b in spots):
-            spots.append((x, y))
-    objects = [{**o, "on": "table", "at": [round(x, 3), round(y, 3)],
-                "yaw": round(float(rng.uniform(-80, 80)), 1)}
-               for o, (x, y) in zip(HARD, spots, strict=True)]
-    return parse_scene({"surfaces": [TABLE], "objects": objects})
 
 
 def check_all_seen(world: World, dets: list[Any], pos_tol_m: float = 0.005,

@@ -372,6 +372,61 @@ def scale_metrics(sizes: list[int], seeds: list[int], progress: Progress, *,
     return out
 
 
+HARD_OBJECTS: list[dict[str, Any]] = [
+    {"name": "glass", "kind": "cup", "color": [0.7, 0.85, 0.95], "size": [0.065, 0.10]},
+    {"name": "white mug", "kind": "cup", "color": "white", "size": [0.08, 0.09]},
+    {"name": "grey can", "kind": "cylinder", "color": "gray", "size": [0.066, 0.12]},
+    {"name": "black box", "kind": "box", "color": "black", "size": [0.06, 0.09, 0.12]},
+    {"name": "sponge", "kind": "sponge", "color": "yellow", "size": [0.09, 0.06, 0.025]},
+    {"name": "grey sponge", "kind": "sponge", "color": "gray", "size": [0.08, 0.055, 0.03]},
+    {"name": "white bottle", "kind": "bottle", "color": "white", "size": [0.05, 0.16]},
+    {"name": "black block", "kind": "block", "color": "black", "size": 0.05},
+    {"name": "red block", "kind": "block", "color": "red", "size": 0.05},
+]
+"""Objects a saturation gate misses (pale, grey, black, glass-like) or that are thin, and a
+coloured block among them."""
+
+
+def hard_scene(seed: int, spacing_m: float = 0.13) -> SceneSpec:
+    """The hard objects at random spots and yaws on one table, centres spacing_m apart or more."""
+    rng = np.random.default_rng(seed)
+    spots: list[tuple[float, float]] = []
+    while len(spots) < len(HARD_OBJECTS):
+        x, y = float(rng.uniform(0.35, 0.72)), float(rng.uniform(-0.34, 0.34))
+        if all(math.hypot(x - a, y - b) > spacing_m for a, b in spots):
+            spots.append((x, y))
+    objects = [{**o, "on": "table", "at": [round(x, 3), round(y, 3)],
+                "yaw": round(float(rng.uniform(-80, 80)), 1)}
+               for o, (x, y) in zip(HARD_OBJECTS, spots, strict=True)]
+    return parse_scene({"surfaces": [TABLE], "objects": objects})
+
+
+def hard_metrics(seeds: list[int], progress: Progress) -> list[Metric]:
+    """Recall, kind and colour accuracy and position error on the hard objects' scenes, as
+    the rgbd mode sees them (the default cameras, fused)."""
+    truth_n = matched = right_kind = right_color = 0
+    pos_mm: list[float] = []
+    for seed in seeds:
+        with World(hard_scene(seed)) as world:
+            world.settle()
+            truth = world.state().objects
+            dets = RgbdPerception(world, config=RgbdConfig(seed=seed)).detect()
+            truth_n += len(truth)
+            for name, j in match(truth, dets):
+                obj = world.layout.objects[name]
+                matched += 1
+                right_kind += dets[j].kind == obj.kind
+                right_color += dets[j].color == obj.color_name
+                pos_mm.append(1000 * math.dist(dets[j].position, truth[name].position))
+        progress.advance()
+    p = {"scenes": len(seeds), "objects": len(HARD_OBJECTS)}
+    return [Metric("hard_recall", round(matched / max(truth_n, 1), 4), "ratio", p),
+            Metric("hard_kind_accuracy", round(right_kind / max(matched, 1), 4), "ratio", p),
+            Metric("hard_color_accuracy", round(right_color / max(matched, 1), 4), "ratio", p),
+            Metric("hard_position_error_mm_mean",
+                   round(statistics.fmean(pos_mm), 3) if pos_mm else math.nan, "mm", p)]
+
+
 TICK_OBJECTS = 16
 """Objects on the table in the real-time check (issue 16: two cameras, 16 objects, 5 Hz)."""
 TICK_TARGET_MS = 100.0
@@ -418,7 +473,8 @@ def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> li
 @suite("perception")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Recall, precision and pose errors of rgbd at 0, 1, 2 mm depth noise; tracker id switches;
-    the whole tick's time with two cameras and 16 objects; then the scores at 16 and 64
+    the hard objects' scores; the whole tick's time with two cameras and 16 objects; then
+    the scores at 16 and 64
     objects, with the tracker's and the scene graph's frame times."""
     n_scenes = 4 if opts.quick else 50
     noises = [0.0, 2.0] if opts.quick else [0.0, 1.0, 2.0]
@@ -428,6 +484,9 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     progress.start("tracking", frames)
     switches = id_switches(opts.seed + 1000, frames, progress)
     metrics.append(Metric("id_switches", float(switches), "count", {"frames": frames}))
+    hard_seeds = [opts.seed + 4000 + i for i in range(2 if opts.quick else 20)]
+    progress.start("hard objects", len(hard_seeds))
+    metrics += hard_metrics(hard_seeds, progress)
     tick_seeds = [opts.seed + 3000 + i for i in range(2 if opts.quick else SCALE_SCENES)]
     progress.start("tick", len(tick_seeds))
     metrics += tick_metrics(tick_seeds, progress)
