@@ -238,7 +238,8 @@ class CameraSpecEntry(_Model):
             raise ValueError("fx and fy must be positive")
         return v
 
-    def model_post_init(self, __context: Any) -> None:
+    @model_validator(mode="after")
+    def _posed(self) -> CameraSpecEntry:
         """A fixed camera needs a place or an eye and a target; a wrist camera needs neither."""
         if self.kind == "fixed":
             if self.place is None and (self.eye is None or self.target is None):
@@ -249,6 +250,7 @@ class CameraSpecEntry(_Model):
         elif self.place is not None or self.eye is not None or self.target is not None:
             raise ValueError("a wrist camera moves with the hand: it takes offset, not place, "
                              "eye or target")
+        return self
 
 
 DEFAULT_CAMERAS: tuple[CameraSpecEntry, ...] = (
