@@ -84,7 +84,8 @@ def test_rgbd_finds_every_block(worlds: dict[str, World], scene: str) -> None:
         assert d.color == w.layout.objects[name].color_name
         assert d.kind == "block"
         assert float(np.linalg.norm(np.subtract(d.position, truth[name].position))) < 0.005
-        # 320 x 240 frames: a pixel is 6-7 mm on the table, and a face's span a part of one short.
+        # Coarser frames than 640 x 480 (480 x 360, 320 x 240): a pixel is 4-7 mm on the
+        # table, and a face's span is a part of one short.
         assert all(abs(a - b) < 0.0075 for a, b in zip(d.size_m, truth[name].dims, strict=True))
     assert mode.last_pipeline_ms > 0 and mode.last_render_ms > 0
 

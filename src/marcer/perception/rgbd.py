@@ -595,7 +595,8 @@ class RgbdPerception(PerceptionMode):
     """
 
     default_rate_hz = 5.0
-    """Two 320 x 240 renders and the pipeline take about 0.15 s of CPU a frame."""
+    """The default cameras' renders (480 x 360 and 320 x 240) and the pipeline take about
+    0.2 s of CPU a frame."""
 
     def __init__(self, world: CameraSource, *, config: RgbdConfig | None = None,
                  rate_hz: float | None = None, cameras: list[CameraSpec] | None = None):

@@ -254,11 +254,14 @@ class CameraSpecEntry(_Model):
 
 
 DEFAULT_CAMERAS: tuple[CameraSpecEntry, ...] = (
-    CameraSpecEntry(name="person", place="person"),
+    # The person's camera sees the sides of stacks, where a coarse frame's rows cut the
+    # blocks' edges: at 320 x 240 the twins scene's stacking failed in closed loop.
+    CameraSpecEntry(name="person", place="person", resolution=(480, 360)),
     CameraSpecEntry(name="overhead", place="overhead"),
     CameraSpecEntry(name="wrist", kind="wrist"),
 )
-"""The set-up of a scene that declares no cameras: the person's side, overhead, and the wrist."""
+"""The set-up of a scene that declares no cameras: the person's side (480 x 360), overhead
+(320 x 240), and the wrist (320 x 240)."""
 
 
 class SceneSpec(_Model):
