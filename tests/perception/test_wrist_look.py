@@ -22,14 +22,19 @@ def test_looks_before_the_grasp_and_after_the_place() -> None:
     try:
         mode = system.perception
         assert isinstance(mode, RgbdPerception)
+        start = system.world.object_state("glass").position
         system.achieve(parse_goal("on(glass, left table)"))
         assert system.run_until_idle(120.0)
         assert system.outcome.error is None, system.outcome.reply
         assert len(mode.looks) >= 2 and all(d.camera == "wrist" for d in mode.looks)
         first, last = mode.looks[0], mode.looks[-1]
-        assert first.color == last.color == "white"
         truth = system.world.object_state("glass").position
-        assert math.dist(last.position, truth) < 0.008
+        # Both looks find the glass; a cup is grasped from the side, so the close views see
+        # part of it (a smaller footprint, 1-2 cm off), which fusion keeps out of the pose:
+        # the belief stays exact (a top-down look's refinement: test_cameras).
+        assert first.color == last.color == "white"
+        assert math.dist(first.position[:2], start[:2]) < 0.025
+        assert math.dist(last.position[:2], truth[:2]) < 0.025
         glass = system.graph.object("glass")
         assert glass.kind == "cup" and math.dist(glass.position, truth) < 0.005
     finally:
