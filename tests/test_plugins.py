@@ -14,7 +14,7 @@ from pydantic import ValidationError
 from marcer.cli import build_parser, main
 from marcer.config import ConfigError, Settings, load_settings
 from marcer.language.backends import rule_parser_for
-from marcer.language.llm import LlmRuleGenerator
+from marcer.language.llm import LlmBackend
 from marcer.language.rulegen import draft_rule
 from marcer.perception.base import PerceptionMode, create_mode
 from marcer.plugins import LANGUAGE_BACKENDS, PERCEPTION_MODES, SPEECH_BACKENDS
@@ -79,7 +79,7 @@ def test_every_language_backend_builds_a_rule_parser() -> None:
     with pytest.raises(ValueError, match="llm_base_url"):
         rule_parser_for(Settings(language="llm"))
     llm = rule_parser_for(Settings(language="llm", llm_base_url="http://127.0.0.1:9/v1"))
-    assert isinstance(llm, LlmRuleGenerator)  # built without a call to the server
+    assert isinstance(llm, LlmBackend)  # built without a call to the server
 
 
 def test_a_name_declared_once_is_accepted_wherever_names_are_read(sonar: str,

@@ -80,10 +80,10 @@ def respond(text: str, interpreter: Interpreter, ports: Ports, approval: bool = 
     reply, error = interp.reply, interp.error.code if interp.error else None
     if isinstance(intent, GoalIntent):
         ports.achieve(intent.goal, source="speech")
-        reply = "Okay."
+        reply = f"{intent.note} Okay." if intent.note else "Okay."
     elif isinstance(intent, ActionsIntent):
         ports.do(list(intent.actions), source="speech")
-        reply = "Okay."
+        reply = f"{intent.note} Okay." if intent.note else "Okay."
     elif isinstance(intent, StopIntent):
         ports.stop()
         reply = "Stopping."

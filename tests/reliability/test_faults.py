@@ -21,7 +21,7 @@ import pytest
 from marcer.errors import ErrorCode, sentence
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.interpreter import Interpreter
-from marcer.language.llm import LlmConfig, LlmRuleGenerator
+from marcer.language.llm import LlmBackend, LlmConfig
 from marcer.perception import PerceptionMode
 from marcer.planning.goals import parse_goal
 from marcer.scene.detection import Detection
@@ -253,7 +253,7 @@ RULE = "when the cheezit is in zone 1, move it to the top shelf"
 
 def test_hung_llm_server_times_out_falls_back_and_says_so_once(hung_server: str) -> None:
     graph = SceneGraph(load_scene(SCENES / "kitchen.yaml"))
-    gen = LlmRuleGenerator(LlmConfig(hung_server, samples=2, timeout_s=0.3, retries=1))
+    gen = LlmBackend(LlmConfig(hung_server, samples=2, timeout_s=0.3, retries=1))
     it = Interpreter(graph, rule_parser=gen)
     t0 = time.monotonic()
     first = it.interpret(RULE).intent

@@ -1,7 +1,8 @@
 """Language backends (declared in `marcer.plugins`): each builds a rule generator from Settings.
 
-`grammar` is offline and deterministic; `llm` asks an OpenAI-compatible server. Commands,
-queries and references stay with the grammar in both.
+`grammar` is offline and deterministic; `llm` sends every command through MARCER's three
+stages on an OpenAI-compatible server (stop, questions, rule edits and answers stay with the
+grammar), and falls back to the grammar when the server fails.
 """
 
 from __future__ import annotations
@@ -23,16 +24,16 @@ def grammar(settings: Settings) -> RuleParser:
 
 
 def llm(settings: Settings) -> RuleParser:
-    """MARCER's three LLM stages on the server the settings name."""
+    """MARCER's three LLM stages, for every command, on the server the settings name."""
     if not settings.llm_base_url:
         raise ValueError("the llm language backend needs llm_base_url (MARCER_LLM_BASE_URL)")
-    from marcer.language.llm import LlmConfig, LlmRuleGenerator
+    from marcer.language.llm import LlmBackend, LlmConfig
 
-    return LlmRuleGenerator(LlmConfig(settings.llm_base_url, settings.llm_model or "local"))
+    return LlmBackend(LlmConfig(settings.llm_base_url, settings.llm_model or "local"))
 
 
 def rule_parser_for(settings: Settings) -> RuleParser:
-    """The rule generator of the language backend the settings choose."""
+    """The Interpreter's parser of the language backend the settings choose."""
     factory = LANGUAGE_BACKENDS.load(settings.language)
     if not callable(factory):
         raise TypeError(f"language backend {settings.language!r}: "

@@ -15,6 +15,8 @@ class GoalIntent:
     """Make these literals true (task-planned)."""
 
     goal: Goal
+    note: str = ""
+    """Something the person must be told first (e.g. the LLM was unavailable)."""
 
     def to_json(self) -> dict[str, Any]:
         """{"type": "goal", "literals": [...]}"""
@@ -26,6 +28,8 @@ class ActionsIntent:
     """Do these primitive actions in order (pour, wipe, wave, ready, hand)."""
 
     actions: tuple[Action, ...]
+    note: str = ""
+    """Something the person must be told first (e.g. the LLM was unavailable)."""
 
     def to_json(self) -> dict[str, Any]:
         """{"type": "actions", "actions": [["pick", "bottle"], ...]}"""

@@ -22,7 +22,6 @@ from marcer.language.intents import (
     GoalIntent,
     Intent,
     Interpretation,
-    RuleDraftIntent,
 )
 from marcer.language.lexicon import normalize, strip_wake_word
 from marcer.language.parser import CommandParser
@@ -48,8 +47,10 @@ _NEW_SENTENCE = frozenset({"when", "whenever", "if", "every", "in", "after", "at
 _CHOICE_LEAD = re.compile(r"^(?:i mean |i meant |i said |no |sorry |oh |um |the one |it is |"
                           r"that is |on |in |onto |to |put it on |put it in )+")
 
-RuleParser = Callable[[str, str, SceneGraph, Resolver], RuleDraftIntent | None]
-"""(normalised text, original text, graph, resolver) → a rule draft, or None if not a rule."""
+RuleParser = Callable[[str, str, SceneGraph, Resolver], Intent | None]
+"""(normalised text, original text, graph, resolver) → the intent, or None to leave the text
+to the command parser. The grammar's (`draft_rule`) gives rule drafts only; the LLM
+backend's (`language.llm.LlmBackend`) reads every command."""
 
 
 @dataclass
@@ -70,7 +71,8 @@ class Interpreter:
         self.wake_word = wake_word
         self.context = Context()
         self.rule_parser = rule_parser
-        """Stage (a)-(c) rule generation; the grammar's by default, an LLM's when configured."""
+        """Stage (a)-(c) generation: the grammar's rules by default; with the LLM backend,
+        every command that is not an answer, a rule edit, a stop or a question."""
         self.pending: _Pending | None = None
         self.draft_pending = False
         """Set by the approval session while a draft waits for yes / no / feedback."""
@@ -126,9 +128,9 @@ class Interpreter:
             return admin
         resolver = Resolver(self.graph, self.context)
         if self.rule_parser is not None:
-            draft = self.rule_parser(text, raw, self.graph, resolver)
-            if draft is not None:
-                return draft
+            found = self.rule_parser(text, raw, self.graph, resolver)
+            if found is not None:
+                return found
         return CommandParser(resolver).parse(text)
 
     def _approval(self, text: str, raw: str) -> ApprovalIntent:

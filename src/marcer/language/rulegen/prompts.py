@@ -31,6 +31,8 @@ DESCRIPTION_SCHEMA: dict[str, Any] = {"type": "object",
                                       "required": ["description"]}
 
 _TRIGGER_EXAMPLES = [
+    ("put the mustard on the bottom shelf",
+     {"class": "none", "actions_text": "put the mustard on the bottom shelf"}),
     ("when the cheezit is in zone 1, move it to the top shelf",
      {"class": "zone", "where": "zone 1", "what": "cheezit", "category": None, "seconds": None,
       "actions_text": "move it to the top shelf"}),
@@ -43,7 +45,9 @@ _TRIGGER_EXAMPLES = [
     ("when the pringles has been on the left table for 5 minutes, put it in zone 2",
      {"class": "zone_time", "where": "left table", "what": "pringles", "seconds": 300,
       "actions_text": "put it in zone 2"}),
+    ("wave at me", {"class": "none", "actions_text": "wave at me"}),
 ]
+"""Stage (a)'s examples: each trigger class, and commands with none (they run at once)."""
 _PROGRAMS = {
     "zone": "def cheezit_to_top_shelf(self):\n    if self.check_condition('cheezit', 'zone 1'):\n"
             "        self.pick('cheezit')\n        self.place('top shelf')\n    self.done()\n",
@@ -51,8 +55,10 @@ _PROGRAMS = {
                  "        self.pick(obj)\n        self.place('top shelf')\n    self.done()\n",
     "time": "def glass_to_top_shelf(self):\n    self.pick('glass')\n    self.place('top shelf')\n"
             "    self.done()\n",
-    "none": "def wave_now(self):\n    self.wave()\n    self.done()\n",
+    "none": "def mustard_to_bottom_shelf(self):\n    self.pick('mustard')\n"
+            "    self.place('bottom shelf')\n    self.done()\n",
 }
+"""Stage (b)'s example program for each trigger class ("none": a command run at once)."""
 
 
 class ContextBuilder:
