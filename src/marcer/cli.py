@@ -273,6 +273,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         extra["model"] = args.model
     if args.hours is not None:
         extra["hours"] = args.hours
+    if args.limit is not None:
+        extra["limit"] = args.limit
+    if args.report:
+        extra["report"] = str(Path(args.report).resolve())
     return run_bench(args.suites, as_json=args.json, quick=args.quick, seed=args.seed,
                      extra=extra)
 
@@ -397,6 +401,9 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     bench.add_argument("--seed", type=int, default=0)
     bench.add_argument("--base-url", help="an OpenAI-compatible server for the llm backend")
     bench.add_argument("--model", help="the model name on that server")
+    bench.add_argument("--limit", type=int, help="language: score only N commands per corpus")
+    bench.add_argument("--report", metavar="FILE",
+                       help="language with --base-url: write every command's answer as JSON")
     bench.add_argument("--hours", type=float, help="simulated hours for the soak suite "
                        "(default 24; 1 with --quick)")
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
