@@ -49,7 +49,7 @@ _TRIGGER_EXAMPLES = [
 ]
 """Stage (a)'s examples: each trigger class, and commands with none (they run at once)."""
 _PROGRAMS = {
-    "zone": "def cheezit_to_top_shelf(self):\n    if self.check_condition('cheezit', 'zone 1'):\n"
+    "zone": "def cheezit_to_top_shelf(self):\n    if self.check_condition():\n"
             "        self.pick('cheezit')\n        self.place('top shelf')\n    self.done()\n",
     "zone_time": "def dish_area_to_top_shelf(self):\n    for obj in self.objects_in('dish area'):\n"
                  "        self.pick(obj)\n        self.place('top shelf')\n    self.done()\n",
@@ -93,9 +93,10 @@ class PromptBuilder:
         shots = "\n".join(f"Command: {u}\nJSON: {json.dumps(j)}" for u, j in _TRIGGER_EXAMPLES)
         return [{"role": "system", "content":
                  "You turn a person's request to a robot into a trigger-action rule. Trigger "
-                 "classes: none (now), time (after_s delay, every_s period or at HH:MM), zone "
-                 "(an object enters a zone, area or surface), zone_time (it stays there for "
-                 "seconds). Answer with JSON only.\n" + self.context},
+                 "classes: none (a command to do now, with no condition), time (after_s "
+                 "delay, every_s period or at HH:MM), zone (an object enters a zone, area or "
+                 "surface), zone_time (it stays there for seconds). Answer with JSON only.\n"
+                 + self.context},
                 {"role": "user", "content": f"{shots}\nCommand: {utterance}\nJSON:"}]
 
     def program(self, utterance: str, trigger: dict[str, Any]) -> list[dict[str, str]]:
@@ -105,7 +106,8 @@ class PromptBuilder:
                  "Write the rule as one Python function taking self. Use only if, for, and, "
                  "or, not, comparisons, string literals and these calls on self: "
                  f"{', '.join(sorted(API))}. Pick before place; after pour, place the container "
-                 "back. End with self.done(). Answer with JSON {\"source\": ...} only.\n"
+                 "back. End with self.done(). A rule with trigger none is done at once. "
+                 "Answer with JSON {\"source\": ...} only.\n"
                  + self.context + "\nExample:\n" + example},
                 {"role": "user", "content":
                  f"Rule: {utterance}\nTrigger: {json.dumps(trigger)}\nJSON:"}]
