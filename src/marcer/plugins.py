@@ -39,8 +39,8 @@ VOICE_ACTIVITY.declare("energy", "marcer.speech.vad:EnergyVad",
                        "energy over a running noise floor (no model)")
 
 LANGUAGE_BACKENDS = Plugins("language backend", default="grammar")
-"""Rule generators: each target takes the Settings and returns a `RuleParser`."""
+"""Language backends: each target takes the Settings and returns the Interpreter's `RuleParser`."""
 LANGUAGE_BACKENDS.declare("grammar", "marcer.language.backends:grammar",
                           "the built-in grammar (offline, deterministic)")
 LANGUAGE_BACKENDS.declare("llm", "marcer.language.backends:llm",
-                          "an OpenAI-compatible server (llm_base_url) drafts rules")
+                          "an OpenAI-compatible server (llm_base_url) reads every command")
