@@ -155,7 +155,9 @@ def parse_json(text: str) -> dict[str, Any] | None:
             depth += {"{": 1, "}": -1}.get(cleaned[i], 0)
             if depth == 0:
                 try:
-                    value = json.loads(cleaned[start:i + 1])
+                    # strict=False: raw newlines inside strings, as small models write
+                    # a program's lines, are read as the escapes they mean.
+                    value = json.loads(cleaned[start:i + 1], strict=False)
                 except json.JSONDecodeError:
                     break
                 return value if isinstance(value, dict) else None

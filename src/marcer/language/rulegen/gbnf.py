@@ -25,6 +25,11 @@ def _lit(text: str) -> str:
     return f'"{escaped}"'
 
 
+def _src(text: str) -> str:
+    """A GBNF literal for program text inside a JSON string: its newlines written `\\n`."""
+    return _lit(text.replace("\n", "\\n"))
+
+
 def _alts(names: list[str], wrap: str = "") -> str:
     """Alternatives, one per name, each written inside `wrap` quotes."""
     return " | ".join(_lit(f"{wrap}{n}{wrap}") for n in names)
@@ -72,21 +77,21 @@ def program_grammar(graph: SceneGraph, trigger_class: str) -> str:
     zone = trigger_class in ("zone", "zone_time")
     ind = "        " if zone else "    "
     rules = {
-        "root": _lit('{"source": "def ') + " fname " + _lit("(self):\n") + " body "
-                + _lit("    self.done()\n") + _lit('"}'),
+        "root": _src('{"source": "def ') + " fname " + _src("(self):\n") + " body "
+                + _src("    self.done()\n") + _src('"}'),
         "fname": "[a-z] [a-z_]{0,30}",
-        "body": (_lit("    if self.check_condition():\n") + " steps | loop") if zone
+        "body": (_src("    if self.check_condition():\n") + " steps | loop") if zone
                 else "steps",
         "steps": "step step? step?",
         "step": "carry | gesture",
-        "carry": _lit(f"{ind}self.pick('") + " obj " + _lit("')\n") + " use? "
-                 + _lit(f"{ind}self.place('") + " place " + _lit("')\n"),
-        "use": _lit(f"{ind}self.pour('") + " obj " + _lit("')\n") + " | "
-               + _lit(f"{ind}self.wipe('") + " place " + _lit("')\n"),
-        "gesture": " | ".join(_lit(f"{ind}self.{g}()\n") for g in ("wave", "ready")),
-        "loop": _lit("    for obj in self.objects_in('") + " place " + _lit("'):\n")
-                + " " + _lit("        self.pick(obj)\n") + " "
-                + _lit("        self.place('") + " place " + _lit("')\n"),
+        "carry": _src(f"{ind}self.pick('") + " obj " + _src("')\n") + " use? "
+                 + _src(f"{ind}self.place('") + " place " + _src("')\n"),
+        "use": _src(f"{ind}self.pour('") + " obj " + _src("')\n") + " | "
+               + _src(f"{ind}self.wipe('") + " place " + _src("')\n"),
+        "gesture": " | ".join(_src(f"{ind}self.{g}()\n") for g in ("wave", "ready")),
+        "loop": _src("    for obj in self.objects_in('") + " place " + _src("'):\n")
+                + " " + _src("        self.pick(obj)\n") + " "
+                + _src("        self.place('") + " place " + _src("')\n"),
         "obj": _alts(objects),
         "place": _alts(places + objects),
     }
