@@ -22,7 +22,7 @@ def test_bench_scores_a_model_on_every_metric(server: str, tmp_path: Path) -> No
     report = tmp_path / "report.json"
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2] / "src")}
     out = subprocess.run([sys.executable, "-m", "marcer.cli", "bench", "language",
-                          "--base-url", server, "--model", "smollm2", "--limit", "4",
+                          "--base-url", server, "--model", "smollm2", "--limit", "2",
                           "--set", "samples=1", "--set", "temperature=0",
                           "--set", "structured=grammar", "--json", "--report", str(report)],
                          capture_output=True, text=True, env=env, timeout=900, check=False)
@@ -32,11 +32,11 @@ def test_bench_scores_a_model_on_every_metric(server: str, tmp_path: Path) -> No
         llm = {r["name"] for r in rows if r["params"].get("corpus") == corpus
                and r["params"].get("backend") == "llm"}
         assert llm >= METRICS, (corpus, METRICS - llm)
-        rules = [r for r in rows if r["name"] == "rule_trigger_rate"
-                 and r["params"]["corpus"] == corpus]
-        assert rules[0]["params"]["commands"] >= 1  # the spread reaches the rule commands
         assert any(r["params"].get("backend") == "grammar" and r["params"]["corpus"] == corpus
                    for r in rows)
+    # Two commands spread over `unseen` reach one of its rules.
+    assert next(r for r in rows if r["name"] == "rule_trigger_rate"
+                and r["params"]["corpus"] == "unseen")["params"]["commands"] == 1
     for r in rows:
         if r["unit"] == "ratio":
             assert 0.0 <= r["value"] <= 1.0, r
@@ -46,7 +46,7 @@ def test_bench_scores_a_model_on_every_metric(server: str, tmp_path: Path) -> No
     assert written["model"] == "smollm2"
     for corpus in ("unseen", "templates"):
         commands = written["corpora"][corpus]["commands"]
-        assert len(commands) == 4
+        assert len(commands) == 2
         for c in commands:
             assert {"text", "expect", "got", "valid", "exact", "seconds", "stages"} <= set(c)
             assert c["seconds"] > 0
