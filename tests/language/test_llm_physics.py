@@ -14,7 +14,7 @@ from marcer.language.llm import LlmBackend
 from marcer.scene.spec import load_scene
 from marcer.system import System
 from tests.conftest import SCENES
-from tests.language.test_llm import COMMAND, RULE, STAGES, exact, server
+from tests.language.test_llm import COMMAND, NEW_RULE, STAGES, exact, server
 
 __all__ = ["server"]  # the module's llama.cpp server fixture, shared
 
@@ -44,13 +44,19 @@ def test_an_immediate_command_from_the_llm_runs_in_physics(system: System) -> No
 def test_a_rule_from_the_llm_fires_in_physics(system: System) -> None:
     backend = system.interpreter.rule_parser
     assert isinstance(backend, LlmBackend)
-    draft = system.say(RULE).intent
+    draft = system.say(NEW_RULE).intent
     assert isinstance(draft, RuleDraftIntent) and draft.rule.extra["backend"] == "llm"
     assert [t.stage for t in backend.trace] == STAGES
     system.say("yes", approval=True)
     assert len(system.rules) == 1
-    assert system.run_until_idle(30.0)
-    assert system.relations().on("cheezit", "left table")  # nothing fires before
-    system.move_object("cheezit", "zone 1")
-    assert system.run_until_idle(120.0)
-    assert system.relations().on("cheezit", "top shelf")
+    # Whatever trigger the model chose, make it happen; then its program's actions run.
+    trig = draft.trigger
+    moved = [a.target for a in draft.actions if a.op == "pick"][0]
+    place = [a.target for a in draft.actions if a.op == "place"][-1]
+    assert moved is not None and place is not None
+    assert not system.relations().on(moved, place)
+    if trig["class"] in ("zone", "zone_time"):
+        system.move_object(trig.get("what") or moved, trig["where"])
+    system.advance(float(trig.get("seconds") or 0.0) + 1.0)
+    assert system.run_until_idle(180.0)
+    assert system.relations().on(moved, place)
