@@ -104,8 +104,9 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
 
 def exact(url: str, **kw: object) -> LlmConfig:
     """The deterministic configuration: the scene's GBNF grammar, temperature 0, one sample."""
+    settings: dict[str, object] = {"max_tokens": 160, "timeout_s": 120.0, **kw}
     return LlmConfig(url, samples=1, temperature=0.0, structured=Structured.GRAMMAR,
-                     max_tokens=160, timeout_s=120.0, **kw)  # type: ignore[arg-type]
+                     **settings)  # type: ignore[arg-type]
 
 
 @pytest.fixture
