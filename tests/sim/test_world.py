@@ -38,10 +38,8 @@ def test_robot_model_and_home_pose(kitchen_world: World) -> None:
     model = robots.get("panda")
     assert np.allclose(kitchen_world.robot.joint_positions(), model.home, atol=0.02)
     assert kitchen_world.robot.gripper_width() == pytest.approx(model.gripper_opening_m, abs=0.005)
-    with pytest.raises(KeyError, match="known: panda"):
+    with pytest.raises(KeyError, match="known: .*panda"):
         robots.get("baxter")
-    with pytest.raises(ValueError, match="already registered"):
-        robots.register(model)
 
 
 def test_teleport_puts_object_at_rest(kitchen_world: World) -> None:

@@ -179,8 +179,8 @@ class Executor:
                 self._fail(FailureKind.TRACKING_ERROR, seg, detail=f"{err:.2f} rad")
 
     def _finger_contacts(self) -> frozenset[str]:
-        left = self.world.touching(self.robot.fingers[0])
-        right = self.world.touching(self.robot.fingers[1])
+        left = self.world.touching(self.robot.finger_links[0])
+        right = self.world.touching(self.robot.finger_links[1])
         return left & right
 
     def _check_contacts(self, seg: Segment) -> None:
@@ -213,8 +213,8 @@ class Executor:
             self._lost = 0
             return
         width = self.robot.gripper_width()
-        touching = (self.world.touching(self.robot.fingers[0])
-                    | self.world.touching(self.robot.fingers[1]))
+        touching = (self.world.touching(self.robot.finger_links[0])
+                    | self.world.touching(self.robot.finger_links[1]))
         self._lost = 0 if held in touching else self._lost + 1
         if width < self._hold_width - 0.01 or self._lost >= LOST_TICKS:
             # A pick's own code is GRASP_FAILED, a place's PLACE_FAILED.

@@ -93,9 +93,14 @@ class MotionPlanner:
         self.home = list(model.home)
         self.timeout_s = timeout_s
         self.stats = MotionStats()
-        self._n_dof = sum(1 for j in range(p.getNumJoints(scene.body, physicsClientId=scene.client))
-                          if p.getJointInfo(scene.body, j, physicsClientId=scene.client)[2]
-                          != p.JOINT_FIXED)
+        self.ik_seeds = [list(q) for q in model.ik_seeds]
+        self.n_arm = len(model.arm_joints)
+        movable = [j for j in range(p.getNumJoints(scene.body, physicsClientId=scene.client))
+                   if p.getJointInfo(scene.body, j, physicsClientId=scene.client)[2]
+                   != p.JOINT_FIXED]
+        self._n_dof = len(movable)
+        # IK answers one value per movable joint, in joint order: where the arm's are.
+        self._arm_in_ik = [movable.index(j) for j in scene.robot.arm]
 
     # -- IK ---------------------------------------------------------------------------
     def ik(self, pose: Transform, seeds: list[list[float]]) -> list[float] | None:
@@ -109,7 +114,7 @@ class MotionPlanner:
                     s.body, s.robot.ee, pose.position, pose.orientation,
                     jointDamping=[0.01] * self._n_dof, maxNumIterations=200,
                     residualThreshold=1e-6, physicsClientId=s.client)
-                q = list(sol[:7])
+                q = [sol[k] for k in self._arm_in_ik]
                 s.set_q(q)
                 if self._reached(pose):
                     break
@@ -127,18 +132,23 @@ class MotionPlanner:
                 and angle_between(ee.orientation, pose.orientation) < IK_ROT_TOL_RAD)
 
     def seeds_for(self, pose: Transform, near: list[float]) -> list[list[float]]:
-        """Rest poses to start IK from: the given one, then home turned toward the target."""
-        toward = list(self.home)
-        toward[0] = float(np.clip(math.atan2(pose.position[1], pose.position[0]),
-                                  self.limits.lower[0], self.limits.upper[0]))
-        bent = list(toward)
-        bent[1], bent[3] = 0.3, -1.8
-        return [list(near), toward, bent]
+        """Rest poses to start IK from: the given one, then home and the profile's seeds
+        turned toward the target (the first joint turns the arm about its base)."""
+        base = self.scene.robot.model.base_xyz
+        yaw = float(np.clip(math.atan2(pose.position[1] - base[1], pose.position[0] - base[0])
+                            - self.scene.robot.model.base_yaw_rad,
+                            self.limits.lower[0], self.limits.upper[0]))
+        out = [list(near)]
+        for rest in (self.home, *self.ik_seeds):
+            out.append([yaw, *rest[1:]])
+        return out
 
     def more_seeds(self, pose: Transform) -> list[list[float]]:
         """Extra rest poses with the elbow swung to either side (other IK branches)."""
         out = []
-        base = math.atan2(pose.position[1], pose.position[0])
+        model = self.scene.robot.model
+        base = math.atan2(pose.position[1] - model.base_xyz[1],
+                          pose.position[0] - model.base_xyz[0]) - model.base_yaw_rad
         for swing in (0.9, -0.9):
             q = list(self.home)
             q[0] = float(np.clip(base - swing * 0.6, self.limits.lower[0], self.limits.upper[0]))
@@ -248,19 +258,20 @@ class MotionPlanner:
 
     def _rrt(self, q_start: list[float], q_goal: list[float],
              margin: float) -> list[list[float]] | None:
-        space = ob.RealVectorStateSpace(7)
-        bounds = ob.RealVectorBounds(7)
-        for i in range(7):
+        n = self.n_arm
+        space = ob.RealVectorStateSpace(n)
+        bounds = ob.RealVectorBounds(n)
+        for i in range(n):
             bounds.setLow(i, self.limits.lower[i])
             bounds.setHigh(i, self.limits.upper[i])
         space.setBounds(bounds)
         ss = og.SimpleSetup(space)
         scene = self.scene
         ss.setStateValidityChecker(
-            lambda st: scene.valid([st[i] for i in range(7)], margin_m=margin))
+            lambda st: scene.valid([st[i] for i in range(n)], margin_m=margin))
         ss.getSpaceInformation().setStateValidityCheckingResolution(0.005)
         start, goal = space.allocState(), space.allocState()
-        for i in range(7):
+        for i in range(n):
             start[i], goal[i] = q_start[i], q_goal[i]
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
@@ -273,7 +284,7 @@ class MotionPlanner:
         simplifier.reduceVertices(path)
         simplifier.partialShortcutPath(path)
         simplifier.reduceVertices(path)
-        return [[path.getState(k)[i] for i in range(7)] for k in range(path.getStateCount())]
+        return [[path.getState(k)[i] for i in range(n)] for k in range(path.getStateCount())]
 
     def dense_ok(self, path: list[list[float]], margin_m: float = MARGIN_M, **ignore: set[int],
                  ) -> bool:

@@ -24,15 +24,30 @@ MARGIN_M = 0.005
 AWAY_Z_M = -10.0
 """Where unseen objects are parked in the planning copy."""
 
-# Non-adjacent link pairs that can meet: the hand, fingers and wrist against the
-# shoulder and upper arm. Adjacent pairs always touch in the model and are never checked.
-_SELF_PAIRS: tuple[tuple[int, int], ...] = tuple(
-    (a, b) for a in (5, 6, 8, 9, 10) for b in (-1, 0, 1, 2) if a - b > 2)
-_ARM_LINKS_FOR_HELD: tuple[int, ...] = (-1, 0, 1, 2, 3, 4, 5)
-# Rows of the link-box arrays (base at row 0) for the pairs above, for vectorised culling.
-_SELF_A = np.array([a + 1 for a, _ in _SELF_PAIRS])
-_SELF_B = np.array([b + 1 for _, b in _SELF_PAIRS])
-_HELD_ROWS = np.array([link + 1 for link in _ARM_LINKS_FOR_HELD])
+def collision_links(body: int, client: int) -> list[int]:
+    """The robot's links that have collision geometry, base (-1) first."""
+    n = p.getNumJoints(body, physicsClientId=client)
+    return [link for link in range(-1, n)
+            if p.getCollisionShapeData(body, link, physicsClientId=client)]
+
+
+def self_collision_pairs(body: int, client: int,
+                         ignore: set[frozenset[int]]) -> list[tuple[int, int]]:
+    """Link pairs checked for self-collision: every pair of links with geometry except
+    neighbours (a link and its nearest ancestor with geometry always touch in the model)
+    and the pairs a profile ignores."""
+    links = collision_links(body, client)
+    solid = set(links)
+    near: set[frozenset[int]] = set()
+    for link in links:
+        parent = link
+        while parent != -1:
+            parent = p.getJointInfo(body, parent, physicsClientId=client)[16]
+            if parent in solid:
+                near.add(frozenset((link, parent)))
+                break
+    return [(a, b) for i, a in enumerate(links) for b in links[i + 1:]
+            if frozenset((a, b)) not in near and frozenset((a, b)) not in ignore]
 
 
 @dataclass(frozen=True)
@@ -64,8 +79,18 @@ class PlanningScene:
         self.floor = next(b for b, n in self.world.labels.items() if n == "floor")
         # Objects never simulated here: gravity off so nothing could drift even if stepped.
         p.setGravity(0, 0, 0, physicsClientId=self.client)
-        # Links with geometry, base (-1) first, so that link l sits at row l + 1.
-        self._links = list(range(-1, self.robot.fingers[-1] + 1))
+        # Links with geometry, base (-1) first; rows of the link-box arrays follow this list.
+        self._links = collision_links(self.body, self.client)
+        row = {link: i for i, link in enumerate(self._links)}
+        ignore = {frozenset((self.robot.link_index[a], self.robot.link_index[b]))
+                  for a, b in self.robot.model.ignore_pairs}
+        self.self_pairs = self_collision_pairs(self.body, self.client, ignore)
+        """Non-adjacent link pairs that must not touch."""
+        # The held object may not touch the arm below the wrist (the hand holds it).
+        self.held_links = [link for link in self._links if link < self.robot.arm[-1]]
+        self._self_a = np.array([row[a] for a, _ in self.self_pairs], dtype=int)
+        self._self_b = np.array([row[b] for _, b in self.self_pairs], dtype=int)
+        self._held_rows = np.array([row[link] for link in self.held_links], dtype=int)
         self._box_cache: dict[int, np.ndarray] = {}
         self._obstacle_cache: dict[tuple[int | None, frozenset[int]],
                                    tuple[list[int], np.ndarray, np.ndarray]] = {}
@@ -95,8 +120,9 @@ class PlanningScene:
         p.resetJointStatesMultiDof(self.body, self.robot.arm, targetValues=[[v] for v in q],
                                    physicsClientId=self.client)
         if width_m is not None:
-            for f in self.robot.fingers:
-                p.resetJointState(self.body, f, width_m / 2, physicsClientId=self.client)
+            for f, v in zip(self.robot.fingers, self.robot.model.gripper_positions(width_m),
+                            strict=True):
+                p.resetJointState(self.body, f, v, physicsClientId=self.client)
         if self.attached is not None:
             pose = self.ee_pose().compose(self.attached.ee_T_obj)
             self._held_pose = pose
@@ -201,9 +227,10 @@ class PlanningScene:
             if p.getClosestPoints(self.body, bodies[oi], margin_m,
                                   linkIndexA=self._links[li], physicsClientId=cid):
                 return False
-        meet = np.all((lo[_SELF_A] <= hi[_SELF_B]) & (lo[_SELF_B] <= hi[_SELF_A]), axis=1)
+        sa, sb = self._self_a, self._self_b
+        meet = np.all((lo[sa] <= hi[sb]) & (lo[sb] <= hi[sa]), axis=1)
         for k in np.nonzero(meet)[0]:
-            a, b = _SELF_PAIRS[k]
+            a, b = self.self_pairs[k]
             if p.getClosestPoints(self.body, self.body, 0.0, linkIndexA=a, linkIndexB=b,
                                   physicsClientId=cid):
                 return False
@@ -216,10 +243,10 @@ class PlanningScene:
         for oi in np.nonzero(near_held)[0]:
             if p.getClosestPoints(held, bodies[oi], margin_m, physicsClientId=cid):
                 return False
-        rows = _HELD_ROWS
+        rows = self._held_rows
         meet = np.all((hlo <= hi[rows]) & (lo[rows] <= hhi), axis=1)
         return not any(p.getClosestPoints(held, self.body, 0.0,
-                                          linkIndexB=_ARM_LINKS_FOR_HELD[k], physicsClientId=cid)
+                                          linkIndexB=self.held_links[k], physicsClientId=cid)
                        for k in np.nonzero(meet)[0])
 
     def _link_boxes(self) -> tuple[np.ndarray, np.ndarray]:
@@ -253,7 +280,7 @@ class PlanningScene:
         for body in self.obstacles(ignore_robot):
             if p.getClosestPoints(self.body, body, margin_m, physicsClientId=cid):
                 return False
-        for a, b in _SELF_PAIRS:
+        for a, b in self.self_pairs:
             if p.getClosestPoints(self.body, self.body, 0.0, linkIndexA=a, linkIndexB=b,
                                   physicsClientId=cid):
                 return False
@@ -265,7 +292,7 @@ class PlanningScene:
                 return False
         return not any(p.getClosestPoints(held, self.body, 0.0, linkIndexB=link,
                                           physicsClientId=cid)
-                       for link in _ARM_LINKS_FOR_HELD)
+                       for link in self.held_links)
 
     def colliding(self, q: list[float] | tuple[float, ...], *, margin_m: float = MARGIN_M,
                   ignore_robot: set[int] = frozenset(),  # type: ignore[assignment]
@@ -276,7 +303,7 @@ class PlanningScene:
         out = {labels.get(b, "?") for b in self.obstacles(ignore_robot)
                if p.getClosestPoints(self.body, b, margin_m, physicsClientId=cid)}
         if any(p.getClosestPoints(self.body, self.body, 0.0, linkIndexA=a, linkIndexB=b,
-                                  physicsClientId=cid) for a, b in _SELF_PAIRS):
+                                  physicsClientId=cid) for a, b in self.self_pairs):
             out.add("itself")
         if self.attached is not None:
             held = self.object_body(self.attached.name)

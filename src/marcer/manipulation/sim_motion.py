@@ -110,8 +110,8 @@ class SimMotion:
 
     def holding(self) -> str | None:
         """What both fingers touch: the hand's own sense of what it holds."""
-        both = self.world.touching(self.world.robot.fingers[0]) & \
-            self.world.touching(self.world.robot.fingers[1])
+        both = self.world.touching(self.world.robot.finger_links[0]) & \
+            self.world.touching(self.world.robot.finger_links[1])
         return min(both) if both else None
 
     def progress(self) -> float:

@@ -357,6 +357,8 @@ def checked_layout(spec: SceneSpec, file: str = "<scene>") -> Layout:
         model = robots.get(spec.robot)
     except KeyError as exc:
         raise SceneError(str(exc.args[0]), file=file, field="robot") from None
+    except robots.RobotProfileError as exc:
+        raise SceneError(str(exc), file=file, field="robot") from None
     return check_scene(spec, RobotFit(model.reach_m, model.gripper_opening_m), file=file)
 
 
@@ -391,4 +393,20 @@ def load_scene(path: str | Path) -> SceneSpec:
         where = f"line {mark.line + 1}" if mark else ""
         raise SceneError(f"not valid YAML: {getattr(exc, 'problem', exc)}", file=str(path),
                          entry=where) from None
+    if isinstance(raw, dict) and isinstance(raw.get("robot"), str):
+        from marcer import robots
+
+        # A profile path is read relative to the scene file (else the robots folder).
+        raw["robot"] = str(robots.profile_path(raw["robot"], near=path.parent.resolve())) \
+            if raw["robot"].endswith((".yaml", ".yml")) else raw["robot"]
     return parse_scene(raw, file=str(path))
+
+
+def with_robot(spec: SceneSpec, robot: str | None, file: str = "<scene>") -> SceneSpec:
+    """The same scene on another robot (a profile key or path; None keeps the scene's),
+    checked again: reach and gripper opening differ between robots."""
+    if robot is None or robot == spec.robot:
+        return spec
+    other = spec.model_copy(update={"robot": robot})
+    checked_layout(other, file=file)
+    return other

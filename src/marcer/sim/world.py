@@ -49,25 +49,32 @@ class Robot:
 
     def __init__(self, client: int, model: robots.RobotModel):
         self.client, self.model = client, model
-        self.body = p.loadURDF(model.urdf, [0, 0, 0], useFixedBase=True,
-                               flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        base_orn = p.getQuaternionFromEuler([0, 0, model.base_yaw_rad])
+        self.body = p.loadURDF(str(robots.resolved_urdf(model)), list(model.base_xyz), base_orn,
+                               useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE,
+                               physicsClientId=client)
         by_name = {}
-        self.link_index: dict[str, int] = {"base": -1}
+        self.link_index: dict[str, int] = {}
         for j in range(p.getNumJoints(self.body, physicsClientId=client)):
             info = p.getJointInfo(self.body, j, physicsClientId=client)
             by_name[info[1].decode()] = j
             self.link_index[info[12].decode()] = j
+        self.link_index[p.getBodyInfo(self.body, physicsClientId=client)[0].decode()] = -1
         self.arm = [by_name[n] for n in model.arm_joints]
         self.fingers = [by_name[n] for n in model.gripper_joints]
+        """Gripper joints (all driven together, mimic joints included)."""
+        self.finger_links = [self.link_index[n] for n in model.finger_links]
+        """The two links whose contacts tell what the hand holds."""
         self.ee = self.link_index[model.ee_link]
-        for f in self.fingers:
+        for f in self.finger_links:
             p.changeDynamics(self.body, f, lateralFriction=1.0, spinningFriction=0.02,
                              frictionAnchor=True, physicsClientId=client)
-        # Keep the two fingers symmetric, as the real gripper's mechanism does.
-        gear = p.createConstraint(self.body, self.fingers[0], self.body, self.fingers[1],
-                                  p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
-                                  physicsClientId=client)
-        p.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50, physicsClientId=client)
+        if len(self.fingers) == 2:
+            # Keep two fingers symmetric, as a parallel gripper's mechanism does.
+            gear = p.createConstraint(self.body, self.fingers[0], self.body, self.fingers[1],
+                                      p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
+                                      physicsClientId=client)
+            p.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50, physicsClientId=client)
         self.reset(model.home, model.gripper_opening_m)
 
     def reset(self, q: tuple[float, ...] | list[float], width_m: float | None = None) -> None:
@@ -76,8 +83,8 @@ class Robot:
             p.resetJointState(self.body, j, v, physicsClientId=self.client)
         self.command_arm(list(q))
         if width_m is not None:
-            for f in self.fingers:
-                p.resetJointState(self.body, f, width_m / 2, physicsClientId=self.client)
+            for f, v in zip(self.fingers, self.model.gripper_positions(width_m), strict=True):
+                p.resetJointState(self.body, f, v, physicsClientId=self.client)
             self.command_gripper(width_m)
 
     def joint_positions(self) -> list[float]:
@@ -98,15 +105,15 @@ class Robot:
     def command_gripper(self, width_m: float, force_n: float | None = None) -> None:
         """Drive the fingers toward an opening with bounded force (grasps hold by friction)."""
         force = self.model.finger_force_n if force_n is None else force_n
-        half = max(0.0, min(width_m, self.model.gripper_opening_m)) / 2
         p.setJointMotorControlArray(self.body, self.fingers, p.POSITION_CONTROL,
-                                    targetPositions=[half, half], forces=[force, force],
+                                    targetPositions=self.model.gripper_positions(width_m),
+                                    forces=[force] * len(self.fingers),
                                     physicsClientId=self.client)
 
     def gripper_width(self) -> float:
         """Current distance between the fingers (m)."""
         states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
-        return float(sum(s[0] for s in states))
+        return float(self.model.gripper_width([s[0] for s in states]))
 
     def ee_pose(self) -> Pose:
         """The grasp point's pose in the world frame."""
@@ -295,8 +302,9 @@ class World:
 
     def state(self) -> WorldState:
         """A snapshot of every object and the gripper, for relations and expectations."""
-        gripper = GripperState(self.touching(self.robot.fingers[0]),
-                               self.touching(self.robot.fingers[1]), self.robot.gripper_width())
+        left, right = self.robot.finger_links
+        gripper = GripperState(self.touching(left), self.touching(right),
+                               self.robot.gripper_width())
         return WorldState(self.time_s, {n: self.object_state(n) for n in self.objects}, gripper)
 
     def teleport(self, name: str, position: tuple[float, float, float],

@@ -84,7 +84,8 @@ class PlanPreview:
 
     def _cfg(self, q: np.ndarray, width_m: float) -> np.ndarray:
         arm = dict(zip(self.model.arm_joints, q, strict=False))
-        fingers = dict.fromkeys(self.model.gripper_joints, width_m / 2)
+        fingers = dict(zip(self.model.gripper_joints, self.model.gripper_positions(width_m),
+                           strict=True))
         return np.array([arm.get(n, fingers.get(n, 0.0)) for n in self._names])
 
     def _ee_path(self, tl: Timeline) -> np.ndarray:

@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pybullet as p
-import pybullet_data
 import viser
 import yourdfpy
 from viser.extras import ViserUrdf
@@ -37,18 +36,13 @@ ZoneResized = Callable[[str, float, float], None]
 
 
 def urdf_path(model: robots.RobotModel) -> Path:
-    """The robot's URDF file inside pybullet_data."""
-    return Path(pybullet_data.getDataPath()) / model.urdf
+    """The robot's URDF as the simulator loads it (meshes at absolute paths, the TCP link)."""
+    return robots.resolved_urdf(model)
 
 
 def load_urdf(model: robots.RobotModel) -> yourdfpy.URDF:
-    """Load a robot URDF with its meshes, resolving `package://` against the URDF's folder."""
-    path = urdf_path(model)
-
-    def resolve(fname: str) -> str:
-        return str(path.parent / fname.removeprefix("package://"))
-
-    return yourdfpy.URDF.load(str(path), filename_handler=resolve)
+    """Load a robot URDF with its meshes (already absolute, so the file names are kept)."""
+    return yourdfpy.URDF.load(str(urdf_path(model)), filename_handler=lambda fname: fname)
 
 
 def _wxyz(xyzw: tuple[float, ...] | list[float]) -> tuple[float, float, float, float]:

@@ -1,0 +1,32 @@
+# UFactory xArm6 with the xArm gripper (pybullet_data/xarm/xarm6_with_gripper.urdf).
+# Schema: docs/robot-profiles.md.
+name: xarm6
+urdf: xarm/xarm6_with_gripper.urdf
+base: {xyz: [0, 0, 0], yaw_deg: 0}
+arm:
+  joints: [joint1, joint2, joint3, joint4, joint5, joint6]
+  # Joint limits and efforts come from the URDF; the speeds are UFactory's 180 deg/s.
+  velocity_limits: [3.14, 3.14, 3.14, 3.14, 3.14, 3.14]
+  # Not from a datasheet: a conservative bound for the ROS path's time parameterisation.
+  acceleration_limits: [10.0, 10.0, 10.0, 10.0, 10.0, 10.0]
+gripper:
+  # A four-bar linkage: the drive joint and its five mimic joints are driven together.
+  joints: [drive_joint, left_finger_joint, left_inner_knuckle_joint, right_outer_knuckle_joint,
+           right_finger_joint, right_inner_knuckle_joint]
+  open: [0, 0, 0, 0, 0, 0]
+  # Measured: the pads meet at 0.81 rad; the opening is nearly linear in the angle
+  # (8.3 cm at 0, within 2 mm of linear in between).
+  closed: [0.81, 0.81, 0.81, 0.81, 0.81, 0.81]
+  max_opening_m: 0.083
+  force_n: 3.0
+  finger_links: [left_finger, right_finger]
+tcp:
+  # 12 mm above the open fingertips (as the Panda's grasp point), on the gripper's axis.
+  link: xarm_gripper_base_link
+  xyz: [0, 0, 0.153]
+  approach_axis: [0, 0, 1]
+  closing_axis: [0, 1, 0]
+ready: [0.0, -0.4, -1.0, 0.0, 1.4, 0.0]
+reach_m: 0.7
+ignore_collisions:
+  - [left_finger, right_finger]
