@@ -28,5 +28,11 @@ tcp:
   closing_axis: [0, 1, 0]
 ready: [0.0, -0.4, -1.0, 0.0, 1.4, 0.0]
 reach_m: 0.7
+# The pads may meet; the linkage's bars touch their neighbours by design
+# (found by `marcer robot check xarm6 --suggest-ignore 300`).
 ignore_collisions:
   - [left_finger, right_finger]
+  - [left_outer_knuckle, left_inner_knuckle]
+  - [left_finger, left_inner_knuckle]
+  - [right_outer_knuckle, right_inner_knuckle]
+  - [right_finger, right_inner_knuckle]

@@ -100,17 +100,28 @@ def _scenario_settings(args: argparse.Namespace) -> Settings:
     return load_settings().merged(**_overrides(args))
 
 
+def _on_robot(scenario: Any, robot: str | None) -> Any:
+    """The scenario with its scene moved onto --robot (a SceneError if the scene no longer fits)."""
+    import dataclasses
+
+    from marcer.scene.spec import with_robot
+
+    return dataclasses.replace(scenario, scene=with_robot(scenario.scene, robot,
+                                                          file=f"--robot {robot}"))
+
+
 def cmd_scenario_run(args: argparse.Namespace) -> int:
     """Run scenario files; exit 0 if all pass, 1 if an expectation failed, 2 if unusable."""
     from marcer.scenario.report import print_result
     from marcer.scenario.runner import Runner
     from marcer.scenario.spec import ScenarioError, load_scenario
+    from marcer.scene.spec import SceneError
 
     worst = EXIT_OK
     for path in args.files:
         try:
-            scenario = load_scenario(path)
-        except ScenarioError as exc:
+            scenario = _on_robot(load_scenario(path), args.robot)
+        except (ScenarioError, SceneError) as exc:
             err.print(f"[red]cannot run[/red] {exc}", highlight=False)
             if args.json:
                 _print_json({"scenario": path, "passed": False, "error": str(exc)})
@@ -132,10 +143,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     from marcer.scenario.report import print_result
     from marcer.scenario.runner import Runner
     from marcer.scenario.spec import ScenarioError, inline_scenario
+    from marcer.scene.spec import SceneError
 
     try:
-        scenario = inline_scenario(args.scene, args.commands)
-    except ScenarioError as exc:
+        scenario = _on_robot(inline_scenario(args.scene, args.commands), args.robot)
+    except (ScenarioError, SceneError) as exc:
         err.print(f"[red]cannot run[/red] {exc}", highlight=False)
         return EXIT_UNUSABLE
     result = Runner(scenario, _scenario_settings(args), overrides=_overrides(args)).run()
@@ -148,10 +160,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_demo(args: argparse.Namespace) -> int:
     """Run the whole system with the browser interface, paced to wall time."""
-    from marcer.scene.spec import load_scene
+    from marcer.scene.spec import load_scene, with_robot
     from marcer.ui.web import serve
 
-    spec = load_scene(args.scene)
+    spec = with_robot(load_scene(args.scene), args.robot, file=f"--robot {args.robot}")
     settings = _scenario_settings(args)
     if args.log_file is None:
         _demo_log(settings, args.log_level)
@@ -273,8 +285,30 @@ def cmd_bench(args: argparse.Namespace) -> int:
         extra["model"] = args.model
     if args.hours is not None:
         extra["hours"] = args.hours
+    if args.robot:
+        extra["robot"] = args.robot
     return run_bench(args.suites, as_json=args.json, quick=args.quick, seed=args.seed,
                      extra=extra)
+
+
+def cmd_robot_check(args: argparse.Namespace) -> int:
+    """Check a robot profile: names, ready pose, reach; exit 0 if it passed, 1 if not."""
+    from marcer.manipulation import robot_check
+    from marcer.robots import RobotProfileError
+
+    try:
+        report = robot_check.check(args.profile, suggest=args.suggest_ignore)
+    except (KeyError, RobotProfileError) as exc:
+        msg = str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)
+        err.print(f"[red]cannot check[/red] {msg}", highlight=False, soft_wrap=True)
+        if args.json:
+            _print_json({"profile": args.profile, "ok": False, "error": msg})
+        return EXIT_UNUSABLE
+    if args.json:
+        _print_json(robot_check.as_dict(report))
+    else:
+        robot_check.print_report(report)
+    return EXIT_OK if report.ok else EXIT_FAILED
 
 
 def cmd_listen(args: argparse.Namespace) -> int:
@@ -290,6 +324,8 @@ def cmd_say_test(args: argparse.Namespace) -> int:
 
     return say_test(args)
 
+
+ROBOT_HELP = "a robot profile key (robots/<key>.yaml) or file, instead of the scene's robot"
 
 # Importing the rule stack costs more than the rest of `marcer --help`: other commands list
 # `rules` by this help alone (kept equal to marcer.rules.commands' own, which a test checks).
@@ -325,6 +361,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                        help=PERCEPTION_MODES.help())
         p.add_argument("--language", choices=LANGUAGE_BACKENDS.names(),
                        help=LANGUAGE_BACKENDS.help())
+        p.add_argument("--robot", help=ROBOT_HELP)
         add_log_options(p, top=False)
 
     scenario = sub.add_parser("scenario", help="run scenario files").add_subparsers(
@@ -401,7 +438,18 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                        "(default 24; 1 with --quick)")
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
+    bench.add_argument("--robot", help=ROBOT_HELP + " (the manipulation suite)")
     bench.set_defaults(func=cmd_bench)
+
+    robot = sub.add_parser("robot", help="check robot profiles").add_subparsers(
+        dest="robot_command", required=True)
+    rcheck = robot.add_parser("check", help="load a profile: joints and links, ready pose, "
+                              "IK over a grid of table points")
+    rcheck.add_argument("profile", help="a profile key (robots/<key>.yaml) or a profile file")
+    rcheck.add_argument("--suggest-ignore", type=int, default=0, metavar="N",
+                        help="also sample N random poses and suggest link pairs to ignore")
+    rcheck.add_argument("--json", action="store_true")
+    rcheck.set_defaults(func=cmd_robot_check)
 
     if command in (None, "rules"):
         from marcer.rules.commands import add_parser as add_rules_parser

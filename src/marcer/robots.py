@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import pybullet_data
-from scipy.spatial.transform import Rotation
 import numpy as np
+import pybullet_data
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from scipy.spatial.transform import Rotation
 
 from marcer.yamlio import load_yaml
 
@@ -207,11 +207,16 @@ def urdf_joints(path: Path) -> dict[str, dict[str, Any]]:
     out = {}
     for j in ET.parse(path).getroot().findall("joint"):
         lim = j.find("limit")
-        get = (lambda k, d: float(lim.get(k, d))) if lim is not None else (lambda k, d: d)
+        attrs = dict(lim.attrib) if lim is not None else {}
+        parent, child = j.find("parent"), j.find("child")
         out[j.get("name", "")] = {
-            "type": j.get("type"), "lower": get("lower", -math.pi), "upper": get("upper", math.pi),
-            "effort": get("effort", 100.0), "velocity": get("velocity", 1.0),
-            "parent": j.find("parent").get("link"), "child": j.find("child").get("link")}  # type: ignore[union-attr]
+            "type": j.get("type"),
+            "lower": float(attrs.get("lower", -math.pi)),
+            "upper": float(attrs.get("upper", math.pi)),
+            "effort": float(attrs.get("effort", 100.0)),
+            "velocity": float(attrs.get("velocity", 1.0)),
+            "parent": parent.get("link") if parent is not None else "",
+            "child": child.get("link") if child is not None else ""}
     return out
 
 

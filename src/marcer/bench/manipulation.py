@@ -13,6 +13,7 @@ import random
 import statistics
 from typing import Any
 
+from marcer import robots
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.manipulation import Manipulator, Solution, TaskRequest, TaskRun
 from marcer.manipulation.verify import planned_penetration_mm
@@ -22,11 +23,17 @@ from marcer.sim.world import World
 
 SCENES = 50
 QUICK_SCENES = 3
+MAX_SPOT_M = 0.75
+"""Farthest a block stands from the base (m), for a robot that reaches farther."""
+REACH_MARGIN_M = 0.05
+"""How far inside the robot's reach blocks stand: stacking needs room to turn the hand."""
 TABLE = {"name": "table", "kind": "table", "center": [0.55, 0.0], "size": [0.6, 0.9]}
 
 
-def random_block_scene(rng: random.Random, index: int) -> SceneSpec:
-    """A table with 3-8 blocks at random spots and yaws, some of them stacked."""
+def random_block_scene(rng: random.Random, index: int, robot: str = "panda") -> SceneSpec:
+    """A table with 3-8 blocks at random spots and yaws, some of them stacked, within the
+    robot's reach."""
+    reach = min(MAX_SPOT_M, robots.get(robot).reach_m - REACH_MARGIN_M)
     n = rng.randint(3, 8)
     colors = list(NAMED_COLORS)
     objects: list[dict[str, Any]] = []
@@ -42,21 +49,22 @@ def random_block_scene(rng: random.Random, index: int) -> SceneSpec:
             clear_tops.remove(base)
             obj["on"] = base
         else:
-            xy = _spot(rng, spots)
+            xy = _spot(rng, spots, reach)
             if xy is None:
                 break
             spots.append(xy)
             obj["on"], obj["at"] = "table", [round(xy[0], 3), round(xy[1], 3)]
         clear_tops.append(name)
         objects.append(obj)
-    raw = {"name": f"blocks-{index}", "surfaces": [TABLE], "objects": objects}
+    raw = {"name": f"blocks-{index}", "robot": robot, "surfaces": [TABLE], "objects": objects}
     return parse_scene(raw, file=f"<random scene {index}>")
 
 
-def _spot(rng: random.Random, taken: list[tuple[float, float]]) -> tuple[float, float] | None:
+def _spot(rng: random.Random, taken: list[tuple[float, float]],
+          reach_m: float) -> tuple[float, float] | None:
     for _ in range(200):
         x, y = rng.uniform(0.35, 0.72), rng.uniform(-0.32, 0.32)
-        if math.hypot(x, y) < 0.75 and all(math.dist((x, y), t) > 0.11 for t in taken):
+        if math.hypot(x, y) < reach_m and all(math.dist((x, y), t) > 0.11 for t in taken):
             return (x, y)
     return None
 
@@ -164,14 +172,15 @@ CLUTTER = {
 }
 
 
-def clutter_free_moves(seed: int, n: int) -> tuple[list[float], list[bool]]:
+def clutter_free_moves(seed: int, n: int, robot: str = "panda",
+                       ) -> tuple[list[float], list[bool]]:
     """Plan free moves between random collision-free arm poses among tall boxes and a shelf.
 
     Block scenes are open enough that most free moves are a checked straight joint
     line; these problems make RRTConnect do the work. Returns the planning times of the
     moves that needed it, and whether each such move found a path.
     """
-    spec = parse_scene(CLUTTER, file="<clutter>")
+    spec = parse_scene({**CLUTTER, "robot": robot}, file="<clutter>")
     m = Manipulator(spec, seed=seed)
     rng = random.Random(seed)
     scene, motion = m.scene, m.motion
@@ -206,19 +215,20 @@ def _p95(values: list[float]) -> float:
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Run the suite; metric names as in spec/cli-json.md."""
     n = QUICK_SCENES if opts.quick else int(opts.extra.get("scenes", SCENES))
+    robot = str(opts.extra.get("robot", "panda"))
     tally = _Tally()
     progress.start("manipulation scenes", n)
     for i in range(n):
         rng = random.Random(opts.seed * 1000 + i)
-        run_scene(random_block_scene(rng, i), rng, tally, opts.seed)
+        run_scene(random_block_scene(rng, i, robot), rng, tally, opts.seed)
         progress.advance()
     n_moves = 5 if opts.quick else int(opts.extra.get("clutter_moves", 40))
-    clutter_s, clutter_ok = clutter_free_moves(opts.seed, n_moves)
-    params = {"scenes": n, "blocks": "3-8", "seed": opts.seed}
+    clutter_s, clutter_ok = clutter_free_moves(opts.seed, n_moves, robot)
+    params = {"scenes": n, "blocks": "3-8", "seed": opts.seed, "robot": robot}
     moves = {**params, "per": "free move", "moves": len(tally.free_moves),
              "needing_rrt": len(tally.rrt_moves)}
     hard = {"scene": "clutter", "per": "free move needing RRTConnect", "moves": n_moves,
-            "solved": sum(clutter_ok), "seed": opts.seed}
+            "solved": sum(clutter_ok), "seed": opts.seed, "robot": robot}
     return [
         Metric("pick_place_success_rate", rate(tally.pick_place), "ratio", params),
         Metric("stack_success_rate", rate(tally.stack), "ratio", params),
