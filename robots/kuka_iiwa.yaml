@@ -2,7 +2,8 @@
 # beside this file combines the two. Schema: docs/robot-profiles.md.
 name: kuka_iiwa
 urdf: kuka_iiwa_wsg50.urdf
-base: {xyz: [0, 0, 0], yaw_deg: 0}
+# Set 12 cm back: the tall arm cannot point its hand down at table points nearer than ~0.45 m.
+base: {xyz: [-0.12, 0, 0], yaw_deg: 0}
 arm:
   joints: [lbr_iiwa_joint_1, lbr_iiwa_joint_2, lbr_iiwa_joint_3, lbr_iiwa_joint_4,
            lbr_iiwa_joint_5, lbr_iiwa_joint_6, lbr_iiwa_joint_7]
@@ -26,6 +27,7 @@ tcp:
 ready: [0.0, 0.5, 0.0, -1.6, 0.0, 1.0, 0.0]
 ik_seeds:
   - [0.0, 0.9, 0.0, -1.0, 0.0, 1.2, 0.0]
-reach_m: 0.8
+# Measured from the world origin (the scene's frame), not from the base.
+reach_m: 0.75
 ignore_collisions:
   - [wsg50_left_finger, wsg50_right_finger]

@@ -75,7 +75,25 @@ class Robot:
                                       p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
                                       physicsClientId=client)
             p.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50, physicsClientId=client)
+        # The opening is measured between the finger links, not read off a joint: a linkage
+        # gripper's drive joint keeps turning after its pads stop on an object.
+        self._finger_gap_closed = self._gap_at(model.gripper_closed)
+        self._finger_gap_open = self._gap_at(model.gripper_open)
         self.reset(model.home, model.gripper_opening_m)
+
+    def _finger_gap(self) -> float:
+        """Distance between the two finger links along the hand's closing axis (m)."""
+        a, b = (p.getLinkState(self.body, f, computeForwardKinematics=True,
+                               physicsClientId=self.client) for f in self.finger_links)
+        ee = p.getLinkState(self.body, self.ee, computeForwardKinematics=True,
+                            physicsClientId=self.client)
+        closing = np.asarray(p.getMatrixFromQuaternion(ee[5])).reshape(3, 3)[:, 1]
+        return abs(float(np.dot(np.subtract(a[4], b[4]), closing)))
+
+    def _gap_at(self, positions: tuple[float, ...]) -> float:
+        for f, v in zip(self.fingers, positions, strict=True):
+            p.resetJointState(self.body, f, v, physicsClientId=self.client)
+        return self._finger_gap()
 
     def reset(self, q: tuple[float, ...] | list[float], width_m: float | None = None) -> None:
         """Teleport the arm (and fingers) to a configuration and hold it there."""
@@ -112,8 +130,9 @@ class Robot:
 
     def gripper_width(self) -> float:
         """Current distance between the fingers (m)."""
-        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
-        return float(self.model.gripper_width([s[0] for s in states]))
+        gap = self._finger_gap()
+        span = self._finger_gap_open - self._finger_gap_closed
+        return (gap - self._finger_gap_closed) / span * self.model.gripper_opening_m
 
     def ee_pose(self) -> Pose:
         """The grasp point's pose in the world frame."""
