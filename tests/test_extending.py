@@ -27,8 +27,8 @@ from tests.import_graph import read_graph, unclassified, violations
 from tests.speech.conftest import needs_espeak
 
 DOC = ROOT / "docs" / "extending.md"
-COPIED = ("src", "tests", "examples", "docs", "README.md", "pyproject.toml")
-"""What the steps edit and the checks read: the package, its tests, examples and docs."""
+COPIED = ("src", "tests", "examples", "docs", "robots", "README.md", "pyproject.toml")
+"""What the steps edit and the checks read: the package, its tests, examples, docs and robots."""
 SECTIONS = {"1": "a task", "2": "an action type", "3": "a perception mode",
             "4": "a speech-to-text backend"}
 NEW_FILE = re.compile(r"# (src/marcer/\S+\.py)")

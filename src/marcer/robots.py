@@ -151,9 +151,9 @@ class _Ros(_Model):
     arm_action: str = RosControllers.arm_action
     gripper_action: str = RosControllers.gripper_action
     joint_states: str = RosControllers.joint_states
-    speed_scale: float = Field(RosControllers.speed_scale, gt=0.0, le=1.0)
-    start_tolerance_rad: float = Field(RosControllers.start_tolerance_rad, gt=0.0)
-    joint_states_timeout_s: float = Field(RosControllers.joint_states_timeout_s, gt=0.0)
+    speed_scale: float = Field(default=RosControllers.speed_scale, gt=0.0, le=1.0)
+    start_tolerance_rad: float = Field(default=RosControllers.start_tolerance_rad, gt=0.0)
+    joint_states_timeout_s: float = Field(default=RosControllers.joint_states_timeout_s, gt=0.0)
 
 
 class _Profile(_Model):
@@ -247,7 +247,7 @@ def _check_names(p: _Profile, joints: dict[str, dict[str, Any]], file: str) -> N
             if joints.get(n, {}).get("type") not in ("revolute", "prismatic", "continuous"):
                 raise RobotProfileError(f"no movable joint {n!r} in the URDF", file=file,
                                         field=where)
-    for where, names in (("gripper.finger_links", p.gripper.finger_links),
+    for where, names in (("gripper.finger_links", list(p.gripper.finger_links)),
                          ("tcp.link", [p.tcp.link]),
                          ("ignore_collisions", [n for pair in p.ignore_collisions for n in pair])):
         for n in names:

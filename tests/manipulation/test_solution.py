@@ -6,11 +6,13 @@ import json
 
 import numpy as np
 
+from marcer import robots
 from marcer.errors import ErrorCode
 from marcer.manipulation import HandEvent, Solution
 from marcer.manipulation.motion import densify
 from marcer.manipulation.solution import arm_segment, gripper_segment, time_parameterize
-from marcer.robots import PANDA
+
+PANDA = robots.get("panda")
 
 NAMES = list(PANDA.arm_joints)
 
