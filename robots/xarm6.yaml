@@ -10,20 +10,23 @@ arm:
   # Not from a datasheet: a conservative bound for the ROS path's time parameterisation.
   acceleration_limits: [10.0, 10.0, 10.0, 10.0, 10.0, 10.0]
 gripper:
-  # A four-bar linkage: the drive joint and its five mimic joints are driven together.
+  # A four-bar linkage: the drive joint moves, its five mimic joints follow through gears.
+  mimic: true
   joints: [drive_joint, left_finger_joint, left_inner_knuckle_joint, right_outer_knuckle_joint,
            right_finger_joint, right_inner_knuckle_joint]
   open: [0, 0, 0, 0, 0, 0]
-  # Measured: the pads meet at 0.81 rad; the opening is nearly linear in the angle
-  # (8.3 cm at 0, within 2 mm of linear in between).
-  closed: [0.81, 0.81, 0.81, 0.81, 0.81, 0.81]
-  max_opening_m: 0.083
+  # Measured between the pads: 85.9 mm at 0, touching at 0.838 rad, within 2 mm of linear
+  # in between.
+  closed: [0.838, 0.838, 0.838, 0.838, 0.838, 0.838]
+  max_opening_m: 0.0859
   force_n: 3.0
   finger_links: [left_finger, right_finger]
 tcp:
-  # 12 mm above the open fingertips (as the Panda's grasp point), on the gripper's axis.
+  # In the pads' flat stretch (0.13-0.17 m out from the gripper base, measured): nearer
+  # the base the inner knuckles reach into the grasp, so blocks are held low in the pads.
   link: xarm_gripper_base_link
-  xyz: [0, 0, 0.153]
+  xyz: [0, 0, 0.158]
+  fingertips_m: 0.022
   approach_axis: [0, 0, 1]
   closing_axis: [0, 1, 0]
 ready: [0.0, -0.4, -1.0, 0.0, 1.4, 0.0]

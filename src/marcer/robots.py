@@ -72,8 +72,12 @@ class RobotModel:
     """Gripper joint positions at the widest opening (one per gripper joint)."""
     gripper_closed: tuple[float, ...] = ()
     """Gripper joint positions with the fingers together."""
+    gripper_mimic: bool = False
+    """Only the first gripper joint is driven; the others follow it (a linkage's mimic joints)."""
     finger_links: tuple[str, str] = ("", "")
     """The two links whose contacts with one object mean it is held."""
+    fingertips_m: float = 0.012
+    """How far the fingertips reach past the tool-centre point along the approach (m)."""
     tcp_parent: str = ""
     """The URDF link the tool-centre point is fixed to (ee_link itself when no offset)."""
     tcp_xyz: Vec3 = (0.0, 0.0, 0.0)
@@ -136,6 +140,8 @@ class _Gripper(_Model):
     max_opening_m: float = Field(gt=0.0)
     force_n: float = Field(gt=0.0)
     finger_links: tuple[str, str]
+    mimic: bool = False
+    """The joints after the first follow it (mimic joints): only the first is driven."""
 
 
 class _Tcp(_Model):
@@ -145,6 +151,8 @@ class _Tcp(_Model):
     """In the link's frame: the direction the hand moves in to grasp."""
     closing_axis: tuple[float, float, float] = (0.0, 1.0, 0.0)
     """In the link's frame: the direction the fingers close along."""
+    fingertips_m: float = Field(default=0.012, ge=0.0)
+    """How far the fingertips reach past the point along the approach."""
 
 
 class _Ros(_Model):
@@ -304,7 +312,8 @@ def load_profile(path: Path) -> RobotModel:
         acceleration_limits=tuple(arm.acceleration_limits),
         ros=RosControllers(**prof.ros.model_dump()),
         gripper_open=tuple(g.open), gripper_closed=tuple(g.closed),
-        finger_links=g.finger_links, tcp_parent=prof.tcp.link, tcp_xyz=prof.tcp.xyz,
+        gripper_mimic=g.mimic, finger_links=g.finger_links, fingertips_m=prof.tcp.fingertips_m,
+        tcp_parent=prof.tcp.link, tcp_xyz=prof.tcp.xyz,
         tcp_rpy=_tcp_rpy(prof.tcp, file), base_xyz=prof.base.xyz,
         base_yaw_rad=math.radians(prof.base.yaw_deg),
         ignore_pairs=tuple((a, b) for a, b in prof.ignore_collisions),

@@ -24,7 +24,7 @@ from marcer.scene.state import ObjectState, WorldState
 MAX_GRASP_WIDTH_M = 0.072
 """Widest face the 8 cm gripper closes around with room to spare."""
 FINGER_BELOW_EE_M = 0.012
-"""How far the fingertips reach below the grasp point."""
+"""How far the fingertips reach below the grasp point (the Panda's; profiles say theirs)."""
 HAND_HALF_THICKNESS_M = 0.035
 """Half the hand's extent across its fingers' plane (matters for side grasps)."""
 PALM_BEHIND_EE_M = 0.035
@@ -53,12 +53,14 @@ def _wrap(deg: float) -> float:
     return (deg + 180.0) % 360.0 - 180.0
 
 
-def top_grasps(obj: ObjectState, support_top: float) -> list[Grasp]:
-    """Top-down grasps across each narrow horizontal axis, both hand orientations."""
+def top_grasps(obj: ObjectState, support_top: float,
+               fingertips_m: float = FINGER_BELOW_EE_M) -> list[Grasp]:
+    """Top-down grasps across each narrow horizontal axis, both hand orientations
+    (fingertips_m: how far the fingertips reach past the grasp point)."""
     lo, hi = world_aabb(obj)
     h = float(hi[2] - lo[2])
     depth = min(0.03, max(h - 0.012, 0.01))
-    z = max(float(hi[2]) - depth, support_top + FINGER_BELOW_EE_M + 0.008)
+    z = max(float(hi[2]) - depth, support_top + fingertips_m + 0.008)
     theta = _yaw(obj)
     axes: list[tuple[float, float]] = []
     if obj.kind in BOX_KINDS:
@@ -120,9 +122,10 @@ def _unique(grasps: list[Grasp]) -> list[Grasp]:
 
 
 def grasp_candidates(obj: ObjectState, support_top: float, clearance_above_m: float,
-                     prefer: str, extra_dirs: list[float]) -> list[Grasp]:
+                     prefer: str, extra_dirs: list[float],
+                     fingertips_m: float = FINGER_BELOW_EE_M) -> list[Grasp]:
     """All grasp candidates in the order to try them."""
-    tops = top_grasps(obj, support_top)
+    tops = top_grasps(obj, support_top, fingertips_m)
     sides = side_grasps(obj, support_top, extra_dirs)
     base_dir = math.degrees(math.atan2(obj.position[1], obj.position[0]))
     # The least wrist twist first: a top grasp whose hand yaw matches the arm's direction.

@@ -29,6 +29,8 @@ ZONE_EDGE_M = 0.004
 DEFAULT_MASS_KG = {"block": 0.1, "box": 0.2, "cylinder": 0.15, "cup": 0.12, "bottle": 0.2,
                    "sponge": 0.02}
 DEFAULT_FRICTION = 0.8
+MIMIC_FORCE = 100.0
+"""Motor force (N or N m) that holds a mimic joint to the joint it follows."""
 
 
 @dataclass(frozen=True)
@@ -69,17 +71,43 @@ class Robot:
         for f in self.finger_links:
             p.changeDynamics(self.body, f, lateralFriction=1.0, spinningFriction=0.02,
                              frictionAnchor=True, physicsClientId=client)
-        if len(self.fingers) == 2:
-            # Keep two fingers symmetric, as a parallel gripper's mechanism does.
-            gear = p.createConstraint(self.body, self.fingers[0], self.body, self.fingers[1],
-                                      p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
-                                      physicsClientId=client)
-            p.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50, physicsClientId=client)
+        first, span0 = self.fingers[0], model.gripper_open[0] - model.gripper_closed[0]
+        self._follow = [(f, c, (o - c) / span0) for f, o, c in
+                        zip(self.fingers[1:], model.gripper_open[1:], model.gripper_closed[1:],
+                            strict=True)]
+        """Per other gripper joint: its index, closed position and ratio to the first's travel."""
+        if model.gripper_mimic:
+            # PyBullet ignores <mimic>, and a gear constraint gives way under a grasp's
+            # contact forces: each step the followers are driven, stiffly, to where the
+            # first joint is (see follow()); only the first joint's motor limits the grip.
+            self.driven = [first]
+        else:
+            self.driven = list(self.fingers)
+            for f, _, ratio in self._follow:
+                # Keep a parallel gripper's fingers symmetric, as its mechanism does.
+                gear = p.createConstraint(self.body, first, self.body, f, p.JOINT_GEAR,
+                                          [1, 0, 0], [0, 0, 0], [0, 0, 0],
+                                          physicsClientId=client)
+                p.changeConstraint(gear, gearRatio=-ratio, erp=0.1, maxForce=50,
+                                   physicsClientId=client)
         # The opening is measured between the finger links, not read off a joint: a linkage
         # gripper's drive joint keeps turning after its pads stop on an object.
         self._finger_gap_closed = self._gap_at(model.gripper_closed)
         self._finger_gap_open = self._gap_at(model.gripper_open)
         self.reset(model.home, model.gripper_opening_m)
+
+    def follow(self) -> None:
+        """Drive mimic joints to where the first gripper joint is (call before each step)."""
+        if not self.model.gripper_mimic:
+            return
+        first = self.fingers[0]
+        q0 = p.getJointState(self.body, first, physicsClientId=self.client)[0]
+        c0 = self.model.gripper_closed[0]
+        p.setJointMotorControlArray(
+            self.body, [f for f, _, _ in self._follow], p.POSITION_CONTROL,
+            targetPositions=[c + (q0 - c0) * r for _, c, r in self._follow],
+            forces=[MIMIC_FORCE] * len(self._follow),
+            positionGains=[1.0] * len(self._follow), physicsClientId=self.client)
 
     def _finger_gap(self) -> float:
         """Distance between the two finger links along the hand's closing axis (m)."""
@@ -123,9 +151,9 @@ class Robot:
     def command_gripper(self, width_m: float, force_n: float | None = None) -> None:
         """Drive the fingers toward an opening with bounded force (grasps hold by friction)."""
         force = self.model.finger_force_n if force_n is None else force_n
-        p.setJointMotorControlArray(self.body, self.fingers, p.POSITION_CONTROL,
-                                    targetPositions=self.model.gripper_positions(width_m),
-                                    forces=[force] * len(self.fingers),
+        targets = self.model.gripper_positions(width_m)[:len(self.driven)]
+        p.setJointMotorControlArray(self.body, self.driven, p.POSITION_CONTROL,
+                                    targetPositions=targets, forces=[force] * len(self.driven),
                                     physicsClientId=self.client)
 
     def gripper_width(self) -> float:
@@ -269,6 +297,7 @@ class World:
     def step(self, n: int = 1) -> None:
         """Advance physics by n fixed steps of 1/240 s."""
         for _ in range(n):
+            self.robot.follow()
             p.stepSimulation(physicsClientId=self.client)
         self.steps += n
 

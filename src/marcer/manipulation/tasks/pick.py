@@ -112,7 +112,8 @@ class Pick(TaskBase):
         support = support_name(ctx.layout, ctx.state, name)
         base = support_top(ctx.layout, ctx.objects, support)
         clearance, extra = self._room(ctx, support, obj.position[0], obj.position[1])
-        grasps = grasp_candidates(obj, base, clearance, request.grasp, extra)
+        grasps = grasp_candidates(obj, base, clearance, request.grasp, extra,
+                                  ctx.scene.robot.model.fingertips_m)
         if not grasps:
             return Failure(ErrorCode.NOT_GRASPABLE, name, "too wide for the gripper")
         top = obj.position[2] + obj.dims[2] / 2
