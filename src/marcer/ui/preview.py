@@ -14,7 +14,7 @@ from viser.extras import ViserUrdf
 from marcer import robots
 from marcer.manipulation.solution import Solution
 from marcer.system import System
-from marcer.ui.scene_view import load_urdf, urdf_path
+from marcer.ui.scene_view import add_base, load_urdf, urdf_path
 
 GHOST_RGBA = (0.35, 0.75, 1.0, 0.35)
 PATH_RGB = (255, 120, 0)
@@ -71,6 +71,7 @@ class PlanPreview:
         self.server, self.system = server, system
         self.model: robots.RobotModel = system.world.robot.model
         self.enabled = True
+        add_base(server, "/preview/ghost", self.model)
         self.ghost = ViserUrdf(server, load_urdf(self.model), root_node_name="/preview/ghost",
                                mesh_color_override=GHOST_RGBA)
         self.ghost.show_visual = False
@@ -94,7 +95,11 @@ class PlanPreview:
             q, w = tl.at(float(t))
             self._kin.update_cfg(self._cfg(q, w))
             pts.append(self._kin.get_transform(self.model.ee_link)[:3, 3])
-        return np.array(pts)
+        # yourdfpy answers in the robot's base frame; the scene is drawn in the world's.
+        yaw = self.model.base_yaw_rad
+        turn = np.array([[np.cos(yaw), -np.sin(yaw), 0.0], [np.sin(yaw), np.cos(yaw), 0.0],
+                         [0.0, 0.0, 1.0]])
+        return np.array(pts) @ turn.T + np.asarray(self.model.base_xyz)
 
     def _show(self, solution: Solution) -> None:
         self._solution = solution

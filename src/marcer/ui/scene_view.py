@@ -40,6 +40,18 @@ def urdf_path(model: robots.RobotModel) -> Path:
     return robots.resolved_urdf(model)
 
 
+def base_wxyz(model: robots.RobotModel) -> tuple[float, float, float, float]:
+    """The robot base's orientation in the world (w, x, y, z): its yaw about z."""
+    half = model.base_yaw_rad / 2
+    return (math.cos(half), 0.0, 0.0, math.sin(half))
+
+
+def add_base(server: viser.ViserServer, node: str, model: robots.RobotModel) -> None:
+    """A frame where the robot's base stands, for a URDF drawn under `node`."""
+    server.scene.add_frame(node, position=model.base_xyz, wxyz=base_wxyz(model),
+                           show_axes=False)
+
+
 def load_urdf(model: robots.RobotModel) -> yourdfpy.URDF:
     """Load a robot URDF with its meshes (already absolute, so the file names are kept)."""
     return yourdfpy.URDF.load(str(urdf_path(model)), filename_handler=lambda fname: fname)
@@ -68,8 +80,10 @@ class SceneView:
         for name, bodies in world.static.items():
             for i, body in enumerate(bodies):
                 self._add_static(f"/surfaces/{_node(name)}_{i}", body)
+        bx, by, _ = world.robot.model.base_xyz
         server.scene.add_cylinder("/robot_stand", radius=0.09, height=0.72,
-                                  color=(90, 90, 100), position=(0.0, 0.0, -0.36))
+                                  color=(90, 90, 100), position=(bx, by, -0.36))
+        add_base(server, "/robot", world.robot.model)
         self.robot_urdf = load_urdf(world.robot.model)
         self.robot = ViserUrdf(server, self.robot_urdf, root_node_name="/robot")
         by_name = {p.getJointInfo(world.robot.body, j, physicsClientId=world.client)[1].decode(): j
