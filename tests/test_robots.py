@@ -135,3 +135,28 @@ def test_no_panda_joint_or_link_is_named_outside_its_profile() -> None:
                 if PANDA_NAME.search(line):
                     found.append(f"{path.relative_to(ROOT)}:{n}: {line.strip()}")
     assert not found, "\n".join(found)
+
+
+def test_robot_option_swaps_the_scenes_robot_and_refuses_an_unknown_one() -> None:
+    from tests.conftest import SCENARIOS
+
+    scenario = str(SCENARIOS / "00_move_and_settle.yaml")
+    ok = _marcer("scenario", "run", scenario, "--robot", "kuka_iiwa", "--json")
+    assert ok.returncode == 0, ok.stderr
+    assert json.loads(ok.stdout)["passed"] is True
+    bad = _marcer("scenario", "run", scenario, "--robot", "baxter")
+    assert bad.returncode == 2 and "unknown robot 'baxter'" in bad.stderr
+
+
+def test_bench_scenes_stay_within_the_robots_reach() -> None:
+    import random
+
+    from marcer.bench.manipulation import random_block_scene
+    from marcer.scene.layout import Layout
+
+    for i in range(10):
+        spec = random_block_scene(random.Random(i), i, "xarm6")
+        assert spec.robot == "xarm6"
+        for name, placement in Layout(spec).placements.items():
+            x, y = placement.position[:2]
+            assert (x * x + y * y) ** 0.5 < robots.get("xarm6").reach_m, name

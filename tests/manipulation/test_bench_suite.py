@@ -46,3 +46,16 @@ def test_quick_suite_reports_every_metric() -> None:
     clutter = [m for m in rows if m.params.get("scene") == "clutter"]
     assert [m.name for m in clutter] == ["motion_plan_seconds_median", "motion_plan_seconds_p95"]
     assert clutter[0].params["solved"] >= 4
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot", ["xarm6", "kuka_iiwa"])
+def test_quick_suite_runs_on_other_robots(robot: str) -> None:
+    rows = SUITES["manipulation"](BenchOptions(quick=True, extra={"robot": robot}),
+                                  Progress(lambda label, d, t: None))
+    by_name = {m.name: m for m in rows}
+    assert set(by_name) == NAMES
+    assert all(m.params["robot"] == robot for m in rows)
+    assert by_name["pick_place_success_rate"].value == 1.0
+    assert by_name["stack_success_rate"].value == 1.0
+    assert by_name["max_penetration_mm"].value <= 2.0
