@@ -5,6 +5,7 @@ scene file names a profile, and the simulator, the interface and ROS build from 
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import math
 import os
 import tempfile
@@ -13,10 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-import pybullet_data
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
-from scipy.spatial.transform import Rotation
 
 from marcer.yamlio import load_yaml
 
@@ -203,11 +201,19 @@ def profile_path(key_or_path: str, near: Path | None = None) -> Path:
     return (robots_dir() / path).resolve()
 
 
+def pybullet_data_dir() -> Path:
+    """The folder of pybullet's bundled models (found, not imported: the core stays light)."""
+    spec = importlib.util.find_spec("pybullet_data")
+    if spec is None or spec.origin is None:
+        raise FileNotFoundError("pybullet_data is not installed")
+    return Path(spec.origin).parent
+
+
 def _urdf_file(urdf: str, folder: Path) -> Path:
     local = folder / urdf
     if local.is_file():
         return local.resolve()
-    return Path(pybullet_data.getDataPath()) / urdf
+    return pybullet_data_dir() / urdf
 
 
 def urdf_joints(path: Path) -> dict[str, dict[str, Any]]:
@@ -230,14 +236,19 @@ def urdf_joints(path: Path) -> dict[str, dict[str, Any]]:
 
 def _tcp_rpy(tcp: _Tcp, file: str) -> Vec3:
     """The rotation that takes the link's frame to the TCP's (z approach, y closing)."""
-    z = np.asarray(tcp.approach_axis, float)
-    y = np.asarray(tcp.closing_axis, float)
-    if np.linalg.norm(z) < 1e-9 or np.linalg.norm(y) < 1e-9 or abs(np.dot(z, y)) > 1e-6:
+    z, y = tcp.approach_axis, tcp.closing_axis
+    nz, ny = math.hypot(*z), math.hypot(*y)
+    if nz < 1e-9 or ny < 1e-9 or abs(sum(a * b for a, b in zip(z, y, strict=True))) > 1e-6:
         raise RobotProfileError("approach_axis and closing_axis must be non-zero and "
                                 "perpendicular", file=file, field="tcp")
-    z, y = z / np.linalg.norm(z), y / np.linalg.norm(y)
-    r = Rotation.from_matrix(np.column_stack([np.cross(y, z), y, z]))
-    return tuple(float(v) for v in r.as_euler("xyz"))  # type: ignore[return-value]
+    z = (z[0] / nz, z[1] / nz, z[2] / nz)
+    y = (y[0] / ny, y[1] / ny, y[2] / ny)
+    x = (y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0])
+    # URDF rpy of the rotation whose columns are x, y, z: R = Rz(yaw) Ry(pitch) Rx(roll).
+    roll = math.atan2(y[2], z[2])
+    pitch = math.asin(max(-1.0, min(1.0, -x[2])))
+    yaw = math.atan2(x[1], x[0])
+    return (roll, pitch, yaw)
 
 
 def _per_joint(values: list[float] | None, default: list[float], what: str, n: int,
@@ -347,7 +358,7 @@ def keys() -> list[str]:
 def _absolute_meshes(root: ET.Element, folder: Path) -> None:
     """Rewrite mesh file names as absolute paths: `package://pybullet_data/` names a file in
     pybullet_data, any other `package://` (or a relative name) the URDF's own folder."""
-    data = Path(pybullet_data.getDataPath())
+    data = pybullet_data_dir()
     for mesh in root.iter("mesh"):
         name = mesh.get("filename", "")
         if name.startswith("package://pybullet_data/"):
