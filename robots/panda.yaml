@@ -28,3 +28,27 @@ ik_seeds:
 reach_m: 0.85
 ignore_collisions:
   - [panda_leftfinger, panda_rightfinger]
+  # Never in contact in 3000 random poses (`marcer robot check panda --suggest-ignore
+  # 3000`): not checked, as MoveIt's "Never" pairs; fewer checks, faster planning.
+  - [panda_link0, panda_link2]
+  - [panda_link0, panda_link3]
+  - [panda_link0, panda_link4]
+  - [panda_link1, panda_link3]
+  - [panda_link1, panda_link4]
+  - [panda_link2, panda_link4]
+  - [panda_link3, panda_link5]
+  - [panda_link3, panda_link6]
+  - [panda_link3, panda_link7]
+  - [panda_link3, panda_hand]
+  - [panda_link3, panda_leftfinger]
+  - [panda_link3, panda_rightfinger]
+  - [panda_link4, panda_link6]
+  - [panda_link4, panda_link7]
+  - [panda_link4, panda_hand]
+  - [panda_link4, panda_leftfinger]
+  - [panda_link4, panda_rightfinger]
+  - [panda_link6, panda_hand]
+  - [panda_link6, panda_leftfinger]
+  - [panda_link6, panda_rightfinger]
+  - [panda_link7, panda_leftfinger]
+  - [panda_link7, panda_rightfinger]

@@ -367,12 +367,44 @@ def _absolute_meshes(root: ET.Element, folder: Path) -> None:
             mesh.set("filename", str(folder / name.removeprefix("package://")))
 
 
+def _eigenvalues(a: list[list[float]]) -> tuple[float, float, float]:
+    """Eigenvalues of a symmetric 3x3 matrix (closed form; the core has no numpy)."""
+    p1 = a[0][1] ** 2 + a[0][2] ** 2 + a[1][2] ** 2
+    if p1 == 0.0:
+        return (a[0][0], a[1][1], a[2][2])
+    q = (a[0][0] + a[1][1] + a[2][2]) / 3
+    p = math.sqrt(((a[0][0] - q) ** 2 + (a[1][1] - q) ** 2 + (a[2][2] - q) ** 2 + 2 * p1) / 6)
+    b = [[(a[i][j] - (q if i == j else 0.0)) / p for j in range(3)] for i in range(3)]
+    det = (b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
+           - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
+           + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]))
+    phi = math.acos(max(-1.0, min(1.0, det / 2))) / 3
+    e1 = q + 2 * p * math.cos(phi)
+    e3 = q + 2 * p * math.cos(phi + 2 * math.pi / 3)
+    return (e1, 3 * q - e1 - e3, e3)
+
+
+def _fix_inertias(root: ET.Element) -> None:
+    """Drop the products of inertia of a tensor that is not physical (its principal moments
+    break the triangle inequality, as two of the xArm's do): PyBullet would zero it, and
+    say so on stdout, where --json output goes."""
+    for inertia in root.iter("inertia"):
+        v = {k: float(inertia.get(k, 0.0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+        m = [[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
+             [v["ixz"], v["iyz"], v["izz"]]]
+        e = sorted(_eigenvalues(m))
+        if e[0] + e[1] < e[2] * (1 - 1e-9) and min(e) >= 0.0:
+            for k in ("ixy", "ixz", "iyz"):
+                inertia.set(k, "0")
+
+
 def resolved_urdf(model: RobotModel) -> Path:
     """The URDF the simulator and the interface load: meshes at absolute paths, and the
     tool-centre-point link added when the profile offsets it (written once per content)."""
     src = Path(model.urdf)
     root = ET.parse(src).getroot()
     _absolute_meshes(root, src.parent)
+    _fix_inertias(root)
     if model.ee_link == TCP_LINK:
         link = ET.SubElement(root, "link", name=TCP_LINK)
         # A massless link whose inertial frame is its own: PyBullet's IK aims a link's

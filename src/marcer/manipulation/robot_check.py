@@ -45,7 +45,11 @@ class CheckReport:
     unreached: list[list[float]] = field(default_factory=list)
     """Table points (x, y) that top-down IK did not reach collision-free."""
     suggest_ignore: list[list[str]] = field(default_factory=list)
-    """Link pairs to add to ignore_collisions (with --suggest-ignore)."""
+    """Link pairs to add to ignore_collisions (with --suggest-ignore): in contact at the
+    ready pose or in nearly every sampled pose."""
+    never_in_contact: list[list[str]] = field(default_factory=list)
+    """Checked pairs in contact in none of the sampled poses: ignoring them too speeds
+    planning (MoveIt's "Never" pairs); trust them only from thousands of samples."""
     samples: int = 0
 
     @property
@@ -83,21 +87,24 @@ def _touching_pairs(scene: PlanningScene, pairs: list[tuple[int, int]]) -> list[
                                   physicsClientId=scene.client)]
 
 
-def suggest_ignore(scene: PlanningScene, n: int, seed: int = 0) -> list[tuple[int, int]]:
-    """Checked pairs touching at the ready pose or in nearly all of n random poses."""
+def sample_contacts(scene: PlanningScene, n: int, seed: int = 0,
+                    ) -> tuple[list[tuple[int, int]], list[tuple[int, int]]]:
+    """Checked pairs to ignore (touching at the ready pose or in nearly all of n random
+    poses) and those touching in none of them."""
     model = scene.robot.model
     scene.set_q(list(model.home), model.gripper_opening_m)
     out = set(_touching_pairs(scene, scene.self_pairs))
     rng = random.Random(seed)
-    counts: dict[tuple[int, int], int] = {}
+    counts: dict[tuple[int, int], int] = dict.fromkeys(scene.self_pairs, 0)
     for _ in range(n):
         q = [rng.uniform(lo, hi) for lo, hi in zip(model.lower_limits, model.upper_limits,
                                                    strict=True)]
         scene.set_q(q, rng.uniform(0.0, model.gripper_opening_m))
         for pair in _touching_pairs(scene, scene.self_pairs):
-            counts[pair] = counts.get(pair, 0) + 1
+            counts[pair] += 1
     out |= {pair for pair, c in counts.items() if n and c >= ALWAYS_FRACTION * n}
-    return sorted(out)
+    never = [pair for pair, c in counts.items() if c == 0 and pair not in out]
+    return sorted(out), sorted(never)
 
 
 def check(key_or_path: str, suggest: int = 0) -> CheckReport:
@@ -125,8 +132,9 @@ def check(key_or_path: str, suggest: int = 0) -> CheckReport:
                 report.unreached.append([x, y])
         if suggest:
             report.samples = suggest
-            report.suggest_ignore = [[names[a], names[b]]
-                                     for a, b in suggest_ignore(scene, suggest)]
+            ignore, never = sample_contacts(scene, suggest)
+            report.suggest_ignore = [[names[a], names[b]] for a, b in ignore]
+            report.never_in_contact = [[names[a], names[b]] for a, b in never]
         return report
     finally:
         scene.close()
@@ -157,4 +165,7 @@ def print_report(report: CheckReport) -> None:
         print(f"     link pairs to ignore ({report.samples} random poses + the ready pose):")
         print("     ignore_collisions:" if report.suggest_ignore else "     none")
         for a, b in report.suggest_ignore:
+            print(f"       - [{a}, {b}]")
+        print(f"     never in contact in {report.samples} poses (ignoring them speeds planning):")
+        for a, b in report.never_in_contact:
             print(f"       - [{a}, {b}]")
