@@ -122,6 +122,11 @@ def test_suggest_ignore_finds_the_pairs_a_profile_left_out(tmp_path: Path) -> No
     report = robot_check.check(str(path), suggest=50)
     assert not report.ok and report.ready_self_contacts
     assert ["left_outer_knuckle", "left_inner_knuckle"] in report.suggest_ignore
+    # The base and the first link cannot reach the hand: never in contact.
+    assert ["link_base", "link1"] not in report.never_in_contact  # neighbours: not checked
+    assert any("link_base" in pair for pair in report.never_in_contact)
+    assert not set(map(tuple, report.never_in_contact)) & set(map(tuple,
+                                                                   report.suggest_ignore))
 
 
 PANDA_NAME = re.compile(r"panda_(joint|link|finger|hand|grasptarget|leftfinger|rightfinger)")
