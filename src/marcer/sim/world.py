@@ -64,7 +64,7 @@ class Robot:
         self.link_index[p.getBodyInfo(self.body, physicsClientId=client)[0].decode()] = -1
         self.arm = [by_name[n] for n in model.arm_joints]
         self.fingers = [by_name[n] for n in model.gripper_joints]
-        """Gripper joints (all driven together, mimic joints included)."""
+        """Gripper joints, mimic joints included."""
         self.finger_links = [self.link_index[n] for n in model.finger_links]
         """The two links whose contacts tell what the hand holds."""
         self.ee = self.link_index[model.ee_link]
