@@ -29,6 +29,8 @@ ZONE_EDGE_M = 0.004
 DEFAULT_MASS_KG = {"block": 0.1, "box": 0.2, "cylinder": 0.15, "cup": 0.12, "bottle": 0.2,
                    "sponge": 0.02}
 DEFAULT_FRICTION = 0.8
+MIMIC_FORCE = 100.0
+"""Motor force (N or N m) that holds a mimic joint to the joint it follows."""
 
 
 @dataclass(frozen=True)
@@ -49,26 +51,77 @@ class Robot:
 
     def __init__(self, client: int, model: robots.RobotModel):
         self.client, self.model = client, model
-        self.body = p.loadURDF(model.urdf, [0, 0, 0], useFixedBase=True,
-                               flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=client)
+        base_orn = p.getQuaternionFromEuler([0, 0, model.base_yaw_rad])
+        self.body = p.loadURDF(str(robots.resolved_urdf(model)), list(model.base_xyz), base_orn,
+                               useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE,
+                               physicsClientId=client)
         by_name = {}
-        self.link_index: dict[str, int] = {"base": -1}
+        self.link_index: dict[str, int] = {}
         for j in range(p.getNumJoints(self.body, physicsClientId=client)):
             info = p.getJointInfo(self.body, j, physicsClientId=client)
             by_name[info[1].decode()] = j
             self.link_index[info[12].decode()] = j
+        self.link_index[p.getBodyInfo(self.body, physicsClientId=client)[0].decode()] = -1
         self.arm = [by_name[n] for n in model.arm_joints]
         self.fingers = [by_name[n] for n in model.gripper_joints]
+        """Gripper joints, mimic joints included."""
+        self.finger_links = [self.link_index[n] for n in model.finger_links]
+        """The two links whose contacts tell what the hand holds."""
         self.ee = self.link_index[model.ee_link]
-        for f in self.fingers:
+        for f in self.finger_links:
             p.changeDynamics(self.body, f, lateralFriction=1.0, spinningFriction=0.02,
                              frictionAnchor=True, physicsClientId=client)
-        # Keep the two fingers symmetric, as the real gripper's mechanism does.
-        gear = p.createConstraint(self.body, self.fingers[0], self.body, self.fingers[1],
-                                  p.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
-                                  physicsClientId=client)
-        p.changeConstraint(gear, gearRatio=-1, erp=0.1, maxForce=50, physicsClientId=client)
+        first, span0 = self.fingers[0], model.gripper_open[0] - model.gripper_closed[0]
+        self._follow = [(f, c, (o - c) / span0) for f, o, c in
+                        zip(self.fingers[1:], model.gripper_open[1:], model.gripper_closed[1:],
+                            strict=True)]
+        """Per other gripper joint: its index, closed position and ratio to the first's travel."""
+        if model.gripper_mimic:
+            # PyBullet ignores <mimic>, and a gear constraint gives way under a grasp's
+            # contact forces: each step the followers are driven, stiffly, to where the
+            # first joint is (see follow()); only the first joint's motor limits the grip.
+            self.driven = [first]
+        else:
+            self.driven = list(self.fingers)
+            for f, _, ratio in self._follow:
+                # Keep a parallel gripper's fingers symmetric, as its mechanism does.
+                gear = p.createConstraint(self.body, first, self.body, f, p.JOINT_GEAR,
+                                          [1, 0, 0], [0, 0, 0], [0, 0, 0],
+                                          physicsClientId=client)
+                p.changeConstraint(gear, gearRatio=-ratio, erp=0.1, maxForce=50,
+                                   physicsClientId=client)
+        # The opening is measured between the finger links, not read off a joint: a linkage
+        # gripper's drive joint keeps turning after its pads stop on an object.
+        self._finger_gap_closed = self._gap_at(model.gripper_closed)
+        self._finger_gap_open = self._gap_at(model.gripper_open)
         self.reset(model.home, model.gripper_opening_m)
+
+    def follow(self) -> None:
+        """Drive mimic joints to where the first gripper joint is (call before each step)."""
+        if not self.model.gripper_mimic:
+            return
+        first = self.fingers[0]
+        q0 = p.getJointState(self.body, first, physicsClientId=self.client)[0]
+        c0 = self.model.gripper_closed[0]
+        p.setJointMotorControlArray(
+            self.body, [f for f, _, _ in self._follow], p.POSITION_CONTROL,
+            targetPositions=[c + (q0 - c0) * r for _, c, r in self._follow],
+            forces=[MIMIC_FORCE] * len(self._follow),
+            positionGains=[1.0] * len(self._follow), physicsClientId=self.client)
+
+    def _finger_gap(self) -> float:
+        """Distance between the two finger links along the hand's closing axis (m)."""
+        a, b = (p.getLinkState(self.body, f, computeForwardKinematics=True,
+                               physicsClientId=self.client) for f in self.finger_links)
+        ee = p.getLinkState(self.body, self.ee, computeForwardKinematics=True,
+                            physicsClientId=self.client)
+        closing = np.asarray(p.getMatrixFromQuaternion(ee[5])).reshape(3, 3)[:, 1]
+        return abs(float(np.dot(np.subtract(a[4], b[4]), closing)))
+
+    def _gap_at(self, positions: tuple[float, ...]) -> float:
+        for f, v in zip(self.fingers, positions, strict=True):
+            p.resetJointState(self.body, f, v, physicsClientId=self.client)
+        return self._finger_gap()
 
     def reset(self, q: tuple[float, ...] | list[float], width_m: float | None = None) -> None:
         """Teleport the arm (and fingers) to a configuration and hold it there."""
@@ -76,8 +129,8 @@ class Robot:
             p.resetJointState(self.body, j, v, physicsClientId=self.client)
         self.command_arm(list(q))
         if width_m is not None:
-            for f in self.fingers:
-                p.resetJointState(self.body, f, width_m / 2, physicsClientId=self.client)
+            for f, v in zip(self.fingers, self.model.gripper_positions(width_m), strict=True):
+                p.resetJointState(self.body, f, v, physicsClientId=self.client)
             self.command_gripper(width_m)
 
     def joint_positions(self) -> list[float]:
@@ -98,15 +151,16 @@ class Robot:
     def command_gripper(self, width_m: float, force_n: float | None = None) -> None:
         """Drive the fingers toward an opening with bounded force (grasps hold by friction)."""
         force = self.model.finger_force_n if force_n is None else force_n
-        half = max(0.0, min(width_m, self.model.gripper_opening_m)) / 2
-        p.setJointMotorControlArray(self.body, self.fingers, p.POSITION_CONTROL,
-                                    targetPositions=[half, half], forces=[force, force],
+        targets = self.model.gripper_positions(width_m)[:len(self.driven)]
+        p.setJointMotorControlArray(self.body, self.driven, p.POSITION_CONTROL,
+                                    targetPositions=targets, forces=[force] * len(self.driven),
                                     physicsClientId=self.client)
 
     def gripper_width(self) -> float:
         """Current distance between the fingers (m)."""
-        states = p.getJointStates(self.body, self.fingers, physicsClientId=self.client)
-        return float(sum(s[0] for s in states))
+        gap = self._finger_gap()
+        span = self._finger_gap_open - self._finger_gap_closed
+        return (gap - self._finger_gap_closed) / span * self.model.gripper_opening_m
 
     def ee_pose(self) -> Pose:
         """The grasp point's pose in the world frame."""
@@ -243,6 +297,7 @@ class World:
     def step(self, n: int = 1) -> None:
         """Advance physics by n fixed steps of 1/240 s."""
         for _ in range(n):
+            self.robot.follow()
             p.stepSimulation(physicsClientId=self.client)
         self.steps += n
 
@@ -295,8 +350,9 @@ class World:
 
     def state(self) -> WorldState:
         """A snapshot of every object and the gripper, for relations and expectations."""
-        gripper = GripperState(self.touching(self.robot.fingers[0]),
-                               self.touching(self.robot.fingers[1]), self.robot.gripper_width())
+        left, right = self.robot.finger_links
+        gripper = GripperState(self.touching(left), self.touching(right),
+                               self.robot.gripper_width())
         return WorldState(self.time_s, {n: self.object_state(n) for n in self.objects}, gripper)
 
     def teleport(self, name: str, position: tuple[float, float, float],
