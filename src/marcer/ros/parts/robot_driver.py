@@ -148,7 +148,9 @@ class RobotDriverPart(Part):
             return  # another robot's or a partial message
         self.q = [float(msg.position[index[j]]) for j in self.model.arm_joints]
         fingers = [float(msg.position[index[j]]) for j in self.model.gripper_joints if j in index]
-        self.width = sum(fingers) if len(fingers) == len(self.model.gripper_joints) else 0.0
+        # The profile maps joint positions to an opening (a linkage gripper is not a sum).
+        self.width = (self.model.gripper_width(fingers)
+                      if len(fingers) == len(self.model.gripper_joints) else 0.0)
         self.heard = time.monotonic()
 
     def _on_graph(self, d: dict[str, Any]) -> None:

@@ -261,13 +261,12 @@ class RobotSimPart(WorldPart):
 
     def _joint_message(self, stamp: Any) -> Any:
         robot = self.world.robot
-        half = robot.gripper_width() / 2
-        fingers = len(self.model.gripper_joints)
+        fingers = self.model.gripper_positions(robot.gripper_width())
         return sensor_msgs.JointState(
             header=std_msgs.Header(stamp=stamp), name=[*self.model.arm_joints,
                                                    *self.model.gripper_joints],
-            position=[*robot.joint_positions(), *[half] * fingers],
-            velocity=[*robot.joint_velocities(), *[0.0] * fingers])
+            position=[*robot.joint_positions(), *fingers],
+            velocity=[*robot.joint_velocities(), *[0.0] * len(fingers)])
 
     def _publish(self) -> None:
         now = time.monotonic()

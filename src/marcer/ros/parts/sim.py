@@ -133,10 +133,9 @@ class WorldPart(Part):
 
     def _joint_message(self, stamp: Any) -> Any:
         q = self.world.robot.joint_positions()
-        half = self.world.robot.gripper_width() / 2
+        fingers = self.model.gripper_positions(self.world.robot.gripper_width())
         joint_names = [*self.model.arm_joints, *self.model.gripper_joints]
-        return visual.joint_state(joint_names, [*q, *[half] * len(self.model.gripper_joints)],
-                                  stamp)
+        return visual.joint_state(joint_names, [*q, *fingers], stamp)
 
     def _publish(self) -> None:
         now = time.monotonic()
