@@ -291,6 +291,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
         extra["report"] = str(Path(args.report).resolve())
     if args.robot:
         extra["robot"] = args.robot
+    for key in ("scenes", "tasks"):
+        if getattr(args, key) is not None:
+            extra[key] = getattr(args, key)
     return run_bench(args.suites, as_json=args.json, quick=args.quick, seed=args.seed,
                      extra=extra)
 
@@ -443,6 +446,10 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
                        help="language with --base-url: write every command's answer as JSON")
     bench.add_argument("--hours", type=float, help="simulated hours for the soak suite "
                        "(default 24; 1 with --quick)")
+    bench.add_argument("--scenes", type=int, help="seeded scenes per task and perception mode "
+                       "in the perception suite's closed loop (default 30; 1 with --quick)")
+    bench.add_argument("--tasks", help="the closed loop's tasks, comma-separated (default all: "
+                       "pick-place,stack-3,stack-4,unstack-rebuild,pour,wipe)")
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
     bench.add_argument("--robot", help=ROBOT_HELP + " (the manipulation suite)")

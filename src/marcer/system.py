@@ -58,6 +58,8 @@ five rgbd ones, far past a frame's normal jitter but before a rule would act on 
 CAMERA_STOPPED = ("My camera stopped sending images, so I will not act on what I saw "
                   "until it is back.")
 CAMERA_BACK = "My camera is back."
+VANISHED = "I can no longer see the {}, so I have taken it out of what I know."
+"""Said when the cameras show an object's place empty (the tracker's `vanished`)."""
 STORAGE_BACK = "I can save rules again, and I have saved your changes."
 STORE_RETRY_S = 1.0
 """While the rule store cannot save, retry this often (simulated s) even if nothing changes."""
@@ -130,7 +132,8 @@ class System:
                                                                seed=self.settings.seed))
         self.motion.on_look = self._look_closely
         self.dispatcher = ActionDispatcher(DispatchPorts(
-            self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback))
+            self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback,
+            refresh=self.refresh_belief))
         self.interpreter = Interpreter(self.graph, wake_word=self.settings.wake_word,
                                        rule_parser=rule_parser_for(self.settings))
         self.rules = RuleMonitor(rule_store, log_cap=self.settings.event_log_cap,
@@ -177,8 +180,9 @@ class System:
         if not paced:
             self.perception.due(self.clock.sim_s)  # restarts the mode's rate from now
         held_now = self.graph.held()
+        hand = self.world.robot.ee_pose().position
         if held_now:
-            self.tracker.carry(held_now, self.world.robot.ee_pose().position, self.clock.sim_s)
+            self.tracker.carry(held_now, hand, self.clock.sim_s)
         try:
             frame = self.perception.detect()
         except OSError as exc:  # a sensor that stopped delivering (device error, read timeout)
@@ -186,11 +190,22 @@ class System:
             return
         self._frame_s = self.clock.sim_s
         detections = self.tracker.update(frame, self.clock.sim_s,
-                                         keep=[held_now] if held_now else [])
+                                         keep=[held_now] if held_now else [], hand=hand,
+                                         views=self.perception.views())
         self.graph.update(detections, self.clock.sim_s)
+        for name in self.tracker.vanished:
+            log.info("perception: %s is gone from where it was", name)
+            self._reply(VANISHED.format(name))
+        self.tracker.vanished.clear()
         held = self.motion.holding()
         if held != self.graph.held() and (held is None or held in self.graph.objects()):
             self.graph.set_held(held)
+
+    def refresh_belief(self) -> None:
+        """Look again with care (after a failure): as many frames as the tracker needs to
+        drop what the cameras now see through, so that what fell is found where it lies."""
+        for _ in range(self.tracker.miss_frames):
+            self.perceive()
 
     def _look_closely(self, name: str) -> None:
         """A close look (the wrist camera's, in rgbd) at an object about to be grasped or just

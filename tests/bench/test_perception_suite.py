@@ -32,7 +32,8 @@ def test_quick_suite_reports_every_metric() -> None:
     metrics = SUITES["perception"](BenchOptions(quick=True), Progress())
     by_noise: dict[float, set[str]] = {}
     for m in metrics:
-        if m.name != "id_switches" and not m.name.startswith(("tick_", "hard_")):
+        if m.name != "id_switches" and not m.name.startswith(("tick_", "hard_",
+                                                                "closed_loop_")):
             by_noise.setdefault(m.params["noise_mm"], set()).add(m.name)
     assert by_noise == {0.0: NAMES, 2.0: NAMES}
     ticks = {m.name: m for m in metrics if m.name.startswith("tick_")}

@@ -7,6 +7,7 @@ import pytest
 
 from marcer import robots
 from marcer.actions import Action
+from marcer.config import Settings
 from marcer.dispatch import State
 from marcer.errors import ErrorCode
 from marcer.planning.goals import parse_goal
@@ -152,3 +153,32 @@ def test_required_execute_holds_the_plan_until_approved(blocks: System) -> None:
     blocks.submit(Execute())
     assert blocks.run_until_idle(60.0)
     assert blocks.outcome.error is None and blocks.relations().holding() == "blue block"
+
+
+@pytest.mark.slow
+def test_knocked_off_block_is_noticed_by_the_camera_and_the_goal_reached() -> None:
+    """With RGB-D only: a person takes a stacked block off mid-task. The camera sees its
+    place empty, the belief drops it there and finds it where it lies, the goal is
+    re-planned from that and reached, checked in physics."""
+    system = System(load_scene(SCENES / "blocks.yaml"), Settings().merged(perception="rgbd"))
+    try:
+        system.achieve(parse_goal("on(blue block, yellow block), on(red block, blue block)"))
+        # Once the blue block stands on the yellow one and the red block is being fetched,
+        # the person moves the blue block away across the table.
+        _tick_until(system, lambda: system.relations().on("blue block", "yellow block")
+                    and system.dispatcher.state is State.EXECUTING
+                    and system.dispatcher.action == Action("pick", "red block"), 200.0)
+        system.world.teleport("blue block", (0.40, 0.25, 0.0255))
+        assert system.run_until_idle(400.0)
+        r = system.relations()
+        assert r.on("blue block", "yellow block") and r.on("red block", "blue block"), (
+            r.support_of("blue block"), r.support_of("red block"))
+        assert system.outcome.error is None, system.outcome.reply
+        # Noticed: the goal was planned again after the first plan's steps.
+        assert sum(f.state is State.TASK_PLANNING for f in system.feedback) >= 2
+        # The belief agrees with the table.
+        for name in ("blue block", "red block", "yellow block"):
+            truth = system.world.state().objects[name].position
+            assert np.linalg.norm(np.subtract(system.graph.object(name).position, truth)) < 0.01
+    finally:
+        system.close()

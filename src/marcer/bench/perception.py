@@ -473,9 +473,28 @@ def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> li
 @suite("perception")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Recall, precision and pose errors of rgbd at 0, 1, 2 mm depth noise; tracker id switches;
-    the hard objects' scores; the whole tick's time with two cameras and 16 objects; then
-    the scores at 16 and 64
-    objects, with the tracker's and the scene graph's frame times."""
+    the hard objects' scores; the whole tick's time with two cameras and 16 objects; the
+    scores at 16 and 64 objects, with the tracker's and the scene graph's frame times; then
+    closed loop (`bench.closed_loop`): each task run with each mode on `scenes` seeded
+    scenes (extra settings: scenes, tasks, modes; open_loop=0 skips the parts before)."""
+    metrics = _open_loop(opts, progress) if str(opts.extra.get("open_loop", "1")) != "0" else []
+    return metrics + _closed_loop(opts, progress)
+
+
+def _closed_loop(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    from marcer.bench import closed_loop
+
+    n = int(opts.extra.get("scenes") or (1 if opts.quick else closed_loop.SCENES))
+    tasks = closed_loop.parse_tasks(opts.extra.get("tasks") or ("pick-place" if opts.quick
+                                                                 else None))
+    modes = [m.strip() for m in str(opts.extra.get("modes") or ",".join(closed_loop.MODES))
+             .split(",") if m.strip()]
+    seeds = [opts.seed + 5000 + i for i in range(n)]
+    return closed_loop.closed_loop_metrics(tasks, modes, seeds, progress)
+
+
+def _open_loop(opts: BenchOptions, progress: Progress) -> list[Metric]:
+    """Everything before the closed loop: single frames against the truth, and timings."""
     n_scenes = 4 if opts.quick else 50
     noises = [0.0, 2.0] if opts.quick else [0.0, 1.0, 2.0]
     frames = 20 if opts.quick else 200

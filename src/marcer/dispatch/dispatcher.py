@@ -6,8 +6,9 @@ VERIFYING (a fresh perception must show the expected effect, the Baxter system's
 check) → the next action. A goal (`achieve`) is first task-planned with PDDL into
 primitive actions. On failure, RECOVERY: place again elsewhere if the object is still
 held, re-plan a goal from the perceived state (at most 3 times), or go to the ready pose
-and report. It knows nothing of the simulator: motion (a MotionPort) and perception
-are ports given by system.py.
+and report; before each, the belief is refreshed (`DispatchPorts.refresh`: a careful look,
+several frames), since the failure may have moved things. It knows nothing of the
+simulator: motion (a MotionPort) and perception are ports given by system.py.
 """
 
 from __future__ import annotations
@@ -69,6 +70,10 @@ class DispatchPorts:
     perceive: Callable[[], None]
     """Take a fresh perception into the scene graph now."""
     publish: Callable[[Feedback], None]
+    refresh: Callable[[], None] | None = None
+    """Look again with care after a failure (several frames; a close look where the
+    perception mode has one), so that recovery and re-planning start from what is on the
+    table now; None: one fresh perception."""
     engine: str = DEFAULT_ENGINE
     plan_timeout_s: float = DEFAULT_TIMEOUT_S
     """The task planner's time limit; past it the goal ends PLANNER_FAILED, nothing moved."""
@@ -264,7 +269,7 @@ class ActionDispatcher:
             log.info("job %d: replanning the goal from what is seen now (%d of %d) after %s",
                      job.id, job.replans, self.max_replans, _told(failure),
                      extra={"job": job.id, "code": failure.code})
-            self.ports.perceive()
+            self._refresh()
             job.pending = deque()
             self._plan_goal(job)
             return
@@ -361,9 +366,16 @@ class ActionDispatcher:
         return picks[-1] if picks else None
 
     # -- failures -------------------------------------------------------------------------
+    def _refresh(self) -> None:
+        """After a failure: the belief from a careful new look, not from before the failure."""
+        (self.ports.refresh or self.ports.perceive)()
+
     def _fail(self, failure: Failure) -> None:
         job, action = self.job, self.action
         assert job is not None
+        if job.moved:
+            # Whatever went wrong may have moved things (a knocked block, a dropped one).
+            self._refresh()
         held = self.ports.motion.holding()
         effect = action.spec.effect if action is not None else Effect.NONE
         if effect is Effect.ON_TARGET and held is not None and \
@@ -380,7 +392,6 @@ class ActionDispatcher:
             self._exec_attempts += 1
             log.info("job %d recovers from %s: looking again and picking again", job.id,
                      _told(failure), extra={"job": job.id, "code": failure.code})
-            self.ports.perceive()
             self._attempt = 0
             self._publish(State.RECOVERY, error=failure.code, what=failure.what)
             self.state = State.PLANNING

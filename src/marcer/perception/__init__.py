@@ -8,7 +8,10 @@ Wiring, once per scene and then at each tick (what `system.py` does)::
     tracker.seed(graph.detections())                # ids = the scene's object names
     ...
     if mode.due(world.time_s):                      # the mode's own rate (rate_hz)
-        tracks = tracker.update(mode.detect(), world.time_s, keep=[h for h in [graph.held()] if h])
+        if graph.held():                            # in the hand: where the joints say
+            tracker.carry(graph.held(), hand_xyz, world.time_s)
+        tracks = tracker.update(mode.detect(), world.time_s, keep=[h for h in [graph.held()] if h],
+                                hand=hand_xyz, views=mode.views())  # depth: hidden or gone?
         graph.update(tracks, world.time_s)          # relations recomputed from perceived poses
     graph.set_held(name_or_none)                    # from the robot's own grasp state
 """

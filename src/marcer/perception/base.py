@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import Any, ClassVar
 
+from marcer.perception.visibility import DepthView
 from marcer.plugins import PERCEPTION_MODES
 from marcer.scene.detection import Detection, Vec3
 
@@ -39,6 +41,11 @@ class PerceptionMode(ABC):
         are exact) do nothing."""
         del near
         return None
+
+    def views(self) -> Sequence[DepthView]:
+        """The depth images the last detect() saw (hook; none by default: motion capture
+        has no image, so the tracker cannot tell a hidden object from a gone one)."""
+        return ()
 
     def close(self) -> None:  # noqa: B027  (a documented no-op hook)
         """Release anything the mode holds (hook; nothing by default)."""

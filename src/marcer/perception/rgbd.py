@@ -629,6 +629,11 @@ class RgbdPerception(PerceptionMode):
         self.last_render_ms = sum(i.render_ms for i in images)
         return out
 
+    def views(self) -> list[CameraImage]:
+        """The fixed cameras' frames the last detect() rendered (the tracker's ray test reads
+        their depth)."""
+        return list(self.last_images)
+
     def look_closely(self, near: Vec3, radius_m: float = 0.06) -> Detection | None:
         """Render the wrist camera where the hand is now and return the object it sees nearest
         to near (within radius_m): a close view refines the pose of what is about to be

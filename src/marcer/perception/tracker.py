@@ -3,23 +3,45 @@
 Each frame, detections are matched to tracks in two rounds. First by a cost on predicted
 position, size and class, gated so that only nearby objects of the same colour pair up;
 then, for what is left, by appearance alone (an object the person carried far in one
-frame). A track that goes unseen is kept for a grace period, then dropped; a detection
-that matches nothing is first offered to the dropped tracks (by appearance, so an object
-back in view gets its old id), else starts a new track, reported once seen twice.
+frame). A detection that matches nothing is first offered to the dropped tracks (by
+appearance, so an object back in view gets its old id), else starts a new track, reported
+once seen twice.
+
+What goes unseen depends on what the cameras show (`views`: their depth images). Hidden
+objects (covered by the arm or another object, or out of view) stay where they were last
+seen, their confidence halving every `half_life_s`, except a stack's lower blocks, which the
+block resting on them vouches for. An object the camera sees through (its place empty,
+`perception.visibility`) is missing: a leftover detection of its colour explains it better
+and takes it over (it fell, or a person moved it), else after `miss_frames` such frames it
+is dropped and listed in `vanished` for the system to say so. Without views (motion
+capture) an unseen track is kept for a grace period, then dropped. A block seen where a
+hidden one is believed stands on it (a tower's middle block, measured from its sides).
+
+The hand: the held object moves with it, at the offset it had when the grasp closed, and
+the camera's view of it (cut by the fingers, off its support) never moves it; an object
+the hand covers (grasping it, or just letting go) keeps its pose. The scene's own objects
+(seeded) keep the scene's sizes: perception moves them, it does not resize them.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from marcer.scene.detection import Detection
+from marcer.perception.visibility import DepthView, seen_through
+from marcer.scene.detection import Detection, Vec3
 
 _FAR = 1e6
+HAND_COVER_M = 0.04
+"""How far beyond an object's footprint the hand still covers it from the cameras (m)."""
+HAND_ABOVE_M = 0.15
+"""How high over an object's top the hand still covers it (m)."""
+OVERLAP_M = 0.01
+"""How far two believed boxes may interpenetrate before one is put on the other (m)."""
 
 
 @dataclass
@@ -36,6 +58,14 @@ class Track:
     last_seen_s: float = 0.0
     hits: int = 1
     confirmed: bool = True
+    misses: int = 0
+    """Frames in a row in which a camera saw through the place where it should be."""
+    vouched_s: float = 0.0
+    """When something seen last rested on it (a stack's lower block, hidden by the top one)."""
+    known_size: bool = False
+    """Its size is the scene's (seeded): perception moves it but never resizes it."""
+    before: Detection | None = None
+    """The estimate before this frame's detection (which stands on which, in a tower)."""
 
     def predict(self, time_s: float) -> np.ndarray:
         """Where the object should be at time_s, moving as it did."""
@@ -54,7 +84,7 @@ class Tracker:
 
     def __init__(self, *, gate_m: float = 0.08, grace_s: float = 2.0, size_weight: float = 2.0,
                  kind_penalty_m: float = 0.02, reid_size_ratio: float = 0.3,
-                 confirm_hits: int = 2):
+                 confirm_hits: int = 2, miss_frames: int = 3, half_life_s: float = 10.0):
         self.gate_m = gate_m
         """How far (m, beyond the prediction) a detection may be and still continue a track."""
         self.grace_s = grace_s
@@ -63,16 +93,28 @@ class Tracker:
         self.kind_penalty_m = kind_penalty_m
         self.reid_size_ratio = reid_size_ratio
         self.confirm_hits = confirm_hits
+        self.miss_frames = miss_frames
+        """Frames seen through before a missing object is dropped (with views)."""
+        self.half_life_s = half_life_s
+        """How fast a hidden object's confidence halves (s)."""
         self.tracks: dict[str, Track] = {}
         self._frozen: set[str] = set()
         self.lost: dict[str, Track] = {}
         """Tracks past their grace period, kept to give an object its old id when it returns."""
+        self.vanished: list[str] = []
+        """Ids dropped because the cameras saw their places empty; the caller drains it."""
+        self._grip: dict[str, np.ndarray] = {}
+        """Held id → its centre's offset from the hand, fixed when the grasp closed."""
+        self._hand: np.ndarray | None = None
+        """The hand's position at the last update that was told it."""
+        self._now = 0.0
+        self._hand_now: np.ndarray | None = None
 
     def seed(self, detections: Iterable[Detection], time_s: float = 0.0) -> None:
         """Start confirmed tracks for known objects (e.g. the scene file's), ids as given."""
         for d in detections:
             self.tracks[d.id] = Track(d.id, d, size_m=_footprint_key(d.size_m),
-                                      last_seen_s=time_s)
+                                      last_seen_s=time_s, vouched_s=time_s, known_size=True)
 
     def _cost(self, tracks: list[Track], dets: list[Detection], time_s: float,
               gated: bool) -> np.ndarray:
@@ -106,15 +148,31 @@ class Tracker:
             v = (np.asarray(d.position) - np.asarray(t.last.position)) / dt
             t.velocity = 0.5 * t.velocity + 0.5 * v
         t.hits += 1
-        if t.id not in self._frozen:
+        if self._under_hand(t.last):
+            # The fingers cover it (closing on it, or just let go): what the camera sees is
+            # cut short. Keep the pose it had, in which the grasp was planned or it was set down.
+            d = replace(d, position=t.last.position, yaw_deg=t.last.yaw_deg)
+        if t.id not in self._frozen and not t.known_size:
             w = max(0.1, 1.0 / t.hits)  # a running mean that settles: sizes do not change
             t.size_m = (1 - w) * t.size_m + w * _footprint_key(d.size_m)
         # Report the steadier mean size, its x/y in the order this frame measured them.
         lo, hi, h = (float(v) for v in t.size_m)
         size = (hi, lo, h) if d.size_m[0] >= d.size_m[1] else (lo, hi, h)
+        t.before = t.last
         t.last = replace(d, id=t.id, size_m=size)
         t.last_seen_s = time_s
+        t.vouched_s = time_s
+        t.misses = 0
         t.confirmed = t.confirmed or t.hits >= self.confirm_hits
+
+    def _under_hand(self, obj: Detection) -> bool:
+        """Whether the hand (this frame's) is at or just above obj, covering it."""
+        hand = self._hand_now
+        if hand is None:
+            return False
+        reach = max(obj.size_m[0], obj.size_m[1]) / 2 + HAND_COVER_M
+        return (math.hypot(hand[0] - obj.position[0], hand[1] - obj.position[1]) <= reach
+                and obj.bottom_z <= hand[2] <= obj.top_z + HAND_ABOVE_M)
 
     def _new_id(self, d: Detection) -> str:
         base = f"{d.color} {d.kind}"
@@ -125,35 +183,58 @@ class Tracker:
             n += 1
         return f"{base} {n}"
 
-    def carry(self, track_id: str, position: tuple[float, float, float], time_s: float) -> None:
-        """The object is in the hand: expect it where the hand is (the robot's own joints
-        say so), so that what the camera sees there keeps this track's id."""
+    def carry(self, track_id: str, position: Vec3, time_s: float) -> None:
+        """The object is in the hand at position (the robot's own joints say so): move it
+        with the hand, at the offset it had from the hand when the grasp closed (the hand's
+        position then is the last one given to update; none given: no offset), so that
+        planning sets it down where it really is and what the camera sees there keeps its id."""
         t = self.tracks.get(track_id)
-        if t is not None:
-            t.last = replace(t.last, position=position, timestamp_s=time_s)
-            t.velocity = np.zeros(3)
-            t.last_seen_s = time_s
+        if t is None:
+            return
+        hand = np.asarray(position, dtype=float)
+        if track_id not in self._grip:
+            self._grip[track_id] = (np.zeros(3) if self._hand is None
+                                    else np.asarray(t.last.position) - self._hand)
+        p = hand + self._grip[track_id]
+        t.last = replace(t.last, position=(float(p[0]), float(p[1]), float(p[2])),
+                         timestamp_s=time_s)
+        t.velocity = np.zeros(3)
+        t.last_seen_s = time_s
+        t.vouched_s = time_s
+        t.misses = 0
 
     def update(self, detections: Iterable[Detection], time_s: float, *,
-               keep: Iterable[str] = ()) -> list[Detection]:
+               keep: Iterable[str] = (), hand: Vec3 | None = None,
+               views: Sequence[DepthView] = ()) -> list[Detection]:
         """Fold in one frame's detections; return every live track as a detection with its id.
 
-        Tracks named in keep (the object in the gripper) never expire and keep their size:
-        hidden by the hand and lifted off its support, it cannot be measured.
+        Tracks named in keep (the object in the gripper) never expire, keep their size and
+        are moved only by the hand (`carry`) or a sensor that knows their id: hidden by the
+        hand and lifted off its support, the object cannot be measured. hand: where the
+        hand is now (kept to fix a grasp's offset). views: the depth images the detections
+        came from; with them, an unseen object is kept until they show its place empty.
         """
         dets = list(detections)
         free = list(range(len(dets)))
+        self._hand_now = None if hand is None else np.asarray(hand, dtype=float)
         self._frozen = set(keep)
+        self._grip = {k: v for k, v in self._grip.items() if k in self._frozen}
         # Ids a sensor already knows (motion capture markers) are trusted as they are.
         for j, d in enumerate(dets):
             if d.id and d.id in self.tracks:
                 self._update_track(self.tracks[d.id], d, time_s)
                 free.remove(j)
-        seen = {dets[j].id for j in range(len(dets)) if j not in free}
+        seen = {dets[j].id for j in range(len(dets)) if j not in free} | self._frozen
         for gated in (True, False):
             self._assign([t for t in self.tracks.values() if t.id not in seen], dets, free,
                          seen, time_s, gated)
         self._absorb_held(dets, free)
+        self._absorb_inside(dets, free, seen)
+        missing = self._missing(seen, views, time_s) if views else []
+        if views:
+            self._stand_on_hidden(seen)
+        # A missing object of this colour seen elsewhere: it fell, or was moved.
+        self._assign(missing, dets, free, seen, time_s, gated=False, by_colour=True)
         # Objects unseen past the grace period are found again by how they look.
         for t in self._assign(list(self.lost.values()), dets, free, seen, time_s, False):
             del self.lost[t.id]
@@ -163,13 +244,70 @@ class Tracker:
             d = dets[j]
             tid = d.id or self._new_id(d)
             self.tracks[tid] = Track(tid, d.with_id(tid), size_m=_footprint_key(d.size_m),
-                                     last_seen_s=time_s, confirmed=self.confirm_hits <= 1)
-        for t in [t for t in self.tracks.values()
-                  if time_s - t.last_seen_s > self.grace_s and t.id not in self._frozen]:
+                                     last_seen_s=time_s, vouched_s=time_s,
+                                     confirmed=self.confirm_hits <= 1)
+        self._expire(views, time_s)
+        self._now = time_s
+        if hand is not None:
+            self._hand = np.asarray(hand, dtype=float)
+        return self.current()
+
+    def _missing(self, seen: set[str], views: Sequence[DepthView], time_s: float) -> list[Track]:
+        """Unseen tracks whose places the views show empty (their miss counts go up); the
+        others are hidden, and a stack's lower block is vouched for by the one on it."""
+        unseen = [t for t in self.tracks.values() if t.id not in seen]
+        out = []
+        for t in unseen:
+            if seen_through(t.last, views):
+                t.misses += 1
+                out.append(t)
+                continue
+            t.misses = 0
+            if any(_rests_on(self.tracks[s].last, t.last) for s in seen if s in self.tracks):
+                t.vouched_s = time_s
+        return out
+
+    def _stand_on_hidden(self, seen: set[str]) -> None:
+        """A block seen where a hidden one is believed cannot be inside it: it
+        stands on it. The camera measures a tower's middle block from its sides, and its
+        height from what it takes for its support; the belief of the block under it, seen
+        before it was covered, says where its bottom is. Lowest first, so towers stack up."""
+        order = sorted((t for t in self.tracks.values()
+                        if t.id in seen and t.id not in self._frozen),
+                       key=lambda t: t.last.bottom_z)
+        lifted: set[str] = set()
+        for t in order:
+            for o in self.tracks.values():
+                # What is seen now is never the base (its own measure may be the wrong one),
+                # unless it was itself just put on a hidden block: towers stack up.
+                if o is t or o.id in self._frozen or not o.confirmed or (
+                        o.id in seen and o.id not in lifted):
+                    continue
+                top, below = t.last, o.last
+                if t.before is None or t.before.bottom_z < below.top_z - OVERLAP_M:
+                    continue  # it was not on it before this frame: maybe the lower one
+                u, v = below.local_xy(top.position[0], top.position[1])
+                if abs(u) > below.size_m[0] / 2 or abs(v) > below.size_m[1] / 2:
+                    continue
+                if (top.bottom_z < below.top_z - OVERLAP_M
+                        and top.top_z > below.bottom_z + OVERLAP_M):
+                    z = below.top_z + top.size_m[2] / 2
+                    t.last = replace(top, position=(top.position[0], top.position[1], z))
+                    lifted.add(t.id)
+
+    def _expire(self, views: Sequence[DepthView], time_s: float) -> None:
+        """Drop the tracks seen through for miss_frames frames (with views), and those
+        unseen past the grace period (without views; with them, only the unconfirmed); a
+        confirmed one is kept in `lost` for when it returns."""
+        gone = [t for t in self.tracks.values() if t.id not in self._frozen and (
+            (views and t.misses >= self.miss_frames)
+            or ((not views or not t.confirmed) and time_s - t.last_seen_s > self.grace_s))]
+        for t in gone:
             del self.tracks[t.id]
             if t.confirmed:
                 self.lost[t.id] = t
-        return self.current()
+                if t.misses >= self.miss_frames:
+                    self.vanished.append(t.id)
 
     def _absorb_held(self, dets: list[Detection], free: list[int]) -> None:
         """What the camera sees in the hand is the held object, whatever shape the fingers
@@ -183,18 +321,72 @@ class Tracker:
                     dets[k].position[0] - hx, dets[k].position[1] - hy) <= self.gate_m]:
                 free.remove(j)
 
+    def _absorb_inside(self, dets: list[Detection], free: list[int], seen: set[str]) -> None:
+        """A leftover detection centred inside an object of its colour seen in this frame is
+        a piece of it (a sliver beside the hand, seen by one camera, made into a tall thin
+        thing down to the table): it must not start an object of its own."""
+        for j in list(free):
+            d = dets[j]
+            for t in self.tracks.values():
+                b = t.last
+                if t.id not in seen or not t.confirmed or b.color != d.color:
+                    continue
+                u, v = b.local_xy(d.position[0], d.position[1])
+                if (abs(u) <= b.size_m[0] / 2 and abs(v) <= b.size_m[1] / 2
+                        and min(d.top_z, b.top_z) - max(d.bottom_z, b.bottom_z) > OVERLAP_M):
+                    free.remove(j)
+                    break
+
     def _assign(self, tracks: list[Track], dets: list[Detection], free: list[int],
-                seen: set[str], time_s: float, gated: bool) -> list[Track]:
-        """Match tracks to the free detections; update the matched (removed from free)."""
+                seen: set[str], time_s: float, gated: bool, by_colour: bool = False
+                ) -> list[Track]:
+        """Match tracks to the free detections; update the matched (removed from free).
+        by_colour: any free detection of a track's colour will do, the nearest first."""
         pool = list(free)
         matched = []
-        for i, j in self._match(tracks, [dets[k] for k in pool], time_s, gated):
+        pairs = (self._match_colour(tracks, [dets[k] for k in pool]) if by_colour
+                 else self._match(tracks, [dets[k] for k in pool], time_s, gated))
+        for i, j in pairs:
             self._update_track(tracks[i], dets[pool[j]], time_s)
             seen.add(tracks[i].id)
             free.remove(pool[j])
             matched.append(tracks[i])
         return matched
 
+    @staticmethod
+    def _match_colour(tracks: list[Track], dets: list[Detection]) -> list[tuple[int, int]]:
+        if not tracks or not dets:
+            return []
+        cost = np.full((len(tracks), len(dets)), _FAR)
+        for i, t in enumerate(tracks):
+            for j, d in enumerate(dets):
+                if d.color == t.last.color:
+                    cost[i, j] = float(np.linalg.norm(np.subtract(d.position, t.last.position)))
+        rows, cols = linear_sum_assignment(cost)
+        return [(int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < _FAR]
+
+    def confidence(self, t: Track, time_s: float) -> float:
+        """How sure the belief is of t now: its last detection's, halving while it is hidden
+        (a stack's lower block counts as seen while something seen rests on it)."""
+        unseen_s = max(time_s - max(t.last_seen_s, t.vouched_s), 0.0)
+        return t.last.confidence * 0.5 ** (unseen_s / self.half_life_s)
+
     def current(self) -> list[Detection]:
-        """The confirmed tracks as detections under their ids (timestamp: when last seen)."""
-        return [t.last for t in self.tracks.values() if t.confirmed]
+        """The confirmed tracks as detections under their ids (timestamp: when last seen;
+        confidence: decayed while hidden)."""
+        now = self._now
+        out = []
+        for t in self.tracks.values():
+            if not t.confirmed:
+                continue
+            c = self.confidence(t, now)
+            out.append(t.last if c == t.last.confidence else replace(t.last, confidence=c))
+        return out
+
+
+def _rests_on(top: Detection, below: Detection) -> bool:
+    """Whether top's underside sits on below's top face, over it."""
+    if abs(top.bottom_z - below.top_z) > 0.015:
+        return False
+    u, v = below.local_xy(top.position[0], top.position[1])
+    return abs(u) <= below.size_m[0] / 2 and abs(v) <= below.size_m[1] / 2

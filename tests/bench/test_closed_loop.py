@@ -1,0 +1,41 @@
+"""The closed-loop part of the perception suite: its frozen scene distribution and its rows."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from marcer.bench import closed_loop
+from marcer.bench.registry import Progress
+
+
+@pytest.mark.parametrize("task", closed_loop.TASKS)
+def test_every_task_draws_valid_seeded_scenes(task: str) -> None:
+    for seed in range(30):
+        trial = closed_loop.make_trial(task, seed)
+        assert trial == closed_loop.make_trial(task, seed)  # seeded: the same scene again
+        spots = [tuple(o.at) for o in trial.spec.objects if o.on == "table" and o.at]
+        assert all(math.dist(a, b) > closed_loop.SPACING_M
+                   for i, a in enumerate(spots) for b in spots[i + 1:])
+        assert trial.goal is not None or trial.actions
+    stack = closed_loop.make_trial("stack-4", 1).goal
+    assert stack is not None and len(stack.literals) == 3
+
+
+def test_unknown_tasks_are_named() -> None:
+    assert closed_loop.parse_tasks(None) == list(closed_loop.TASKS)
+    assert closed_loop.parse_tasks("pour, wipe") == ["pour", "wipe"]
+    with pytest.raises(ValueError, match="juggle"):
+        closed_loop.parse_tasks("pour,juggle")
+
+
+@pytest.mark.slow
+def test_one_pick_place_scene_in_closed_loop_reports_its_rows() -> None:
+    rows = closed_loop.closed_loop_metrics(["pick-place"], ["mocap"], [0], Progress())
+    by_name = {m.name: m for m in rows}
+    rate = by_name["closed_loop_success_rate"]
+    assert rate.params["mode"] == "mocap" and rate.params["task"] == "pick-place"
+    assert rate.value == 1.0, rate.params["failures"]
+    # Motion capture (no noise by default) believes the truth: well under a millimetre.
+    assert by_name["closed_loop_position_error_mm_median"].value < 1.0
