@@ -8,6 +8,7 @@ ros` as processes. Outcomes are read from robot_sim's physics; faults are inject
 from __future__ import annotations
 
 import json
+import time
 from collections.abc import Iterator
 from typing import Any
 
@@ -140,6 +141,10 @@ def test_a_fault_ends_in_a_clear_failure(robot: RosGraph, fault: dict[str, float
     assert result["what"] == what
     assert f"I stopped the arm: {what}." in result["message"]
     assert all(proc.poll() is None for proc in robot.procs.values())  # no node went down
+    time.sleep(3.0)  # a recovery (back to ready, a re-plan) would be running by now
+    text = robot.latest(names.DRIVER_STATE)
+    ex = json.loads(text)["data"]["execution"] if text else None
+    assert not (ex and ex["status"] == "running"), f"the arm moved after the fault: {ex}"
     if "silence_s" in fault:  # the robot speaks again: the next test has joint states
         robot.seen(PANDA.ros.joint_states)
         count = robot.wait(lambda: robot.seen(PANDA.ros.joint_states)[0], 10, "joint states")

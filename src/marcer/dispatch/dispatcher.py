@@ -376,6 +376,13 @@ class ActionDispatcher:
         if job.moved:
             # Whatever went wrong may have moved things (a knocked block, a dropped one).
             self._refresh()
+        if failure.code is ErrorCode.ROBOT_FAULT:
+            # A controller that faulted is not commanded again (no re-place, re-plan or
+            # return to ready): on a real arm the person looks first and decides.
+            log.warning("job %d ends on a controller fault, without recovery motion: %s",
+                        job.id, _told(failure), extra={"job": job.id, "code": failure.code})
+            self._finish(failure)
+            return
         held = self.ports.motion.holding()
         effect = action.spec.effect if action is not None else Effect.NONE
         if effect is Effect.ON_TARGET and held is not None and \
