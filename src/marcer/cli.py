@@ -449,7 +449,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     bench.add_argument("--scenes", type=int, help="seeded scenes per task and perception mode "
                        "in the perception suite's closed loop (default 30; 1 with --quick)")
     bench.add_argument("--tasks", help="the closed loop's tasks, comma-separated (default all: "
-                       "pick-place,stack-3,stack-4,unstack-rebuild,pour,wipe)")
+                       "pick-place,stack-3,stack-4,unstack-rebuild,pour-into-glass,wipe-table)")
     bench.add_argument("--set", action="append", metavar="KEY=VALUE",
                        help="a suite setting, e.g. --set base_url=http://127.0.0.1:8080/v1")
     bench.add_argument("--robot", help=ROBOT_HELP + " (the manipulation suite)")

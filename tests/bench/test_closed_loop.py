@@ -25,9 +25,10 @@ def test_every_task_draws_valid_seeded_scenes(task: str) -> None:
 
 def test_unknown_tasks_are_named() -> None:
     assert closed_loop.parse_tasks(None) == list(closed_loop.TASKS)
-    assert closed_loop.parse_tasks("pour, wipe") == ["pour", "wipe"]
+    assert closed_loop.parse_tasks("pour-into-glass, wipe-table") == ["pour-into-glass",
+                                                                      "wipe-table"]
     with pytest.raises(ValueError, match="juggle"):
-        closed_loop.parse_tasks("pour,juggle")
+        closed_loop.parse_tasks("pour-into-glass,juggle")
 
 
 @pytest.mark.slow

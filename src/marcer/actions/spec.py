@@ -143,6 +143,9 @@ class ActionSpec:
     args: tuple[Arg, ...] = ()
     precondition: Precondition | None = None
     effect: Effect = Effect.NONE
+    gesture: bool = False
+    """An arm motion with no object that leaves the hand as it is: a generated rule may
+    put it between any two steps (the LLM's program grammar reads it)."""
 
     def __post_init__(self) -> None:
         positional = [a for a in self.args if not a.keyword]

@@ -2,4 +2,5 @@
 
 from marcer.actions.spec import ActionSpec, declare
 
-SPEC = declare(ActionSpec(name="wave", summary="wave hello", progress="Waving.", phrase="wave"))
+SPEC = declare(ActionSpec(name="wave", summary="wave hello", progress="Waving.", phrase="wave",
+                          gesture=True))

@@ -20,11 +20,11 @@ The scene distribution, frozen before any tuning (change it only with a new name
   into one tower. Success: no error and every on(...) of the goal holds in physics.
 - `unstack-rebuild`: 4-6 blocks, the first standing on the second; the goal puts the
   second on the first and a third on the second (the first must be moved away first).
-- `pour`: the kitchen's water bottle (blue, 5.5 x 18 cm) and its glass (pale blue, 6.5 x
+- `pour-into-glass`: the kitchen's water bottle (blue, 5.5 x 18 cm) and its glass (pale blue, 6.5 x
   10 cm) at random free spots; pick the bottle, pour into the glass, put it back on the
   table. Success: no error, the three actions executed, bottle and glass upright on the
   table, nothing held.
-- `wipe`: the kitchen's sponge (yellow, 7 x 5 x 3 cm) at a random spot and 1-3 blocks;
+- `wipe-table`: the kitchen's sponge (yellow, 7 x 5 x 3 cm) at a random spot and 1-3 blocks;
   pick the sponge, wipe the table, put it down. Success: no error, the three actions done,
   nothing held.
 """
@@ -43,7 +43,9 @@ from marcer.config import Settings
 from marcer.planning.goals import Goal, Literal
 from marcer.scene.spec import SceneSpec, parse_scene
 
-TASKS = ("pick-place", "stack-3", "stack-4", "unstack-rebuild", "pour", "wipe")
+TASKS = ("pick-place", "stack-3", "stack-4", "unstack-rebuild", "pour-into-glass",
+         "wipe-table")
+"""Bench task names (not action types: each task runs several actions)."""
 MODES = ("mocap", "rgbd")
 SCENES = 30
 COLORS = ("red", "green", "blue", "yellow", "orange", "purple", "pink", "cyan")
@@ -142,14 +144,14 @@ def make_trial(task: str, seed: int) -> Trial:
         objs = _blocks(rng, rng.randint(4, 6), taken, stack_first=True)
         a, b, c = (o["name"] for o in objs[:3])
         return Trial(task, _scene(name, objs), goal=_tower([c, b, a]))
-    if task == "pour":
+    if task == "pour-into-glass":
         objs = [{"name": "bottle", "kind": "bottle", "color": "blue", "size": [0.055, 0.18],
                  "on": "table", "at": list(_spot(rng, taken)), "contains": "water"},
                 {"name": "glass", "kind": "cup", "color": [0.7, 0.85, 0.95],
                  "size": [0.065, 0.10], "on": "table", "at": list(_spot(rng, taken))}]
         return Trial(task, _scene(name, objs), actions=[
             Action("pick", "bottle"), Action("pour", "glass"), Action("place", "table")])
-    if task == "wipe":
+    if task == "wipe-table":
         objs = [{"name": "sponge", "kind": "sponge", "color": "yellow",
                  "size": [0.07, 0.05, 0.03], "on": "table", "at": list(_spot(rng, taken)),
                  "yaw": round(rng.uniform(-45.0, 45.0), 1)}]

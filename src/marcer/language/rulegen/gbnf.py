@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 
+from marcer.actions import specs
 from marcer.scene.graph import SceneGraph
 
 _SAFE_NAME = re.compile(r"^[a-z0-9][a-z0-9 _-]*$")
@@ -88,7 +89,7 @@ def program_grammar(graph: SceneGraph, trigger_class: str) -> str:
                  + _src(f"{ind}self.place('") + " place " + _src("')\n"),
         "use": _src(f"{ind}self.pour('") + " obj " + _src("')\n") + " | "
                + _src(f"{ind}self.wipe('") + " place " + _src("')\n"),
-        "gesture": " | ".join(_src(f"{ind}self.{g}()\n") for g in ("wave", "ready")),
+        "gesture": " | ".join(_src(f"{ind}self.{s.name}()\n") for s in specs() if s.gesture),
         "loop": _src("    for obj in self.objects_in('") + " place " + _src("'):\n")
                 + " " + _src("        self.pick(obj)\n") + " "
                 + _src("        self.place('") + " place " + _src("')\n"),
