@@ -266,7 +266,9 @@ class _GoesAway:
 def test_a_server_that_goes_away_mid_command_falls_back(server: str, graph: SceneGraph) -> None:
     front = _GoesAway(server, serve=1)  # stage (a) answered, then gone
     try:
-        backend = LlmBackend(exact(front.url, retries=1, timeout_s=5.0))
+        # Stage (a) is a real call to the tiny model: on a loaded machine it takes seconds.
+        # Once the front has gone, connections are refused at once, so no wait is long.
+        backend = LlmBackend(exact(front.url, retries=1, timeout_s=60.0))
         out = Interpreter(graph, rule_parser=backend).interpret(RULE)
     finally:
         front.close()
