@@ -15,7 +15,6 @@ controller holds the arm where it is.
 
 from __future__ import annotations
 
-import itertools
 import queue
 import threading
 import time
@@ -29,16 +28,16 @@ from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.reasons import FailureKind, Reason, task_failure
 from marcer.manipulation.sim_motion import task_request
 from marcer.manipulation.solution import Segment, Solution, time_parameterize
-from marcer.ros import control_msgs, names, visual
+from marcer.ros import control_msgs, names
 from marcer.ros.codec import action_from_wire, failure_to_wire, state_from_wire
 from marcer.ros.env import actionlib, actionlib_msgs, rospy, sensor_msgs, trajectory_msgs
 from marcer.ros.mirror import zone_changes
 from marcer.ros.node import Part
+from marcer.ros.parts.plan_book import PlanBook
 from marcer.ros.wire import Awaited, JsonPublisher, serve, subscribe
 from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneSpec
 
-KEEP_PLANS = 16
 RAMP_WITHOUT_LIMITS = 1.5
 """Path-parameter acceleration (1/s^2) for a robot whose acceleration limits are not known:
 the planner's own ramp."""
@@ -107,8 +106,7 @@ class RobotDriverPart(Part):
         self.manipulator = Manipulator(spec, self.layout, seed=settings.seed)
         self.msgs = control_msgs.messages()
         self.lock = threading.Lock()
-        self.plans: dict[int, Solution] = {}
-        self._ids = itertools.count(1)
+        self.book = PlanBook(self.model.arm_joints)
         self.q: list[float] | None = None
         self.width = 0.0
         self.heard = 0.0
@@ -135,8 +133,7 @@ class RobotDriverPart(Part):
         rospy.Subscriber(self.ros.joint_states, sensor_msgs.JointState, self._on_joints,
                          queue_size=1)
         self.state_pub = JsonPublisher(names.DRIVER_STATE, "driver_state", queue_size=2)
-        self.traj_pub = rospy.Publisher(names.PLANNED_TRAJECTORY,
-                                        trajectory_msgs.JointTrajectory, queue_size=2, latch=True)
+        self.book.start()
         serve(names.DRIVER_PLAN, "plan", self._plan)
         serve(names.DRIVER_START, "start", self._start)
         serve(names.DRIVER_PREEMPT, "preempt", self._preempt)
@@ -174,23 +171,11 @@ class RobotDriverPart(Part):
             self.manipulator.set_held(self.held)
             result = self.manipulator.plan(task_request(action), belief, list(self.q),
                                            self.width)
-        if isinstance(result, Failure):
-            rospy.logwarn("no motion plan for %s: %s %s", action, result.code.value,
-                          result.detail or result.what)
-            return {"failure": failure_to_wire(result)}
-        plan_id = next(self._ids)
-        self.plans[plan_id] = result
-        for old in [k for k in self.plans if k <= plan_id - KEEP_PLANS]:
-            del self.plans[old]
-        self.traj_pub.publish(visual.joint_trajectory(result, self.model.arm_joints,
-                                                      rospy.Time.now()))
-        return {"plan": plan_id, "task": result.task, "duration_s": result.duration_s}
+        return self.book.offer(action, result)
 
     def _start(self, d: dict[str, Any]) -> dict[str, Any]:
         plan_id = int(d["plan"])
-        solution = self.plans.get(plan_id)
-        if solution is None:
-            raise ValueError(f"no plan {plan_id} (plans are kept for {KEEP_PLANS} requests)")
+        solution = self.book.get(plan_id)
         with self.lock:
             if self.run is not None:
                 raise ValueError(f"plan {self.run.plan} is still running")

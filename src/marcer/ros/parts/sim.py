@@ -8,16 +8,13 @@ scene as a MarkerArray for RViz.
 
 from __future__ import annotations
 
-import itertools
 import threading
 import time
 from typing import Any
 
 from marcer.config import Settings
-from marcer.errors import Failure
 from marcer.manipulation.manipulator import Manipulator
 from marcer.manipulation.sim_motion import SimMotion
-from marcer.manipulation.solution import Solution
 from marcer.ros import names, visual
 from marcer.ros.codec import (
     action_from_wire,
@@ -25,10 +22,11 @@ from marcer.ros.codec import (
     state_from_wire,
     state_to_wire,
 )
-from marcer.ros.env import rospy, sensor_msgs, tf2_msgs, trajectory_msgs, visualization_msgs
+from marcer.ros.env import rospy, sensor_msgs, tf2_msgs, visualization_msgs
 from marcer.ros.mirror import zone_changes
 from marcer.ros.node import Part
 from marcer.ros.parts import camera
+from marcer.ros.parts.plan_book import PlanBook
 from marcer.ros.wire import JsonPublisher, serve, subscribe
 from marcer.scene.layout import Layout
 from marcer.scene.relations import Relations
@@ -38,7 +36,6 @@ from marcer.sim.world import TIME_STEP_S, World
 
 MAX_CATCH_UP_STEPS = 48
 """Physics steps per loop at most (0.2 s): after a stall the sim slows rather than jumps."""
-KEEP_PLANS = 16
 """Plans kept for /sim/start; the dispatcher starts the one it just asked for."""
 PERIODS_S = {"joints": 1 / 30, "tf": 1 / 30, "state": 1 / 20, "markers": 0.5,
              "camera": 1 / camera.CAMERA_HZ}
@@ -212,15 +209,13 @@ class SimPart(WorldPart):
         settings = settings or Settings()
         super().__init__(spec)
         self.motion = SimMotion(self.world, Manipulator(spec, self.layout, seed=settings.seed))
-        self.plans: dict[int, Solution] = {}
-        self._ids = itertools.count(1)
+        self.book = PlanBook(self.model.arm_joints)
         self.execution: dict[str, Any] | None = None
 
     def start(self) -> None:
         """Topics and services, with planning and execution."""
         super().start()
-        self.traj_pub = rospy.Publisher(names.PLANNED_TRAJECTORY,
-                                        trajectory_msgs.JointTrajectory, queue_size=2, latch=True)
+        self.book.start()
         serve(names.SIM_PLAN, "plan", self._plan)
         serve(names.SIM_START, "start", self._start)
         serve(names.SIM_PREEMPT, "preempt", self._preempt)
@@ -243,23 +238,11 @@ class SimPart(WorldPart):
         belief = state_from_wire(d["belief"])
         with self.lock:
             result = self.motion.plan_state(action, belief)
-        if isinstance(result, Failure):
-            rospy.logwarn("no motion plan for %s: %s %s", action, result.code.value,
-                          result.detail or result.what)
-            return {"failure": failure_to_wire(result)}
-        plan_id = next(self._ids)
-        self.plans[plan_id] = result
-        for old in [k for k in self.plans if k <= plan_id - KEEP_PLANS]:
-            del self.plans[old]
-        self.traj_pub.publish(visual.joint_trajectory(result, self.model.arm_joints,
-                                                      rospy.Time.now()))
-        return {"plan": plan_id, "task": result.task, "duration_s": result.duration_s}
+        return self.book.offer(action, result)
 
     def _start(self, d: dict[str, Any]) -> dict[str, Any]:
         plan_id = int(d["plan"])
-        solution = self.plans.get(plan_id)
-        if solution is None:
-            raise ValueError(f"no plan {plan_id} (plans are kept for {KEEP_PLANS} requests)")
+        solution = self.book.get(plan_id)
         with self.lock:
             if self.execution and self.execution["status"] == "running":
                 raise ValueError(f"plan {self.execution['plan']} is still running")
