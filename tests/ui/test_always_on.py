@@ -72,11 +72,11 @@ def wait_for(demo: BackgroundDemo, cond: Any, timeout_s: float, what: str) -> No
     raise AssertionError(f"timed out waiting for {what}: {state}")
 
 
-# Written reason: it failed in all 3 runs since issues 15-17 merged (2026-12-23: a full
-# run under load, CI alone, and this file alone), though it passed CI at bb00f69. Whisper
-# heard one command wrong ("book to green block", "put it in the blue block") or the first
-# 11 s as one garbled segment. Run alone it passes at 3df7bda and fails from b053784
-# (the scene cameras merge), with mocap perception: to be found under issue 19.
+# Written reason: on 2026-12-23 it failed 3 of 4 runs on the merged main (a full run under
+# load, CI alone, this file alone; the 4th, alone, passed), and passed the one run alone at
+# bb00f69 and at 3df7bda. Whisper heard one command wrong ("book to green block", "put it
+# in the blue block") or the first 11 s as one garbled segment. Cause not found yet: to be
+# found under issue 19 (the camera merge b053784 is the first suspect).
 @pytest.mark.xfail(strict=False, reason="issue 19: Whisper tiny.en mishears one of the two "
                    "streamed commands in some runs")
 def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
