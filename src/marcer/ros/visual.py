@@ -136,12 +136,17 @@ def scene_markers(layout: Layout, state: WorldState, zones: Mapping[str, ZoneBox
 
 
 def joint_state(names: Sequence[str], positions: Sequence[float],
-                stamp: rospy.Time | None = None) -> sensor_msgs.JointState:
-    """Joint positions (rad) by name, for robot_state_publisher and RViz's RobotModel."""
+                stamp: rospy.Time | None = None,
+                velocities: Sequence[float] = ()) -> sensor_msgs.JointState:
+    """Joint positions (rad) by name, and velocities (rad/s) where known, for
+    robot_state_publisher, RViz's RobotModel and a driver reading /joint_states."""
     if len(names) != len(positions):
         raise ValueError(f"{len(names)} joint names but {len(positions)} positions")
+    if velocities and len(velocities) != len(names):
+        raise ValueError(f"{len(names)} joint names but {len(velocities)} velocities")
     return sensor_msgs.JointState(header=_header(stamp, ""), name=list(names),
-                                  position=[float(q) for q in positions])
+                                  position=[float(q) for q in positions],
+                                  velocity=[float(v) for v in velocities])
 
 
 def object_transforms(state: WorldState, stamp: rospy.Time | None = None,

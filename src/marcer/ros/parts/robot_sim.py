@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from marcer.robots import RobotModel
-from marcer.ros import control_msgs, names
-from marcer.ros.env import actionlib, geometry_msgs, rospy, sensor_msgs, std_msgs
+from marcer.ros import control_msgs, names, visual
+from marcer.ros.env import actionlib, geometry_msgs, rospy
 from marcer.ros.mocap import mocap_topics, transform
 from marcer.ros.parts.sim import PERIODS_S, WorldPart
 from marcer.ros.wire import serve
@@ -262,11 +262,9 @@ class RobotSimPart(WorldPart):
     def _joint_message(self, stamp: Any) -> Any:
         robot = self.world.robot
         fingers = self.model.gripper_positions(robot.gripper_width())
-        return sensor_msgs.JointState(
-            header=std_msgs.Header(stamp=stamp), name=[*self.model.arm_joints,
-                                                   *self.model.gripper_joints],
-            position=[*robot.joint_positions(), *fingers],
-            velocity=[*robot.joint_velocities(), *[0.0] * len(fingers)])
+        return visual.joint_state([*self.model.arm_joints, *self.model.gripper_joints],
+                                  [*robot.joint_positions(), *fingers], stamp,
+                                  velocities=[*robot.joint_velocities(), *[0.0] * len(fingers)])
 
     def _publish(self) -> None:
         now = time.monotonic()
