@@ -198,13 +198,27 @@ def screenshot(page: Any) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(page.screenshot())).convert("RGB")).astype(int)
 
 
+def settled_screenshot(page: Any, timeout_s: float = 60.0) -> np.ndarray:
+    """A screenshot once two in a row, 0.5 s apart, agree: software WebGL under load can
+    still be fading the scene in or drawing the last change when a fixed sleep ends."""
+    last = screenshot(page)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        time.sleep(0.5)
+        now = screenshot(page)
+        if (np.abs(now - last).sum(axis=2) > 40).mean() < 0.001:
+            return now
+        last = now
+    raise AssertionError(f"the page kept changing for {timeout_s:.0f} s")
+
+
 def test_page_shows_the_robot(demo: BackgroundDemo, page: Any) -> None:
     """The robot's pixels appear where the person view puts it (top middle of the canvas)."""
-    time.sleep(3.0)
-    shown = screenshot(page)
+    time.sleep(1.0)
+    shown = settled_screenshot(page)
     demo.call(lambda s: demo.ui.scene.set_robot_visible(False))  # type: ignore[union-attr]
-    time.sleep(3.0)
-    hidden = screenshot(page)
+    time.sleep(1.0)
+    hidden = settled_screenshot(page)
     demo.call(lambda s: demo.ui.scene.set_robot_visible(True))  # type: ignore[union-attr]
     changed = np.abs(shown - hidden).sum(axis=2) > 40
     h, w = changed.shape
