@@ -128,6 +128,36 @@ def test_what_the_camera_sees_in_the_hand_starts_no_track_of_its_own() -> None:
     assert {d.id: d.position for d in out}["green block"] == (0.41, 0.0, 0.24)
 
 
+def test_what_the_camera_sees_in_the_hand_never_moves_another_object_of_its_colour() -> None:
+    """The kitchen's sponge and mustard are both yellow: lifted, the sponge reads as a tall box
+    down to the table, just out of the mustard's gate but of a size the ungated round (an
+    object carried far) would accept. It is the sponge's, not the mustard's (seen in rgbd
+    in examples/scenarios/pour_and_wipe.yaml: the plan then ran the sponge into the mustard)."""
+    tr = Tracker()
+    sponge = Detection("sponge", "sponge", "yellow", (0.62, 0.22, 0.015), 0.0,
+                       (0.07, 0.05, 0.03), 1.0, 0.0)
+    mustard = Detection("mustard", "bottle", "yellow", (0.55, 0.18, 0.075), 0.0,
+                        (0.05, 0.05, 0.15), 1.0, 0.0)
+    tr.seed([sponge, mustard])
+    tr.update([], 0.2, hand=(0.62, 0.22, 0.03))  # the grasp closes
+    sliver = Detection("", "box", "yellow", (0.641, 0.22, 0.055), 0.0, (0.05, 0.029, 0.11), 1.0,
+                       0.4)
+    tr.carry("sponge", (0.62, 0.22, 0.10), 0.4)
+    out = tr.update([sliver], 0.4, keep=["sponge"], hand=(0.62, 0.22, 0.10))
+    assert {d.id: d.position for d in out}["mustard"] == (0.55, 0.18, 0.075)
+    assert sorted(d.id for d in out) == ["mustard", "sponge"]
+
+
+def test_an_object_beside_the_hand_keeps_its_own_detection() -> None:
+    """A detection nearer another object of the held one's colour is that object's."""
+    tr = _seeded()
+    tr.carry("red block 1", (0.5, -0.25, 0.2), 0.2)
+    moved = _block("", 0.5, -0.2, t=0.2)  # red block 2, pushed 5 cm from the held block
+    tr.tracks["red block 2"].last = _block("red block 2", 0.5, -0.19)
+    out = tr.update([moved], 0.2, keep=["red block 1"])
+    assert {d.id: d.position for d in out}["red block 2"][1] == -0.2
+
+
 def test_without_a_held_object_the_same_detection_becomes_a_new_track() -> None:
     tr = _seeded()
     for t in (0.2, 0.4, 0.6):

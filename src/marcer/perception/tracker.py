@@ -225,10 +225,12 @@ class Tracker:
                 self._update_track(self.tracks[d.id], d, time_s)
                 free.remove(j)
         seen = {dets[j].id for j in range(len(dets)) if j not in free} | self._frozen
+        # Before any matching: a sliver of the held object must not pass for another
+        # object of its colour (by size alone, in the ungated round).
+        self._absorb_held(dets, free, time_s)
         for gated in (True, False):
             self._assign([t for t in self.tracks.values() if t.id not in seen], dets, free,
                          seen, time_s, gated)
-        self._absorb_held(dets, free)
         self._absorb_inside(dets, free, seen)
         missing = self._missing(seen, views, time_s) if views else []
         if views:
@@ -309,17 +311,24 @@ class Tracker:
                 if t.misses >= self.miss_frames:
                     self.vanished.append(t.id)
 
-    def _absorb_held(self, dets: list[Detection], free: list[int]) -> None:
+    def _absorb_held(self, dets: list[Detection], free: list[int], time_s: float) -> None:
         """What the camera sees in the hand is the held object, whatever shape the fingers
-        and the missing support make of it: it must not start a track of its own."""
+        and the missing support make of it: it must not start a track of its own, nor
+        continue another. A detection nearer another object of its colour is that one's."""
         for tid in self._frozen:
             held = self.tracks.get(tid)
             if held is None:
                 continue
-            hx, hy = held.last.position[0], held.last.position[1]
-            for j in [k for k in free if dets[k].color == held.last.color and math.hypot(
-                    dets[k].position[0] - hx, dets[k].position[1] - hy) <= self.gate_m]:
-                free.remove(j)
+            others = [t.predict(time_s)[:2] for t in self.tracks.values()
+                      if t.id not in self._frozen and t.last.color == held.last.color]
+            hxy = np.asarray(held.last.position[:2])
+            for j in list(free):
+                d = dets[j]
+                dist = float(np.linalg.norm(np.asarray(d.position[:2]) - hxy))
+                if d.color != held.last.color or dist > self.gate_m:
+                    continue
+                if all(np.linalg.norm(np.asarray(d.position[:2]) - o) > dist for o in others):
+                    free.remove(j)
 
     def _absorb_inside(self, dets: list[Detection], free: list[int], seen: set[str]) -> None:
         """A leftover detection centred inside an object of its colour seen in this frame is
