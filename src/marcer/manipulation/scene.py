@@ -312,6 +312,20 @@ class PlanningScene:
                     if p.getClosestPoints(held, b, margin_m, physicsClientId=cid)}
         return sorted(out)
 
+    def touching(self, q: list[float] | tuple[float, ...],
+                 margin_m: float) -> tuple[set[int], set[int]]:
+        """The obstacles within margin_m of the robot, and of the held object, at q."""
+        self.set_q(q)
+        cid = self.client
+        robot = {b for b in self.obstacles()
+                 if p.getClosestPoints(self.body, b, margin_m, physicsClientId=cid)}
+        held: set[int] = set()
+        if self.attached is not None:
+            body = self.object_body(self.attached.name)
+            held = {b for b in self.obstacles()
+                    if p.getClosestPoints(body, b, margin_m, physicsClientId=cid)}
+        return robot, held
+
     def penetration_m(self, q: list[float] | tuple[float, ...],
                       ignore: set[int] = frozenset()) -> float:  # type: ignore[assignment]
         """The deepest overlap (m, >= 0) of the robot or held object with any obstacle at q."""

@@ -33,6 +33,12 @@ APPROACH_SPEED = 0.15
 FREE_SPEED = 0.5
 MAX_CONNECT_FAILURES = 3
 """Free moves that may fail in one task before it stops trying further candidates."""
+ESCAPE_UP_M = 0.05
+"""How far the hand rises, straight up, out of a contact a stopped move left it in."""
+ESCAPE_DEPTH_M = 0.01
+"""The deepest overlap the hand rises out of; deeper than this it is stuck, and says so."""
+TOUCH_M = 0.001
+"""Nearer than this, the hand counts as touching (the free move's own fallback clearance)."""
 
 
 @dataclass(frozen=True)
@@ -197,12 +203,36 @@ class Connect(Stage):
         self.goal, self.label = goal, label
 
     def run(self, b: PlanBuilder) -> Reason | None:
-        """Plan the free move."""
-        path = checked(b.motion.connect(b.q, self.goal), self.label, b.handled)
+        """Plan the free move (first rising out of a shallow contact, if it starts in one)."""
+        result = b.motion.connect(b.q, self.goal)
+        if result.failure is FailureKind.START_IN_COLLISION and _escape(b):
+            result = b.motion.connect(b.q, self.goal)
+        path = checked(result, self.label, b.handled)
         if isinstance(path, Reason):
             return path
         b.add_arm("free", self.label, path, FREE_SPEED)
         return None
+
+
+def _escape(b: PlanBuilder) -> bool:
+    """Rise straight up out of what the hand or held object touches, as MoveIt fixes a start
+    state in collision: a move stopped on an unexpected contact must not strand the arm, with
+    every later plan refused because it starts in that contact. Only shallow contacts, and
+    only if the hand is clear of everything once up; the contact is allowed while it rises."""
+    if b.scene.penetration_m(b.q) > ESCAPE_DEPTH_M:
+        return False
+    robot, held = b.scene.touching(b.q, TOUCH_M)
+    b.scene.set_q(b.q, b.width_m)
+    result = b.motion.cartesian(b.q, up(ESCAPE_UP_M)(b.scene.ee_pose()), margin_m=TOUCH_M,
+                                ignore_robot=robot, ignore_held=held)
+    if result.failure is not None or not b.scene.valid(result.path[-1], margin_m=TOUCH_M):
+        return False
+    names = sorted({b.scene.world.labels.get(x, "?") for x in robot | held})
+    log.info("the %s starts touching %s: rising %.0f cm out of it first",
+             b.handled or "hand", ", ".join(names), ESCAPE_UP_M * 100)
+    b.add_arm("retreat", f"rise clear of {', '.join(names)}", result.path, APPROACH_SPEED,
+              allowed=names)
+    return True
 
 
 class FollowPath(Stage):
