@@ -58,9 +58,13 @@ lint: $(TEST_STAMP)
 	$(BIN)/ruff check src tests
 	$(BIN)/mypy
 
-## test: lint, types and the whole test suite (slow physics and ROS tests included)
+## test: lint, types and the whole test suite (slow physics and ROS tests included): first
+## what does not race the clock, in two processes; then the `serial` tests, alone
 test: lint ros-setup llm-setup
-	$(BIN)/pytest -q
+	@$(BIN)/pytest -q -n 2 -m 'not serial' --durations=15; a=$$?; \
+	$(BIN)/pytest -q -m serial --durations=15; b=$$?; \
+	echo "make test: exit $$a in two processes, $$b alone"; \
+	[ $$a -eq 0 ] && [ $$b -eq 0 ]
 
 ## ros-test: the ROS tests alone (a real roscore on a free port, nodes as processes)
 ros-test: lint ros-setup

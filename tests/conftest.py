@@ -1,4 +1,5 @@
-"""Shared fixtures: paths to the examples and a writer for scene / scenario files."""
+"""Shared fixtures: paths to the examples and a writer for scene / scenario files; which
+tests must run alone (`serial`)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,21 @@ ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
 SCENES = EXAMPLES / "scenes"
 SCENARIOS = EXAMPLES / "scenarios"
+
+SERIAL = ("tests/ui/", "tests/ros/", "tests/speech/", "tests/language/test_llm",
+          "tests/reliability/", "tests/manipulation/test_kitchen.py", "tests/bench/test_ros_suite.py",
+          "tests/bench/test_soak.py")
+"""Tests that race the wall clock (a browser, real-time audio, ROS nodes, a language model
+server, OMPL's one-second limit on the kitchen's tight spots, process kills): `make test`
+runs them alone, after the rest has run in two processes (pytest-xdist)."""
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark the tests under SERIAL `serial`."""
+    for item in items:
+        path = item.path.relative_to(ROOT).as_posix()
+        if path.startswith(SERIAL):
+            item.add_marker(pytest.mark.serial)
 
 
 @pytest.fixture
