@@ -1,9 +1,25 @@
-"""Cameras: where they look from, and what one picture holds (RGB, metric depth, segmentation)."""
+"""Cameras: where they look from, what one picture holds (RGB, metric depth, segmentation),
+and how a PyBullet client renders one cheaply.
+
+TinyRenderer, PyBullet's CPU rasteriser, pays for every triangle and every covered pixel:
+measured on the two default cameras with 16 objects (480 x 360 + 320 x 240), 175 ms a
+frame pair, of which the floor (70 % of the pixels) took about 75 ms and the Panda's
+visual meshes (102,000 triangles) about 50 ms. Sensor frames therefore leave out the
+floor, which every pipeline crops away, and the simulated robot wears its collision
+meshes (3,400 triangles) as its visual: the same outline within a few millimetres, and
+its pixels are the robot's in the segmentation all the same.
+"""
 
 from __future__ import annotations
 
+import copy
+import hashlib
 import math
+import time
+import xml.etree.ElementTree as ET
+from collections.abc import Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -119,3 +135,68 @@ class CameraImage:
                      + np.outer(z_ndc, inv[:, 2]) + inv[:, 3])
             out = (world[:, :3] / world[:, 3:4]).astype(np.float32)
         return out if mask is not None else out.reshape(h, w, 3)
+
+
+def coarse_visual_urdf(urdf: Path) -> Path:
+    """The URDF with each link's collision geometry as its visual (written once per content,
+    beside it): what the simulator renders, at a thirtieth of the triangles for the Panda.
+
+    A link without collision geometry keeps its visual; each new visual keeps the first
+    old one's material, so the robot's colours (grey and white: no saturated hue) stay.
+    """
+    root = ET.parse(urdf).getroot()
+    for link in root.iter("link"):
+        collisions = link.findall("collision")
+        visuals = link.findall("visual")
+        if not collisions or not visuals:
+            continue
+        material = visuals[0].find("material")
+        for v in visuals:
+            link.remove(v)
+        for c in collisions:
+            visual = copy.deepcopy(c)
+            visual.tag = "visual"
+            visual.attrib.pop("name", None)
+            for m in visual.findall("material"):  # some URDFs name one in collisions too
+                visual.remove(m)
+            if material is not None:
+                visual.append(copy.deepcopy(material))
+            link.append(visual)
+    text = ET.tostring(root, encoding="unicode")
+    digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+    out = urdf.with_name(f"{urdf.stem}-coarse-{digest}.urdf")
+    if not out.is_file():
+        tmp = out.with_suffix(f".{time.monotonic_ns()}.tmp")
+        tmp.write_text(text)
+        tmp.replace(out)  # atomic: parallel runs may write the same file
+    return out
+
+
+def render_frame(client: int, cam: CameraSpec, labels: dict[int, str],
+                 hidden: Iterable[int] = ()) -> CameraImage:
+    """Render one frame with TinyRenderer, the bodies in hidden left out (made fully
+    transparent, which TinyRenderer skips without scanning their pixels, then restored)."""
+    import pybullet as p
+
+    view_m, proj_m = camera_matrices(cam)
+    restore = [(b, v[1], v[7]) for b in hidden
+               for v in p.getVisualShapeData(b, physicsClientId=client)]
+    for body, link, rgba in restore:
+        p.changeVisualShape(body, link, rgbaColor=[*rgba[:3], 0.0], physicsClientId=client)
+    t0 = time.perf_counter()
+    try:
+        _, _, rgba_px, depth, seg = p.getCameraImage(cam.width, cam.height,
+                                                     view_m.T.ravel().tolist(),
+                                                     proj_m.T.ravel().tolist(),
+                                                     renderer=p.ER_TINY_RENDERER,
+                                                     physicsClientId=client)
+    finally:
+        for body, link, rgba in restore:
+            p.changeVisualShape(body, link, rgbaColor=list(rgba), physicsClientId=client)
+    ms = (time.perf_counter() - t0) * 1000
+    rgb = np.asarray(rgba_px, dtype=np.uint8).reshape(cam.height, cam.width, 4)[..., :3]
+    buf = np.asarray(depth, dtype=np.float32).reshape(cam.height, cam.width)
+    n, f = cam.near_m, cam.far_m
+    depth_m = (f * n / (f - (f - n) * buf)).astype(np.float32)
+    segm = np.asarray(seg, dtype=np.int32).reshape(cam.height, cam.width)
+    return CameraImage(cam, rgb.copy(), depth_m, segm, view_m, proj_m, dict(labels), ms)

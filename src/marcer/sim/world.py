@@ -19,7 +19,7 @@ from marcer.scene.bodies import static_boxes
 from marcer.scene.layout import Layout, ZoneBox
 from marcer.scene.spec import ROUND_KINDS, ObjectSpec, SceneSpec
 from marcer.scene.state import GripperState, ObjectState, WorldState
-from marcer.sim.camera import CameraImage, CameraSpec, camera_matrices
+from marcer.sim.camera import CameraImage, CameraSpec, coarse_visual_urdf, render_frame
 
 TIME_STEP_S = 1.0 / 240.0
 FLOOR_Z_M = -0.72
@@ -52,7 +52,9 @@ class Robot:
     def __init__(self, client: int, model: robots.RobotModel):
         self.client, self.model = client, model
         base_orn = p.getQuaternionFromEuler([0, 0, model.base_yaw_rad])
-        self.body = p.loadURDF(str(robots.resolved_urdf(model)), list(model.base_xyz), base_orn,
+        # Collision meshes as visuals: the cameras' frames cost a third (see sim.camera).
+        urdf = coarse_visual_urdf(robots.resolved_urdf(model))
+        self.body = p.loadURDF(str(urdf), list(model.base_xyz), base_orn,
                                useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE,
                                physicsClientId=client)
         by_name = {}
@@ -222,8 +224,8 @@ class World:
         self.static.setdefault(name, []).append(body)
 
     def _build_static(self) -> None:
-        floor = p.loadURDF("plane.urdf", [0, 0, FLOOR_Z_M], physicsClientId=self.client)
-        self.labels[floor] = "floor"
+        self.floor = p.loadURDF("plane.urdf", [0, 0, FLOOR_Z_M], physicsClientId=self.client)
+        self.labels[self.floor] = "floor"
         for box in static_boxes(self.layout):
             self._static(box.name, box.center, box.size, box.rgba, collide=box.collide)
 
@@ -385,30 +387,20 @@ class World:
     def render(self, camera: CameraSpec | None = None, *, hide_zones: bool = False) -> CameraImage:
         """Render RGB, metric depth and segmentation from a camera (the person's by default).
 
-        hide_zones leaves out the zones' wireframes: they are drawn for people, and a real
-        camera would not see them (perception renders with it).
+        hide_zones makes a sensor frame: it leaves out the zones' wireframes (drawn for
+        people; a real camera would not see them) and the floor, which lies below every
+        surface and outside every pipeline's work volume (it is most of a frame's pixels
+        and of TinyRenderer's time, see `sim.camera`).
         """
         cam = camera or CameraSpec.facing(self.spec.user.position)
-        view_m, proj_m = camera_matrices(cam)
         if hide_zones:
             self._park_zones(True)
-        t0 = time.perf_counter()
         try:
-            _, _, rgba, depth, seg = p.getCameraImage(cam.width, cam.height,
-                                                      view_m.T.ravel().tolist(),
-                                                      proj_m.T.ravel().tolist(),
-                                                      renderer=p.ER_TINY_RENDERER,
-                                                      physicsClientId=self.client)
+            return render_frame(self.client, cam, self.labels,
+                                [self.floor] if hide_zones else [])
         finally:
             if hide_zones:
                 self._park_zones(False)
-        ms = (time.perf_counter() - t0) * 1000
-        rgb = np.asarray(rgba, dtype=np.uint8).reshape(cam.height, cam.width, 4)[..., :3]
-        buf = np.asarray(depth, dtype=np.float32).reshape(cam.height, cam.width)
-        n, f = cam.near_m, cam.far_m
-        depth_m = (f * n / (f - (f - n) * buf)).astype(np.float32)
-        segm = np.asarray(seg, dtype=np.int32).reshape(cam.height, cam.width)
-        return CameraImage(cam, rgb.copy(), depth_m, segm, view_m, proj_m, dict(self.labels), ms)
 
     def close(self) -> None:
         """Disconnect from the physics server."""
