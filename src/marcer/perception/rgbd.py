@@ -31,6 +31,7 @@ from marcer.perception.segment import (
     hull_fill,
     oriented_rect,
     outline_rect,
+    sorted_quantile,
     voxel_components,
 )
 from marcer.scene.detection import Detection, Vec3
@@ -302,9 +303,10 @@ class RgbdPipeline:
               sigma: float) -> _Blob:
         """Measure one cluster: its top face (if seen), footprint rectangle, heights, shape."""
         z = pts[:, 2]
-        z_hi = float(np.quantile(z, 0.98))
-        top = z >= z_hi - max(0.004, 4.0 * sigma)
-        top_z = float(np.median(z[top]))
+        z_sorted = np.sort(z)  # every height quantile below is read off this one sort
+        z_hi = sorted_quantile(z_sorted, 0.98)
+        high = z_sorted[np.searchsorted(z_sorted, z_hi - max(0.004, 4.0 * sigma)):]
+        top_z = sorted_quantile(high, 0.5)
         # A narrow band: side-face points just under the top edge would widen the face.
         top = np.abs(z - top_z) <= max(0.003, 1.5 * sigma)
         top_z = float(np.mean(z[top])) if top.any() else top_z
@@ -325,10 +327,10 @@ class RgbdPipeline:
         if not top_visible:
             rect = self._side_footprint(pts[:, :2], eye)
             # A side face reaches up to the (hidden) top edge: take its highest points.
-            top_z = float(np.quantile(z, 0.99))
+            top_z = sorted_quantile(z_sorted, 0.99)
         xy = pts[:, :2].copy()
         xy[top] = top_xy
-        return _Blob(color, rect, top_z, float(np.quantile(z, 0.01)), top_visible, is_round,
+        return _Blob(color, rect, top_z, sorted_quantile(z_sorted, 0.01), top_visible, is_round,
                      len(pts), xy)
 
     def _side_footprint(self, xy: np.ndarray, eye: np.ndarray) -> Rect:
@@ -457,7 +459,7 @@ def pale_color(rgb: np.ndarray) -> str:
     Shading darkens a face by its angle to the light, so the brightest tenth of the
     pixels (the faces lit head on) carries the surface's own lightness.
     """
-    value = float(np.quantile(rgb.max(axis=1), 0.9)) / 255.0 if len(rgb) else 0.0
+    value = sorted_quantile(np.sort(rgb.max(axis=1)), 0.9) / 255.0 if len(rgb) else 0.0
     return PALE_COLORS[int(np.argmin(np.abs(_PALE_VALUE - value)))]
 
 

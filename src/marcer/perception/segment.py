@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from scipy import ndimage
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from marcer.scene.spec import NAMED_COLORS
 
@@ -96,26 +97,55 @@ def fit_plane(points: np.ndarray, threshold_m: float, rng: np.random.Generator, 
     return _svd_plane(inliers)
 
 
+_HALF_NEIGHBOURS = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+                             for dz in (-1, 0, 1) if (dx, dy, dz) > (0, 0, 0)], dtype=np.int64)
+"""The 13 of a voxel's 26 neighbours that come after it: each adjacent pair is found once."""
+
+
 def voxel_components(points: np.ndarray, voxel_m: float | tuple[float, float, float],
                      min_points: int) -> list[np.ndarray]:
     """Euclidean clusters: label occupied voxels (26-connected); each cluster's point indices.
 
     voxel_m may differ per axis: taller voxels keep a steeply seen side face in one piece
-    while narrow ones keep neighbours a centimetre apart from merging.
+    while narrow ones keep neighbours a centimetre apart from merging. Only occupied voxels
+    are visited (a sorted key per voxel, neighbours found by binary search): a dense grid
+    over a wide table is mostly empty, and labelling it cost 1-2 ms a call. Clusters come
+    in the order scipy's `ndimage.label` numbers them (by their first voxel, x major).
     """
     if len(points) == 0:
         return []
     lo = points.min(axis=0)
-    idx = np.floor((points - lo) / np.asarray(voxel_m)).astype(np.int64)
-    shape = tuple(int(v) + 1 for v in idx.max(axis=0))
-    grid = np.zeros(shape, dtype=bool)
-    grid[idx[:, 0], idx[:, 1], idx[:, 2]] = True
-    labels, n = ndimage.label(grid, structure=np.ones((3, 3, 3), dtype=bool))
-    point_labels = labels[idx[:, 0], idx[:, 1], idx[:, 2]]
+    # +1: a neighbour's coordinate stays within 0..extent + 1, so keys never alias.
+    idx = np.floor((points - lo) / np.asarray(voxel_m)).astype(np.int64) + 1
+    ny, nz = int(idx[:, 1].max()) + 2, int(idx[:, 2].max()) + 2
+    keys, point_voxel = np.unique((idx[:, 0] * ny + idx[:, 1]) * nz + idx[:, 2],
+                                  return_inverse=True)
+    steps = (_HALF_NEIGHBOURS[:, 0] * ny + _HALF_NEIGHBOURS[:, 1]) * nz + _HALF_NEIGHBOURS[:, 2]
+    wanted = keys[None, :] + steps[:, None]
+    found = np.minimum(np.searchsorted(keys, wanted), len(keys) - 1)
+    hit = (keys[found] == wanted).T  # voxel-major: each voxel's edges in one run
+    # The CSR arrays directly, float64 as csgraph wants them: scipy's own conversions
+    # from coordinate lists cost more than the labelling.
+    indptr = np.zeros(len(keys) + 1, dtype=np.int32)
+    np.cumsum(hit.sum(axis=1), out=indptr[1:])
+    cols = found.T[hit].astype(np.int32)
+    graph = csr_matrix((np.ones(len(cols)), cols, indptr), shape=(len(keys), len(keys)))
+    n, voxel_labels = connected_components(graph, directed=False)
+    point_labels = voxel_labels[point_voxel.ravel()]
     order = np.argsort(point_labels, kind="stable")
-    bounds = np.searchsorted(point_labels[order], np.arange(1, n + 2))
+    bounds = np.searchsorted(point_labels[order], np.arange(n + 1))
     out = [order[bounds[k]:bounds[k + 1]] for k in range(n)]
     return [c for c in out if len(c) >= min_points]
+
+
+def sorted_quantile(values: np.ndarray, q: float) -> float:
+    """The q-quantile of already sorted values, as np.quantile's default (linear) gives it:
+    ten times cheaper when several quantiles are read off one sort."""
+    pos = q * (len(values) - 1)
+    i = int(pos)
+    if i + 1 >= len(values):
+        return float(values[-1])
+    return float(values[i] + (values[i + 1] - values[i]) * (pos - i))
 
 
 def color_classes(rgb: np.ndarray) -> np.ndarray:
