@@ -249,24 +249,29 @@ class RgbdPipeline:
             depth = np.where(self.rng.random(depth.shape) < image.spec.dropout,
                              np.float32(image.spec.far_m), depth)
         centre, rays = self._rays(image)
-        # Whole-image arithmetic first, one gather at the end: cheaper than masking early.
-        x = centre[0] + depth * rays[0]
-        y = centre[1] + depth * rays[1]
-        z = centre[2] + depth * rays[2]
-        keep = (depth < image.spec.far_m * 0.999) & (z >= self.z_range[0]) & (z <= self.z_range[1])
+        # The pixels with a reading first (a sensor frame has no floor: most read nothing),
+        # then the arithmetic on those alone, in flat index space.
+        flat = np.flatnonzero(depth < image.spec.far_m * 0.999)
+        d = depth.ravel()[flat]
+        flat_rays = rays.reshape(3, -1)
+        x = centre[0] + d * flat_rays[0, flat]
+        y = centre[1] + d * flat_rays[1, flat]
+        z = centre[2] + d * flat_rays[2, flat]
+        keep = (z >= self.z_range[0]) & (z <= self.z_range[1])
         inside = np.zeros_like(keep)
         m = cfg.plane_search_m
         for r in self.regions:
             x0, x1, y0, y1 = r.bounds
             inside |= (x >= x0 - m) & (x <= x1 + m) & (y >= y0 - m) & (y <= y1 + m)
         keep &= inside
-        rows, cols = np.nonzero(keep)
-        pts = np.stack([x[rows, cols], y[rows, cols], z[rows, cols]], axis=1)
-        hsv = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2HSV)[rows, cols]
+        pts = np.stack([x[keep], y[keep], z[keep]], axis=1)
+        rows, cols = np.divmod(flat[keep], depth.shape[1])
+        rgb = image.rgb[rows, cols]
+        hsv = cv2.cvtColor(rgb[:, None, :], cv2.COLOR_RGB2HSV)[:, 0, :]
         robot = [b for b, n in image.labels.items() if n == "robot"]
         own = (np.isin(image.segmentation[rows, cols], robot) if robot
                else np.zeros(len(rows), dtype=bool))
-        return pts, hsv, image.rgb[rows, cols], own
+        return pts, hsv, rgb, own
 
     def _remove_planes(self, pts: np.ndarray, sigma: float) -> np.ndarray:
         """Fit each support surface's plane by RANSAC; a mask of the points not on any surface."""
