@@ -10,8 +10,9 @@ from marcer.bench.perception import random_scene
 NAMES = {"recall", "precision", "color_accuracy", "position_error_mm_mean",
          "position_error_mm_max", "yaw_error_deg_mean", "size_error_mm_mean",
          "pipeline_ms_median", "render_ms_median", "pipeline_cpu_ms_median"}
-TICK_NAMES = {"tick_ms_median", "tick_cpu_ms_median", "tick_render_ms_median",
-              "tick_without_render_ms_median"}
+TICK_NAMES = {"tick_ms_median", "tick_ms_p95", "tick_cpu_ms_median", "tick_cpu_ms_p95",
+              "tick_render_ms_median", "tick_without_render_ms_median",
+              "tick_pipeline_ms_median", "tick_tracking_ms_median"}
 
 
 def test_random_scenes_have_twins_and_stacks() -> None:
@@ -45,6 +46,10 @@ def test_quick_suite_reports_every_metric() -> None:
     # The parts add up: the whole tick is the render and the rest.
     assert ticks["tick_render_ms_median"].value > 0
     assert ticks["tick_without_render_ms_median"].value < ticks["tick_ms_median"].value
+    without_render = ticks["tick_without_render_ms_median"].value
+    assert 0 < ticks["tick_pipeline_ms_median"].value <= without_render
+    assert ticks["tick_tracking_ms_median"].value > 0
+    assert ticks["tick_ms_p95"].value >= ticks["tick_ms_median"].value
     rows = {(m.name, m.params.get("noise_mm")): m.value for m in metrics}
     assert rows[("recall", 0.0)] >= 0.95
     assert rows[("position_error_mm_mean", 0.0)] <= 3.0

@@ -13,7 +13,8 @@ import pytest
 
 from marcer.bench.perception import match
 from marcer.perception import RgbdPerception
-from marcer.perception.rgbd import fuse, scene_cameras
+from marcer.perception.cameras import scene_cameras
+from marcer.perception.fusion import fuse
 from marcer.scene.detection import Detection
 from marcer.scene.spec import SceneError, parse_scene
 from marcer.sim.world import World

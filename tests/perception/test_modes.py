@@ -9,7 +9,8 @@ import pytest
 
 from marcer.bench.perception import match
 from marcer.perception import MocapPerception, RgbdPerception, create_mode
-from marcer.perception.rgbd import classify_kind, head_camera
+from marcer.perception.cameras import head_camera
+from marcer.perception.classify import classify_kind
 from marcer.scene.spec import load_scene
 from marcer.sim.world import World
 from tests.conftest import SCENES

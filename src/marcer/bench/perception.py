@@ -435,8 +435,9 @@ TICK_TARGET_MS = 100.0
 def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> list[Metric]:
     """Milliseconds per perception tick as the rgbd mode runs one: every fixed camera of the
     default set-up rendered, each frame's pipeline, the cameras' fusion, the tracker and the
-    scene graph's update, on wide-table scenes of TICK_OBJECTS objects."""
-    total, cpu, render, perceive, cams = [], [], [], [], 0
+    scene graph's update, on wide-table scenes of TICK_OBJECTS objects; the median and the
+    95th percentile of the whole, and the median of each part (render, pipeline, tracking)."""
+    total, cpu, render, perceive, pipeline, tracking, cams = [], [], [], [], [], [], 0
     for seed in seeds:
         spec = random_scene(seed, n_objects=TICK_OBJECTS, wide=True)
         with World(spec) as world:
@@ -449,12 +450,16 @@ def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> li
                 time_s = frame / SCALE_RATE_HZ
                 t0, c0 = time.perf_counter(), time.process_time()
                 dets = mode.detect()
+                t1 = time.perf_counter()
                 graph.update(tracker.update(dets, time_s), time_s)
-                ms = (time.perf_counter() - t0) * 1000
+                t2 = time.perf_counter()
+                ms = (t2 - t0) * 1000
                 total.append(ms)
                 cpu.append((time.process_time() - c0) * 1000)
                 render.append(mode.last_render_ms)
                 perceive.append(ms - mode.last_render_ms)
+                pipeline.append(mode.last_pipeline_ms)
+                tracking.append((t2 - t1) * 1000)
         progress.advance()
     p = {"objects": TICK_OBJECTS, "cameras": cams, "rate_hz": SCALE_RATE_HZ,
          "target_ms": TICK_TARGET_MS}
@@ -463,11 +468,19 @@ def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> li
         """Median rounded to 2 places."""
         return round(statistics.median(v), 2)
 
+    def p95(v: list[float]) -> float:
+        """95th percentile rounded to 2 places."""
+        return round(float(np.percentile(v, 95)), 2)
+
     return [Metric("tick_ms_median", med(total), "ms", p),
+            Metric("tick_ms_p95", p95(total), "ms", p),
             Metric("tick_cpu_ms_median", med(cpu), "ms", p),
+            Metric("tick_cpu_ms_p95", p95(cpu), "ms", p),
             Metric("tick_render_ms_median", med(render), "ms", p),
             # What a real camera's frames would cost: everything but the simulated render.
-            Metric("tick_without_render_ms_median", med(perceive), "ms", p)]
+            Metric("tick_without_render_ms_median", med(perceive), "ms", p),
+            Metric("tick_pipeline_ms_median", med(pipeline), "ms", p),
+            Metric("tick_tracking_ms_median", med(tracking), "ms", p)]
 
 
 @suite("perception")

@@ -17,8 +17,9 @@ Wiring, once per scene and then at each tick (what `system.py` does)::
 """
 
 from marcer.perception.base import PerceptionMode, create_mode
+from marcer.perception.cameras import head_camera
 from marcer.perception.mocap import MocapPerception
-from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline, head_camera
+from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline
 from marcer.perception.tracker import Track, Tracker
 from marcer.scene.detection import Detection
 

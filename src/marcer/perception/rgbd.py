@@ -21,11 +21,27 @@ import cv2
 import numpy as np
 
 from marcer.perception.base import PerceptionMode
+from marcer.perception.cameras import (
+    CameraSource,
+    head_camera,
+    scene_cameras,
+    wrist_camera,
+    wrist_entry,
+)
+from marcer.perception.classify import (
+    ROUND_FILL,
+    Blob,
+    blob_detection,
+    covered_footprint,
+    pale_color,
+    rect_contains,
+    view_weight,
+)
+from marcer.perception.fusion import CLOSE_LOOK_GAIN, CLOSE_LOOK_S, fuse
 from marcer.perception.segment import (
     SATURATED_COLORS,
     Plane,
     Rect,
-    canonical_yaw,
     color_classes,
     fit_plane,
     hull_fill,
@@ -42,102 +58,10 @@ from marcer.scene.layout import (
     Layout,
     Region,
 )
-from marcer.scene.spec import NAMED_COLORS, CameraSpecEntry
 from marcer.sim.camera import CameraImage, CameraSpec, fov_of
 
-
-class CameraSource(Protocol):
-    """Where frames come from: the simulated World, or the sim node's camera topics."""
-
-    @property
-    def layout(self) -> Layout:
-        """The scene's static geometry."""
-
-    @property
-    def time_s(self) -> float:
-        """The time of the newest frame (s)."""
-
-    def render(self, camera: CameraSpec | None = None, *,
-               hide_zones: bool = False) -> CameraImage:
-        """A frame from the camera."""
-
-HEAD_ELEVATION_DEG = 60.0
-"""How steeply the head camera looks down: tops are seen whole, fronts still show."""
-
-
-def head_camera(layout: Layout, toward_xy: tuple[float, float] = (1.0, 0.0), *,
-                elevation_deg: float = HEAD_ELEVATION_DEG, fov_deg: float = 55.0,
-                width: int = 640, height: int = 480) -> CameraSpec:
-    """A camera on the person's side that frames every surface of the layout, looking down.
-
-    It looks at the middle of all surfaces from the direction of toward_xy (the person),
-    just far enough away for a circle around them all to fit the narrower field of view.
-    """
-    corners = [(x, y) for r in layout.regions.values()
-               for x in r.bounds[:2] for y in r.bounds[2:]]
-    corners += [(s.center[0] + dx * s.size[0] / 2, s.center[1] + dy * s.size[1] / 2)
-                for s in layout.shelves.values() for dx in (-1, 1) for dy in (-1, 1)]
-    xs, ys = [c[0] for c in corners] or [0.5], [c[1] for c in corners] or [0.0]
-    cx, cy = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
-    tops = [r.top for r in layout.regions.values()] or [0.0]
-    radius = max(math.hypot(x - cx, y - cy) for x, y in zip(xs, ys, strict=True)) + 0.03
-    half_fov = math.radians(fov_deg) / 2
-    half_fov = min(half_fov, math.atan(math.tan(half_fov) * width / height))
-    dist = radius / math.tan(half_fov)
-    ux, uy = toward_xy[0] - cx, toward_xy[1] - cy
-    norm = math.hypot(ux, uy) or 1.0
-    el = math.radians(elevation_deg)
-    eye = (cx + dist * math.cos(el) * ux / norm, cy + dist * math.cos(el) * uy / norm,
-           min(tops) + dist * math.sin(el))
-    return CameraSpec(eye=eye, target=(cx, cy, min(tops)), fov_deg=fov_deg, width=width,
-                      height=height)
-
-
-OVERHEAD_ELEVATION_DEG = 80.0
-"""The overhead camera: nearly straight down (exactly down leaves the view's up undefined),
-leaning toward the person so that the arm, on the other side, hides less."""
-
-
-def fixed_camera(layout: Layout, entry: CameraSpecEntry) -> CameraSpec:
-    """The CameraSpec of a scene's fixed camera (placed by name, or by eye and target)."""
-    if entry.kind != "fixed":
-        raise ValueError(f"camera {entry.name!r} is a wrist camera: it has no fixed pose")
-    width, height = entry.resolution
-    sensor = {"name": entry.name, "intrinsics": entry.intrinsics,
-              "depth_noise_m": entry.noise.depth_sd, "dropout": entry.noise.dropout}
-    if entry.place is not None:
-        elevation = HEAD_ELEVATION_DEG if entry.place == "person" else OVERHEAD_ELEVATION_DEG
-        cam = head_camera(layout, layout.spec.user.position, elevation_deg=elevation,
-                          fov_deg=entry.fov, width=width, height=height)
-        return replace(cam, **sensor)  # type: ignore[arg-type]
-    assert entry.eye is not None and entry.target is not None  # the scene model checks it
-    return CameraSpec(eye=entry.eye, target=entry.target, fov_deg=entry.fov, width=width,
-                      height=height, **sensor)  # type: ignore[arg-type]
-
-
-def scene_cameras(layout: Layout) -> list[CameraSpec]:
-    """The scene's fixed cameras (its declared ones, or the default set-up), in file order."""
-    return [fixed_camera(layout, c) for c in layout.spec.camera_set if c.kind == "fixed"]
-
-
-def wrist_entry(layout: Layout) -> CameraSpecEntry | None:
-    """The scene's wrist camera, if it has one."""
-    return next((c for c in layout.spec.camera_set if c.kind == "wrist"), None)
-
-
-def wrist_camera(entry: CameraSpecEntry, tcp_position: Vec3,
-                 tcp_orientation: tuple[float, float, float, float]) -> CameraSpec:
-    """Where the wrist camera is with the TCP at this pose: offset in the TCP frame, looking
-    along its approach (+z) axis, image up along the TCP's x axis."""
-    import pybullet as p  # pure math, as in camera_matrices
-
-    rot = np.asarray(p.getMatrixFromQuaternion(tcp_orientation), dtype=np.float64).reshape(3, 3)
-    eye = np.asarray(tcp_position) + rot @ np.asarray(entry.offset)
-    width, height = entry.resolution
-    return CameraSpec(eye=tuple(eye.tolist()), target=tuple((eye + rot[:, 2]).tolist()),
-                      up=tuple(rot[:, 0].tolist()), fov_deg=entry.fov, width=width,
-                      height=height, near_m=0.02, name=entry.name, intrinsics=entry.intrinsics,
-                      depth_noise_m=entry.noise.depth_sd, dropout=entry.noise.dropout)
+__all__ = ["CameraSource", "RgbdConfig", "RgbdPerception", "RgbdPipeline", "head_camera",
+           "scene_cameras"]
 
 
 @dataclass(frozen=True)
@@ -175,27 +99,6 @@ class RgbdConfig:
 
 RAY_CACHE_SIZE = 8
 """Camera poses whose pixel rays are kept."""
-ROUND_FILL = 0.9
-"""A top face filling less of its rectangle than this is round: a disc's outline fills about
-0.79 of it (0.81-0.86 sampled at 320 x 240), a rectangle's 0.95 and more."""
-
-
-@dataclass
-class _Blob:
-    """One cluster of object points and what was measured on it."""
-
-    color: str
-    rect: Rect
-    top_z: float
-    min_z: float
-    top_visible: bool
-    round: bool
-    n_points: int
-    xy: np.ndarray
-    """x, y of every point (the top face's slid onto its plane): the outline when covered."""
-    support_z: float = 0.0
-
-
 class RgbdPipeline:
     """The point-cloud pipeline on one frame; knows the static layout, not the objects."""
 
@@ -305,7 +208,7 @@ class RgbdPipeline:
         return foot & ~on_board
 
     def _blob(self, pts: np.ndarray, eye: np.ndarray, pixel_rad: float, color: str,
-              sigma: float) -> _Blob:
+              sigma: float) -> Blob:
         """Measure one cluster: its top face (if seen), footprint rectangle, heights, shape."""
         z = pts[:, 2]
         z_sorted = np.sort(z)  # every height quantile below is read off this one sort
@@ -335,7 +238,7 @@ class RgbdPipeline:
             top_z = sorted_quantile(z_sorted, 0.99)
         xy = pts[:, :2].copy()
         xy[top] = top_xy
-        return _Blob(color, rect, top_z, sorted_quantile(z_sorted, 0.01), top_visible, is_round,
+        return Blob(color, rect, top_z, sorted_quantile(z_sorted, 0.01), top_visible, is_round,
                      len(pts), xy)
 
     def _side_footprint(self, xy: np.ndarray, eye: np.ndarray) -> Rect:
@@ -359,10 +262,10 @@ class RgbdPipeline:
         centre = centre + thin * shift
         return Rect((float(centre[0]), float(centre[1])), rect.yaw_deg, (wide, wide))
 
-    def _support(self, blob: _Blob, blobs: list[_Blob]) -> tuple[float, _Blob | None]:
+    def _support(self, blob: Blob, blobs: list[Blob]) -> tuple[float, Blob | None]:
         """Height of what the blob rests on (and the blob under it): an object, else a surface."""
         cx, cy = blob.rect.center
-        under: _Blob | None = None
+        under: Blob | None = None
         for other in blobs:
             if other is blob or other.top_z >= blob.top_z - 0.01:
                 continue
@@ -370,7 +273,7 @@ class RgbdPipeline:
                 continue
             # Either footprint may be the poor one (a sliver of a mostly hidden object).
             ox, oy = other.rect.center
-            if not (_rect_contains(other.rect, cx, cy) or _rect_contains(blob.rect, ox, oy)):
+            if not (rect_contains(other.rect, cx, cy) or rect_contains(blob.rect, ox, oy)):
                 continue
             if under is None or other.top_z > under.top_z:
                 under = other
@@ -397,9 +300,9 @@ class RgbdPipeline:
 
     def run(self, image: CameraImage, timestamp_s: float = 0.0) -> list[Detection]:
         """Detect the objects in one frame: coloured ones by colour, pale ones by depth."""
-        return [_detection(b, timestamp_s, image.spec.name) for b in self._blobs(image)]
+        return [blob_detection(b, timestamp_s, image.spec.name) for b in self._blobs(image)]
 
-    def _blobs(self, image: CameraImage) -> list[_Blob]:
+    def _blobs(self, image: CameraImage) -> list[Blob]:
         cfg = self.config
         sigma = self._sigma(image)
         pts, hsv, rgb, own = self._cloud(image)
@@ -414,7 +317,7 @@ class RgbdPipeline:
         eye = np.asarray(image.spec.eye, dtype=np.float64)
         pixel_rad = 2.0 * math.tan(math.radians(fov_of(image.spec)) / 2) / image.spec.height
         voxel = self._voxel(image, pixel_rad)
-        blobs: list[_Blob] = []
+        blobs: list[Blob] = []
         cpts, crgb = pts[colored], rgb[colored]
         classes = color_classes(crgb) if len(crgb) else np.zeros(0, dtype=np.int64)
         for k in np.unique(classes):
@@ -427,20 +330,20 @@ class RgbdPipeline:
             blob = self._blob(ppts[comp].astype(np.float64), eye, pixel_rad,
                               pale_color(prgb[comp]), sigma)
             blobs.append(blob)
-        below: dict[int, _Blob] = {}
+        below: dict[int, Blob] = {}
         for blob in sorted(blobs, key=lambda b: b.min_z):
             blob.support_z, under = self._support(blob, blobs)
             if under is not None:
                 below[id(under)] = under
         for blob in below.values():
-            blob.rect = _covered_footprint(blob, eye)
+            blob.rect = covered_footprint(blob, eye)
         return blobs
 
     def run_many(self, images: list[CameraImage], timestamp_s: float = 0.0,
                  extra: list[tuple[Detection, float]] | None = None) -> list[Detection]:
         """Detect in each camera's frame and fuse: one detection per object, the best view's
         (extra: other views with their weights, e.g. the wrist's close look)."""
-        seen = [(_detection(b, timestamp_s, img.spec.name), _view_weight(b))
+        seen = [(blob_detection(b, timestamp_s, img.spec.name), view_weight(b))
                 for img in images for b in self._blobs(img)]
         # A close look adds to what the frames show; alone it is no new object.
         out = fuse([*seen, *(extra or [])], self.config.merge_m,
@@ -448,145 +351,11 @@ class RgbdPipeline:
         return [replace(d, timestamp_s=timestamp_s) for d in out]
 
 
-CLOSE_LOOK_S = 1.0
-"""How long (simulated s) a wrist look stays fresh enough to be fused into a frame."""
-CLOSE_LOOK_GAIN = 4.0
-"""How much more a wrist view's points count than a fixed camera's (it is 3-5x closer)."""
-
-PALE_COLORS = ("white", "gray", "black")
-"""The named colours without a hue: what a cluster found by depth alone is called."""
-_PALE_VALUE = np.array([max(NAMED_COLORS[n]) for n in PALE_COLORS])
-
-
-def pale_color(rgb: np.ndarray) -> str:
-    """Name an unsaturated cluster white, gray or black by the brightness of its lit faces.
-
-    Shading darkens a face by its angle to the light, so the brightest tenth of the
-    pixels (the faces lit head on) carries the surface's own lightness.
-    """
-    value = sorted_quantile(np.sort(rgb.max(axis=1)), 0.9) / 255.0 if len(rgb) else 0.0
-    return PALE_COLORS[int(np.argmin(np.abs(_PALE_VALUE - value)))]
-
-
-def _view_weight(blob: _Blob) -> float:
-    """How much one camera's view of an object counts when cameras are fused: its points,
-    doubled when its top face was seen (the footprint and height are measured on it)."""
-    return blob.n_points * (2.0 if blob.top_visible else 1.0)
-
-
-def fuse(seen: list[tuple[Detection, float]], merge_m: float,
-         seen_by: set[str] | None = None, pose_only: frozenset[str] = frozenset()
-         ) -> list[Detection]:
-    """One detection per object from several cameras' (detection, weight) pairs.
-
-    Detections of one colour whose centres lie within merge_m (or inside each other's
-    footprint) are one object; the heaviest view gives kind, size and yaw, and the
-    position is the weighted mean over the views that agree with it on size (a view
-    that saw only part of the object would pull the centre its way). With seen_by, an
-    object none of those cameras saw is left out; views of pose_only cameras add to the
-    position only (a close look past the fingers sees a part of the top: the class and
-    the size are the whole view's).
-    """
-    order = sorted(range(len(seen)), key=lambda i: (seen[i][0].camera in pose_only, -seen[i][1]))
-    used = [False] * len(seen)
-    out: list[Detection] = []
-    for i in order:
-        if used[i]:
-            continue
-        best, w_best = seen[i]
-        used[i] = True
-        members = [(best, w_best)]
-        cameras = {best.camera}
-        for j in order:
-            d, w = seen[j]
-            if used[j] or d.color != best.color or d.camera == best.camera:
-                continue
-            gap = math.dist(d.position[:2], best.position[:2])
-            reach = max(merge_m, min(max(best.size_m[:2]), max(d.size_m[:2])) / 2)
-            rise = abs(d.position[2] - best.position[2])
-            if gap > reach or rise > max(merge_m, best.size_m[2] / 2):
-                continue
-            used[j] = True
-            cameras.add(d.camera)
-            if all(abs(a - b) <= 0.2 * max(b, 0.01)
-                   for a, b in zip(d.size_m, best.size_m, strict=True)):
-                members.append((d, w))
-        if seen_by is not None and not cameras & seen_by:
-            continue
-        total = sum(w for _, w in members)
-        pos = tuple(sum(d.position[k] * w for d, w in members) / total for k in range(3))
-        conf = max(d.confidence for d, _ in members)
-        out.append(replace(best, position=pos, confidence=conf))  # type: ignore[arg-type]
-    return out
-
-
-def _covered_footprint(blob: _Blob, eye: np.ndarray) -> Rect:
-    """The footprint of an object with another on top, which hides the far part of its top.
-
-    All it shows (the rim of its top and its sides) outlines the near part. When that
-    looks like a cube cut short along the line of sight, the cut-off depth is restored:
-    a prior for blocks, the objects most often stacked.
-    """
-    rect = oriented_rect(blob.xy) if blob.top_visible else blob.rect
-    sx, sy = rect.extents
-    long, short = max(sx, sy), min(sx, sy)
-    height = blob.top_z - blob.support_z
-    if short >= 0.9 * long or abs(height - long) > 0.2 * long:
-        return rect
-    yaw = math.radians(rect.yaw_deg)
-    thin = (np.array([-math.sin(yaw), math.cos(yaw)]) if sx > sy
-            else np.array([math.cos(yaw), math.sin(yaw)]))
-    centre = np.asarray(rect.center)
-    sight = centre - eye[:2]
-    sight /= max(float(np.linalg.norm(sight)), 1e-9)
-    along = float(thin @ sight)
-    if abs(along) < math.cos(math.radians(50.0)):
-        return rect
-    centre = centre + thin * math.copysign((long - short) / 2, along)
-    return Rect((float(centre[0]), float(centre[1])), rect.yaw_deg, (long, long))
-
-
 def _in_footprint(pts: np.ndarray, region: Region, margin: float) -> np.ndarray:
     """Points over a region's footprint grown by margin (shrunk when negative)."""
     x0, x1, y0, y1 = region.bounds
     return ((pts[:, 0] >= x0 - margin) & (pts[:, 0] <= x1 + margin)
             & (pts[:, 1] >= y0 - margin) & (pts[:, 1] <= y1 + margin))
-
-
-def _rect_contains(rect: Rect, x: float, y: float, margin: float = 0.01) -> bool:
-    yaw = math.radians(rect.yaw_deg)
-    dx, dy = x - rect.center[0], y - rect.center[1]
-    u = math.cos(yaw) * dx + math.sin(yaw) * dy
-    v = -math.sin(yaw) * dx + math.cos(yaw) * dy
-    return abs(u) <= rect.extents[0] / 2 + margin and abs(v) <= rect.extents[1] / 2 + margin
-
-
-def classify_kind(size_m: tuple[float, float, float], is_round: bool) -> str:
-    """The object class from its extents and whether its top is round."""
-    sx, sy, h = size_m
-    if is_round:
-        d = (sx + sy) / 2
-        if h < 1.8 * d:
-            return "cup"
-        return "cylinder" if d >= 0.06 else "bottle"
-    small, large = min(sx, sy, h), max(sx, sy, h)
-    if large <= 0.08 and small >= 0.7 * large:
-        return "block"
-    if h <= 0.65 * min(sx, sy) and max(sx, sy) <= 0.12:
-        return "sponge"
-    return "box"
-
-
-def _detection(blob: _Blob, timestamp_s: float, camera: str = "") -> Detection:
-    height = max(blob.top_z - blob.support_z, 0.005)
-    yaw, (sx, sy) = canonical_yaw(blob.rect.yaw_deg, blob.rect.extents)
-    if blob.round:
-        yaw, sx = 0.0, (sx + sy) / 2
-        sy = sx
-    size = (sx, sy, height)
-    pos = (blob.rect.center[0], blob.rect.center[1], blob.support_z + height / 2)
-    return Detection("", classify_kind(size, blob.round), blob.color, pos, yaw, size,
-                     min(1.0, blob.n_points / 150.0), timestamp_s, camera)
 
 
 @runtime_checkable
@@ -651,7 +420,7 @@ class RgbdPerception(PerceptionMode):
         pose = robot.ee_pose()
         cam = wrist_camera(self.wrist, pose.position, pose.orientation)  # type: ignore[attr-defined]
         image = self.world.render(cam, hide_zones=True)
-        seen = [(_detection(b, self.world.time_s, cam.name), _view_weight(b))
+        seen = [(blob_detection(b, self.world.time_s, cam.name), view_weight(b))
                 for b in self.pipeline._blobs(image)]
         near_xy = near[:2]
         best = min(seen, key=lambda s: math.dist(s[0].position[:2], near_xy), default=None)

@@ -7,7 +7,6 @@ only through perception, except tests and scenario expectations.
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass
 
 import numpy as np
