@@ -63,22 +63,27 @@ def test_without_the_floor_the_pipeline_finds_the_same_objects(world: World) -> 
         assert {d.color for d in pipe.run(without)} == {"red", "white", "blue", "green"}
 
 
-def test_the_robot_renders_its_collision_meshes(world: World) -> None:
-    src = ET.parse(robots.resolved_urdf(robots.get(world.spec.robot))).getroot()
-    collision = {link.get("name"): [m.get("filename") for c in link.findall("collision")
-                                    for m in c.iter("mesh")] for link in src.iter("link")}
+def test_the_arm_renders_its_collision_meshes_the_gripper_its_own(world: World) -> None:
+    model = robots.get(world.spec.robot)
+    src = ET.parse(robots.resolved_urdf(model)).getroot()
+    meshes = {(link.get("name"), kind): [m.get("filename") for c in link.findall(kind)
+                                         for m in c.iter("mesh")]
+              for link in src.iter("link") for kind in ("visual", "collision")}
     names = {j: p.getJointInfo(world.robot.body, j, physicsClientId=world.client)[12].decode()
              for j in range(p.getNumJoints(world.robot.body, physicsClientId=world.client))}
     names[-1] = p.getBodyInfo(world.robot.body, physicsClientId=world.client)[0].decode()
-    meshes = 0
+    # The fingers and the link that carries them (the Panda's hand).
+    gripper = {*model.finger_links} | {j.find("parent").get("link") for j in src.iter("joint")
+                                       if j.find("child").get("link") in model.finger_links}
+    seen: dict[str, int] = {"arm": 0, "gripper": 0}
     for v in p.getVisualShapeData(world.robot.body, physicsClientId=world.client):
         link, geom, mesh, rgba = names[v[1]], v[2], v[4].decode(), v[7]
         if geom == p.GEOM_MESH:
-            meshes += 1
-            assert mesh in collision[link], link
-            assert "/collision/" in mesh
+            part = "gripper" if link in gripper else "arm"
+            seen[part] += 1
+            assert mesh in meshes[(link, "visual" if part == "gripper" else "collision")], link
         assert max(rgba[:3]) - min(rgba[:3]) < 0.3, link  # grey or white: never a hue
-    assert meshes >= 8
+    assert seen["arm"] >= 7 and seen["gripper"] == 3
     # Its pixels are still the robot's: the self filter keeps working.
     image = world.render(scene_cameras(world.layout)[0], hide_zones=True)
     assert (image.segmentation == world.robot.body).sum() > 500
@@ -93,11 +98,19 @@ def test_coarse_visual_urdf_keeps_links_without_collisions(tmp_path: Path) -> No
         '<collision name="c"><geometry><box size="0.1 0.1 0.1"/></geometry>'
         '<material name="other"/></collision></link>'
         '<link name="b"><visual><geometry><mesh filename="/v/b.obj"/></geometry></visual></link>'
+        '<link name="c"><visual><geometry><mesh filename="/v/c.obj"/></geometry></visual>'
+        '<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>'
+        '<link name="d"><visual><geometry><mesh filename="/v/d.obj"/></geometry></visual>'
+        '<collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>'
+        '<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>'
+        '<joint name="cd" type="fixed"><parent link="c"/><child link="d"/></joint>'
         "</robot>")
-    out = coarse_visual_urdf(urdf)
-    assert out == coarse_visual_urdf(urdf)  # written once per content
+    out = coarse_visual_urdf(urdf, keep=["d"])
+    assert out == coarse_visual_urdf(urdf, keep=["d"])  # written once per content
     root = ET.parse(out).getroot()
-    a, b = root.findall("link")
+    a, b, c, d = root.findall("link")
+    # d is kept, and so is c, its parent (the hand that carries a finger).
+    assert [link.find("visual/geometry/mesh") is not None for link in (c, d)] == [True, True]
     (visual,) = a.findall("visual")
     assert visual.find("geometry/box") is not None and visual.find("geometry/mesh") is None
     assert [m.get("name") for m in visual.findall("material")] == ["grey"]

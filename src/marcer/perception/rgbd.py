@@ -7,7 +7,9 @@ components), the rest (white, grey, black, glass-like; the robot's own pixels fi
 out) by depth alone → per object: top face, yaw (minimum-area rectangle), size (height
 above its support, which may be another object), colour, kind. The cameras' detections
 are then fused into one list: the same object seen twice is one detection, from the
-better view. The wrist camera is rendered only on request (`look_closely`).
+better view (`perception.fusion`). The wrist camera is rendered only on request
+(`look_closely`). Where the cameras are: `perception.cameras`; what a cluster is (its
+measures, colour, kind): `perception.classify`; the point-cloud pieces: `perception.segment`.
 """
 
 from __future__ import annotations
@@ -372,7 +374,7 @@ class RgbdPerception(PerceptionMode):
 
     default_rate_hz = 5.0
     """The default cameras' renders (480 x 360 and 320 x 240) and the pipeline take about
-    0.2 s of CPU a frame."""
+    65 ms of CPU a tick with 16 objects (`marcer bench perception`: tick_cpu_ms_median)."""
 
     def __init__(self, world: CameraSource, *, config: RgbdConfig | None = None,
                  rate_hz: float | None = None, cameras: list[CameraSpec] | None = None):

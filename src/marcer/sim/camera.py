@@ -5,9 +5,10 @@ TinyRenderer, PyBullet's CPU rasteriser, pays for every triangle and every cover
 measured on the two default cameras with 16 objects (480 x 360 + 320 x 240), 175 ms a
 frame pair, of which the floor (70 % of the pixels) took about 75 ms and the Panda's
 visual meshes (102,000 triangles) about 50 ms. Sensor frames therefore leave out the
-floor, which every pipeline crops away, and the simulated robot wears its collision
-meshes (3,400 triangles) as its visual: the same outline within a few millimetres, and
-its pixels are the robot's in the segmentation all the same.
+floor, which every pipeline crops away, and the simulated arm wears its collision meshes
+as its visual (the gripper keeps its own: 102,000 triangles down to 8,300 + 2,900): the
+same outline within a few millimetres, and its pixels are the robot's in the
+segmentation all the same.
 """
 
 from __future__ import annotations
@@ -137,15 +138,25 @@ class CameraImage:
         return out if mask is not None else out.reshape(h, w, 3)
 
 
-def coarse_visual_urdf(urdf: Path) -> Path:
+def coarse_visual_urdf(urdf: Path, keep: Iterable[str] = ()) -> Path:
     """The URDF with each link's collision geometry as its visual (written once per content,
-    beside it): what the simulator renders, at a thirtieth of the triangles for the Panda.
+    beside it): what the simulator renders, at a twelfth of the triangles for the Panda.
 
-    A link without collision geometry keeps its visual; each new visual keeps the first
-    old one's material, so the robot's colours (grey and white: no saturated hue) stay.
+    The links in keep and their parents (the fingers and the hand that carries them: what
+    the cameras see beside a grasped object, and around the wrist camera) keep their
+    visuals, and so does a link without collision geometry; each new visual keeps the
+    first old one's material, so the robot's colours (grey and white: no hue) stay.
     """
     root = ET.parse(urdf).getroot()
+    wanted: set[str | None] = set(keep)
+    kept = set(wanted)
+    for joint in root.iter("joint"):
+        child, parent = joint.find("child"), joint.find("parent")
+        if child is not None and parent is not None and child.get("link") in wanted:
+            kept.add(parent.get("link", ""))
     for link in root.iter("link"):
+        if link.get("name") in kept:
+            continue
         collisions = link.findall("collision")
         visuals = link.findall("visual")
         if not collisions or not visuals:
