@@ -4,11 +4,11 @@ and how a PyBullet client renders one cheaply.
 TinyRenderer, PyBullet's CPU rasteriser, pays for every triangle and every covered pixel:
 measured on the two default cameras with 16 objects (480 x 360 + 320 x 240), 175 ms a
 frame pair, of which the floor (70 % of the pixels) took about 75 ms and the Panda's
-visual meshes (102,000 triangles) about 50 ms. Sensor frames therefore leave out the
+visual meshes (103,000 triangles) about 50 ms. Sensor frames therefore leave out the
 floor, which every pipeline crops away, and the simulated arm wears its collision meshes
-as its visual (the gripper keeps its own: 102,000 triangles down to 8,300 + 2,900): the
-same outline within a few millimetres, and its pixels are the robot's in the
-segmentation all the same.
+as its visual while the gripper keeps its own (103,000 triangles down to 3,200 + 8,300):
+each link's convex outline, a little larger than its visual, and its pixels are the
+robot's in the segmentation all the same (the self filter).
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import math
+import os
 import time
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
@@ -140,7 +141,7 @@ class CameraImage:
 
 def coarse_visual_urdf(urdf: Path, keep: Iterable[str] = ()) -> Path:
     """The URDF with each link's collision geometry as its visual (written once per content,
-    beside it): what the simulator renders, at a twelfth of the triangles for the Panda.
+    beside it): what the simulator renders, at a ninth of the triangles for the Panda.
 
     The links in keep and their parents (the fingers and the hand that carries them: what
     the cameras see beside a grasped object, and around the wrist camera) keep their
@@ -177,7 +178,7 @@ def coarse_visual_urdf(urdf: Path, keep: Iterable[str] = ()) -> Path:
     digest = hashlib.sha1(text.encode()).hexdigest()[:12]
     out = urdf.with_name(f"{urdf.stem}-coarse-{digest}.urdf")
     if not out.is_file():
-        tmp = out.with_suffix(f".{time.monotonic_ns()}.tmp")
+        tmp = out.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(text)
         tmp.replace(out)  # atomic: parallel runs may write the same file
     return out

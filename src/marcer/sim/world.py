@@ -51,7 +51,8 @@ class Robot:
     def __init__(self, client: int, model: robots.RobotModel):
         self.client, self.model = client, model
         base_orn = p.getQuaternionFromEuler([0, 0, model.base_yaw_rad])
-        # Collision meshes as visuals: the cameras' frames cost a third (see sim.camera).
+        # The arm's collision meshes as its visual, the gripper's own: a ninth of the
+        # triangles, which TinyRenderer's frames pay for (see sim.camera).
         urdf = coarse_visual_urdf(robots.resolved_urdf(model), keep=model.finger_links)
         self.body = p.loadURDF(str(urdf), list(model.base_xyz), base_orn,
                                useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE,
