@@ -111,7 +111,7 @@ class System:
         self.settings = settings or Settings()
         self.spec = spec
         self.layout = layout or Layout(spec)
-        self.world = World(spec, layout=self.layout)
+        self.world = World(spec, layout=self.layout, reuse_still_frames=True)
         self.clock = SimClock(start=parse_start_time(self.settings.start_time))
         self.events: queue.Queue[Event] = queue.Queue()
         self.outcome = Outcome()

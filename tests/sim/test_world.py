@@ -82,3 +82,28 @@ def test_zones_never_collide(kitchen_world: World) -> None:
     kitchen_world.teleport("cheezit", (0.42, -0.32 + 0.08, 0.2))
     kitchen_world.step(480)
     assert kitchen_world.object_pose("cheezit").position[2] == pytest.approx(0.075, abs=0.003)
+
+
+def test_a_still_world_reuses_its_frame_and_any_motion_renders_anew() -> None:
+    """reuse_still_frames: the same frame while nothing moves (no render time spent, a copy
+    the caller may change), a new one once an object, the robot or a zone moved."""
+    with World(load_scene(SCENES / "blocks.yaml"), reuse_still_frames=True) as world:
+        cam = CameraSpec(width=160, height=120)
+        first = world.render(cam, hide_zones=True)
+        first.rgb[:] = 0  # the caller's copy: the kept frame must not change with it
+        again = world.render(cam, hide_zones=True)
+        assert again.render_ms == 0.0 and again.rgb.any()
+        world.step(10)  # the blocks rest: still the same frame
+        assert world.render(cam, hide_zones=True).render_ms == 0.0
+        name = next(iter(world.objects))
+        world.teleport(name, (0.45, 0.3, 0.03))
+        moved = world.render(cam, hide_zones=True)
+        assert moved.render_ms > 0.0 and not np.array_equal(moved.depth_m, again.depth_m)
+        q = world.robot.joint_positions()
+        world.robot.reset([q[0] + 0.3, *q[1:]])
+        assert world.render(cam, hide_zones=True).render_ms > 0.0
+        world.set_zone(ZoneBox("zone 1", (0.5, 0.0), (0.12, 0.12, 0.2), 0.0))
+        assert world.render(cam).render_ms > 0.0  # the person's view shows zones
+    with World(load_scene(SCENES / "blocks.yaml")) as world:  # off by default: benchmarks
+        world.render(cam, hide_zones=True)
+        assert world.render(cam, hide_zones=True).render_ms > 0.0

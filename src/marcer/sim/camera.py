@@ -20,7 +20,7 @@ import os
 import time
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -103,6 +103,11 @@ class CameraImage:
     labels: dict[int, str] = field(default_factory=dict)
     """Body id → scene name."""
     render_ms: float = 0.0
+
+    def copy(self) -> CameraImage:
+        """A copy whose images the caller may change (a frame kept for reuse)."""
+        return replace(self, rgb=self.rgb.copy(), depth_m=self.depth_m.copy(),
+                       segmentation=self.segmentation.copy(), labels=dict(self.labels))
 
     def points_world(self, mask: np.ndarray | None = None) -> np.ndarray:
         """Deproject pixels to world coordinates: H x W x 3, or N x 3 for the pixels in mask."""

@@ -7,7 +7,7 @@ only through perception, except tests and scenario expectations.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pybullet as p
@@ -24,6 +24,9 @@ TIME_STEP_S = 1.0 / 240.0
 FLOOR_Z_M = -0.72
 ZONE_RGBA = (0.2, 0.45, 1.0, 1.0)
 ZONE_EDGE_M = 0.004
+STILL_TOL = 1e-4
+"""How far (m, rad, quaternion units) anything may have moved for a kept frame to be reused:
+1/30 of a pixel at the cameras' distance; resting bodies creep by about 1e-5 a second."""
 
 DEFAULT_MASS_KG = {"block": 0.1, "box": 0.2, "cylinder": 0.15, "cup": 0.12, "bottle": 0.2,
                    "sponge": 0.02}
@@ -175,8 +178,16 @@ class World:
     """A PyBullet world for one scene: build, step, read true poses, teleport, render."""
 
     def __init__(self, spec: SceneSpec, *, layout: Layout | None = None,
-                 settle_s: float = 1.5, show_zones: bool = True):
+                 settle_s: float = 1.5, show_zones: bool = True,
+                 reuse_still_frames: bool = False):
         self.spec = spec
+        self.reuse_still_frames = reuse_still_frames
+        """Render a camera again only once something in the world moved (TinyRenderer would
+        draw the same frame): for systems that watch a still table for minutes. Off for
+        benchmarks, which time the render itself."""
+        self._frames: dict[tuple[CameraSpec, bool], tuple[np.ndarray, CameraImage]] = {}
+        self._drawn = 0
+        """Bumped when bodies are added or removed (the zones' bars): part of a frame's key."""
         self.layout = layout or Layout(spec)
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
@@ -282,10 +293,12 @@ class World:
         self.remove_zone(zone.name)
         self.zones[zone.name] = zone
         self._draw_zone(zone)
+        self._drawn += 1
 
     def remove_zone(self, name: str) -> None:
         """Remove a zone's box, if it exists."""
         self.zones.pop(name, None)
+        self._drawn += 1
         for body in self.zone_bodies.pop(name, []):
             p.removeBody(body, physicsClientId=self.client)
             self.labels.pop(body, None)
@@ -393,14 +406,36 @@ class World:
         and of TinyRenderer's time, see `sim.camera`).
         """
         cam = camera or CameraSpec.facing(self.spec.user.position)
+        key = (cam, hide_zones)
+        still = self._still_key() if self.reuse_still_frames else np.zeros(0)
+        cached = self._frames.get(key)
+        if (cached is not None and cached[0].shape == still.shape
+                and (still.size == 0 or np.abs(cached[0] - still).max() <= STILL_TOL)):
+            return replace(cached[1].copy(), render_ms=0.0)
         if hide_zones:
             self._park_zones(True)
         try:
-            return render_frame(self.client, cam, self.labels,
-                                [self.floor] if hide_zones else [])
+            frame = render_frame(self.client, cam, self.labels,
+                                 [self.floor] if hide_zones else [])
         finally:
             if hide_zones:
                 self._park_zones(False)
+        if self.reuse_still_frames:
+            self._frames[key] = (still, frame.copy())
+        return frame
+
+    def _still_key(self) -> np.ndarray:
+        """What a frame shows: the bodies there are, their poses and the robot's joints.
+        A frame is reused while none of them is more than STILL_TOL from when it was drawn."""
+        cid = self.client
+        key: list[float] = [self._drawn]
+        for i in range(p.getNumBodies(physicsClientId=cid)):
+            body = p.getBodyUniqueId(i, physicsClientId=cid)
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=cid)
+            key += [body, *pos, *orn]
+        n = p.getNumJoints(self.robot.body, physicsClientId=cid)
+        key += [s[0] for s in p.getJointStates(self.robot.body, range(n), physicsClientId=cid)]
+        return np.asarray(key)
 
     def close(self) -> None:
         """Disconnect from the physics server."""
