@@ -29,7 +29,9 @@ class _Stderr:
         if self._console is None:
             from rich.console import Console
 
-            self._console = Console(stderr=True)
+            # Never wrapped: an error names a file, and a path broken across lines is not one
+            # a person can copy (or a script match).
+            self._console = Console(stderr=True, soft_wrap=True)
         self._console.print(*objects, **kwargs)
 
 
@@ -181,9 +183,9 @@ def _demo_log(settings: Settings, level: str | None) -> None:
         logs.add_file(path, level)
     except OSError as exc:
         err.print(f"marcer demo: no log file: cannot write {path}: {exc.strerror}",
-                  highlight=False, soft_wrap=True)
+                  highlight=False)
         return
-    err.print(f"The log is in {path}", highlight=False, soft_wrap=True)
+    err.print(f"The log is in {path}", highlight=False)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -307,7 +309,7 @@ def cmd_robot_check(args: argparse.Namespace) -> int:
         report = robot_check.check(args.profile, suggest=args.suggest_ignore)
     except (KeyError, RobotProfileError) as exc:
         msg = str(exc.args[0]) if isinstance(exc, KeyError) else str(exc)
-        err.print(f"[red]cannot check[/red] {msg}", highlight=False, soft_wrap=True)
+        err.print(f"[red]cannot check[/red] {msg}", highlight=False)
         if args.json:
             _print_json({"profile": args.profile, "ok": False, "error": msg})
         return EXIT_UNUSABLE
@@ -518,7 +520,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         logs.configure(args.log_level, args.log_file, args.stderr_log_level)
     except OSError as exc:
         err.print(f"marcer: cannot write the log file {args.log_file}: {exc.strerror}",
-                  highlight=False, soft_wrap=True)
+                  highlight=False)
         return EXIT_UNUSABLE
     try:
         return func(args)
