@@ -142,31 +142,94 @@ def test_the_button_finds_the_upload_input_and_runs_no_script_tag() -> None:
 
 
 def test_the_always_on_toggle_runs_no_script_tag_and_hides_upload_notices() -> None:
-    from marcer.ui.microphone import STREAM_FILENAME, always_on_html
+    from marcer.ui.microphone import ACK_ID, STREAM_PREFIX, always_on_html
 
     page = always_on_html("hey fetch")
     assert "<script" not in page and "Start listening" in page and "onclick=" in page
-    assert repr(STREAM_FILENAME).replace("'", "&#x27;") in page
+    assert repr(STREAM_PREFIX).replace("'", "&#x27;") in page
+    assert repr(ACK_ID).replace("'", "&#x27;") in page
+    assert "AudioWorkletProcessor" in page  # captured off the page's main thread
     assert "body.marcer-streaming .mantine-Notifications-root{display:none}" in page
 
 
 def test_stream_chunks_are_checked_and_reach_the_live_stream(panel: ConversationPanel) -> None:
     from marcer.speech.audio import MicGate
     from marcer.speech.stream import QueueSource
-    from marcer.ui.microphone import STREAM_FILENAME, stream_chunk
+    from marcer.ui.microphone import ACK_ID, stream_chunk, stream_name
 
     assert isinstance(stream_chunk(b"junk"), str)
     assert "not supported" in str(stream_chunk(wav_bytes(0.25, channels=2)))
     system: Any = panel.system
-    assert not panel.stream(wav_bytes(0.25))  # the stream is off
+    assert not panel.stream(stream_name("a1", 0), wav_bytes(0.25))  # the stream is off
     assert "not on" in panel.notice
     source = QueueSource(MicGate())
     system.speech.stream = SimpleNamespace(source=source)
-    assert panel.stream(wav_bytes(0.25, rate=48000))
+    assert not panel.stream("microphone-stream.wav", wav_bytes(0.25))  # no stream position
+    assert "name" in panel.notice
+    assert panel.stream(stream_name("a1", 0), wav_bytes(0.25, rate=48000))
     (chunk,) = [next(source.chunks())]
     assert len(chunk) == 4000 and chunk.dtype == np.int16  # resampled to 16 kHz
     assert system.events == []  # chunks feed the stream, never an Audio event
-    assert STREAM_FILENAME != MIC_FILENAME
+    assert f'id="{ACK_ID}" data-stream="a1" data-have="12000"' in panel.stream_ack.content
+    assert not stream_name("a1", 0).startswith(MIC_FILENAME)
+
+
+def samples_of(chunks: list[np.ndarray]) -> np.ndarray:
+    """The chunks joined."""
+    return np.concatenate(chunks) if chunks else np.zeros(0, np.int16)
+
+
+def test_the_stream_takes_every_sample_once_when_chunks_are_resent_or_overlap() -> None:
+    from marcer.ui.microphone import StreamCursor
+
+    stream = np.arange(10_000, dtype=np.int16)
+    cursor = StreamCursor()
+    taken = [cursor.take("s1", 0, stream[:4096]),
+             cursor.take("s1", 0, stream[:4096]),  # sent again: nothing new
+             cursor.take("s1", 2048, stream[2048:8192]),  # kept since the last ack
+             cursor.take("s1", 8192, stream[8192:])]
+    assert np.array_equal(samples_of(taken), stream) and cursor.lost == 0
+    assert cursor.have == len(stream)
+    gap = cursor.take("s1", 12_000, stream[:100])  # the page gave up 2000 samples
+    assert len(gap) == 100 and cursor.lost == 2000 and cursor.have == 12_100
+    restart = cursor.take("s2", 0, stream[:10])  # a new stream starts afresh
+    assert len(restart) == 10 and cursor.have == 10 and cursor.lost == 0
+
+
+def test_chunks_from_concurrent_callbacks_reach_the_stream_once_in_order(
+        panel: ConversationPanel) -> None:
+    """viser runs upload callbacks on a thread pool: chunks sent again (with what came
+    since) while an earlier one waits, taken by several threads at once, still give the
+    stream once, in order."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from marcer.speech.audio import MicGate
+    from marcer.speech.stream import QueueSource
+    from marcer.ui.microphone import stream_name
+
+    system: Any = panel.system
+    source = QueueSource(MicGate())
+    system.speech.stream = SimpleNamespace(source=source)
+    stream = (np.random.default_rng(3).normal(0, 3000, 16000 * 4)).astype("<i2")
+
+    def wav_of(first: int, last: int) -> bytes:
+        buf = io.BytesIO()
+        with wave.open(buf, "wb") as w:
+            w.setnchannels(1)
+            w.setsampwidth(2)
+            w.setframerate(16000)
+            w.writeframes(stream[first:last].tobytes())
+        return buf.getvalue()
+    # Each chunk starts where the last acknowledgement said, as the page sends them.
+    for first, last in [(0, 4096), (0, 8192), (4096, 12288), (12288, 40000)]:
+        assert panel.stream(stream_name("z9", first), wav_of(first, last))
+    # Then one waits, and the page sends it again with more, and again: all at once.
+    with ThreadPoolExecutor(4) as pool:
+        done = [pool.submit(panel.stream, stream_name("z9", 40000), wav_of(40000, end))
+                for end in (44096, 52000, 64000, 48192)]
+        assert all(f.result() for f in done)
+    source.end()
+    assert np.array_equal(samples_of(list(source.chunks())), stream)
 
 
 def test_the_microphone_status_line_follows_speech(panel: ConversationPanel) -> None:

@@ -5,6 +5,15 @@ handlers record with getUserMedia + Web Audio, encode a 16-bit mono PCM WAV in t
 hand it to the hidden file input of the "Send a recording (WAV)" upload button. The audio
 then travels over viser's own websocket like any uploaded file, and the server checks it
 (`check_recording`) before it becomes an `Audio` event: the same path as a WAV upload.
+
+The always-on stream keeps every sample however slow either side is. The page captures in
+an AudioWorklet (the audio thread: a busy page thread cannot lose samples, as a
+ScriptProcessor's callbacks do), and keeps what it captured until the server acknowledges
+it: one upload in flight at a time, named by its stream and first sample
+(`stream_name`), the next sent with everything not yet acknowledged. One at a time because
+viser's upload callback reads the button's latest value: two uploads finished before their
+callbacks ran were read as the newer one twice. The server (`StreamCursor`) takes only
+samples it has not had and writes how far it got into the ack element (`stream_ack_html`).
 """
 
 from __future__ import annotations
@@ -12,10 +21,13 @@ from __future__ import annotations
 import html
 import io
 import os
+import re
 import tempfile
 import wave
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 UPLOAD_LABEL = "Send a recording (WAV)"
 """The upload button the microphone's WAV goes through (the page finds it by this label)."""
@@ -31,12 +43,21 @@ RATES_HZ = (8000, 192000)
 """The sample rates accepted (inclusive)."""
 WIDTHS = (1, 2, 4)
 """Sample widths in bytes that speech.audio.read_wav can convert."""
-STREAM_FILENAME = "microphone-stream.wav"
-"""The name of the always-on microphone's chunks (they feed the live stream, not Audio)."""
+STREAM_PREFIX = "microphone-stream-"
+"""How the always-on microphone's chunks are named (they feed the live stream, not Audio):
+the prefix, the stream's id, its first sample's index in the stream (`stream_name`)."""
+_STREAM_NAME = re.compile(r"microphone-stream-([a-z0-9]{1,16})-([0-9]{1,12})\.wav")
 CHUNK_S = 0.25
 """Seconds of audio per chunk the page streams (the page rounds up to its buffer, 0.256 s)."""
-MAX_CHUNK_BYTES = 256 * 1024
-"""A chunk is small: 0.25 s at 48 kHz is 24 kB."""
+KEEP_S = 20.0
+"""The page keeps at most this much audio the server has not acknowledged (older is lost,
+and the server logs the gap): a chunk is normally CHUNK_S, longer after a stall."""
+RESEND_MS = 3000
+"""A chunk not acknowledged this long is sent again (with what came since)."""
+MAX_CHUNK_BYTES = 4 * 1024 * 1024
+"""A chunk holds at most KEEP_S of audio: 1.9 MB at 48 kHz."""
+ACK_ID = "marcer-mic-ack"
+"""The element the server writes its acknowledgement into, and the page reads it from."""
 
 
 @dataclass(frozen=True)
@@ -160,17 +181,42 @@ if (!window.marcerAudio) window.marcerAudio = (function () {
     } catch (e) { onFail('The microphone could not start (' + e + ').'); return false; }
     return true;
   }
-  function capture(s, onData) {
-    // Mono samples through a muted script processor (no echo into the speakers).
+  // The tap runs on the audio thread and posts 4096-sample blocks; posted messages wait
+  // while the page's thread is busy (a script processor's blocks are lost then).
+  var TAP = 'class MarcerTap extends AudioWorkletProcessor {' +
+    'constructor() { super(); this.b = new Float32Array(4096); this.n = 0; }' +
+    'process(ins) { var x = ins[0] && ins[0][0]; if (!x) return true;' +
+    'for (var k = 0; k < x.length; k++) { this.b[this.n++] = x[k];' +
+    'if (this.n === 4096) { this.port.postMessage(this.b); this.b = new Float32Array(4096);' +
+    'this.n = 0; } } return true; } } registerProcessor("marcer-tap", MarcerTap);';
+  async function tap(s) {
+    if (!s.ctx.audioWorklet || !window.AudioWorkletNode) return null;
+    try {
+      var url = URL.createObjectURL(new Blob([TAP], {type: 'application/javascript'}));
+      await s.ctx.audioWorklet.addModule(url);
+      return new AudioWorkletNode(s.ctx, 'marcer-tap', {channelCount: 1,
+        channelCountMode: 'explicit'});
+    } catch (e) { return null; }
+  }
+  async function capture(s, onData) {
+    // Mono samples through a muted tap (no echo into the speakers): an AudioWorklet, else
+    // (an old browser) a script processor.
     s.src = source(s, s.stream);
-    s.proc = s.ctx.createScriptProcessor(4096, 1, 1);
+    s.proc = await tap(s);
+    if (s.proc) s.proc.port.onmessage = function (ev) { onData(ev.data); };
+    else {
+      s.proc = s.ctx.createScriptProcessor(4096, 1, 1);
+      s.proc.onaudioprocess = function (ev) { onData(ev.inputBuffer.getChannelData(0)); };
+    }
     var mute = s.ctx.createGain(); mute.gain.value = 0;
-    s.proc.onaudioprocess = function (ev) { onData(ev.inputBuffer.getChannelData(0)); };
     s.src.connect(s.proc); s.proc.connect(mute); mute.connect(s.ctx.destination);
     return s.ctx.resume();
   }
   function cleanup(s) {
-    if (s.proc) { s.proc.onaudioprocess = null; s.proc.disconnect(); }
+    if (s.proc) {
+      if (s.proc.port) s.proc.port.onmessage = null;
+      s.proc.onaudioprocess = null; s.proc.disconnect();
+    }
     if (s.src) s.src.disconnect();
     if (s.stream) s.stream.getTracks().forEach(function (t) { t.stop(); });
     if (s.ctx) s.ctx.close();
@@ -279,9 +325,12 @@ if (!window.marcerPtt) window.marcerPtt = (function () {
 _ALWAYS_ON_JS = r"""
 if (!window.marcerMic) window.marcerMic = (function () {
   var A = window.marcerAudio;
-  var UPLOAD = %(upload)s, NAME = %(name)s, CHUNK_S = %(chunk_s)s;
+  var UPLOAD = %(upload)s, PREFIX = %(prefix)s, ACK = %(ack)s, CHUNK_S = %(chunk_s)s;
+  var KEEP_S = %(keep_s)s, RESEND_MS = %(resend_ms)s;
   var OFF = 'Start listening', ON = 'Listening (click to stop)';
-  var s = {state: 'off', chunks: [], n: 0, sent: 0};
+  // chunks: the samples not yet acknowledged, from stream sample `base`; flight: the
+  // upload the server has not acknowledged yet (one at a time).
+  var s = {state: 'off', chunks: [], n: 0, sent: 0, base: 0, id: '', flight: null, lost: 0};
   function show(label, note) {
     var b = document.getElementById('marcer-mic');
     var t = document.getElementById('marcer-mic-note');
@@ -289,20 +338,40 @@ if (!window.marcerMic) window.marcerMic = (function () {
     if (t && note !== undefined) t.textContent = note;
   }
   function off(note) {
-    A.cleanup(s); s.state = 'off'; s.chunks = []; s.n = 0;
+    A.cleanup(s); s.state = 'off'; s.chunks = []; s.n = 0; s.flight = null;
     document.body.classList.remove('marcer-streaming'); show(OFF, note || '');
   }
-  function flush() {
-    var rate = s.ctx.sampleRate, chunks = s.chunks, n = s.n;
-    s.chunks = []; s.n = 0;
-    if (A.deliver(UPLOAD, NAME, A.wav(chunks, n, rate))) s.sent += 1;
-    else off('Could not find the upload button; reload the page.');
+  function acked() {
+    var e = document.getElementById(ACK);
+    return e && e.getAttribute('data-stream') === s.id ? Number(e.getAttribute('data-have')) : 0;
+  }
+  function forget(upto) {
+    // Drop the kept samples before stream sample `upto`.
+    while (s.chunks.length && s.base + s.chunks[0].length <= upto) {
+      s.base += s.chunks[0].length; s.n -= s.chunks[0].length; s.chunks.shift();
+    }
+    if (s.chunks.length && s.base < upto) {
+      var k = upto - s.base;
+      s.chunks[0] = s.chunks[0].subarray(k); s.base = upto; s.n -= k;
+    }
+  }
+  function pump() {
+    var have = acked(), now = Date.now(), rate = s.ctx.sampleRate;
+    forget(have);
+    if (s.flight && (have >= s.flight.end || now - s.flight.at > RESEND_MS)) s.flight = null;
+    var over = s.n - Math.floor(KEEP_S * rate);
+    if (over > 0) { s.lost += over; forget(s.base + over); }
+    if (s.flight || s.n < CHUNK_S * rate) return;
+    if (A.deliver(UPLOAD, PREFIX + s.id + '-' + s.base + '.wav', A.wav(s.chunks, s.n, rate))) {
+      s.sent += 1; s.flight = {end: s.base + s.n, at: now};
+    } else off('Could not find the upload button; reload the page.');
   }
   async function start() {
     if (!A.secure()) { show(OFF, A.INSECURE); return; }
     s.state = 'starting'; s.ctx = A.context();
+    s.id = Math.random().toString(36).slice(2, 10) || 'mic'; s.base = 0; s.lost = 0;
     show('Starting…', 'Starting the microphone…');
-    if (!await A.open(s, 'on', CHUNK_S, flush, off)) return;
+    if (!await A.open(s, 'on', CHUNK_S, pump, off)) return;
     s.state = 'on';
     // Each chunk is an upload; their progress notices would bury the page.
     document.body.classList.add('marcer-streaming');
@@ -315,7 +384,8 @@ if (!window.marcerMic) window.marcerMic = (function () {
       if (s.state === 'off') start(); else off();
     },
     state: function () { return s.state; },
-    sent: function () { return s.sent; }
+    sent: function () { return s.sent; },
+    lost: function () { return s.lost; }
   };
 })();
 """
@@ -350,7 +420,8 @@ def push_to_talk_html() -> str:
 
 def always_on_html(wake_word: str) -> str:
     """The always-on microphone's toggle: the page streams CHUNK_S chunks while it is on."""
-    values = {"upload": repr(UPLOAD_LABEL), "name": repr(STREAM_FILENAME), "chunk_s": CHUNK_S,
+    values = {"upload": repr(UPLOAD_LABEL), "prefix": repr(STREAM_PREFIX), "ack": repr(ACK_ID),
+              "chunk_s": CHUNK_S, "keep_s": KEEP_S, "resend_ms": RESEND_MS,
               "wake": html.escape(wake_word)}
     toggle = _handler(_SHARED_JS.replace("%", "%%"), _ALWAYS_ON_JS, call="marcerMic.toggle(event);",
                       **values)
@@ -361,6 +432,46 @@ def always_on_html(wake_word: str) -> str:
             f'onclick="{toggle}" onkeydown="{toggle}">Start listening</button>'
             f'<div id="marcer-mic-note" style="font-size:0.8em;opacity:0.75;'
             f'margin-top:0.3em"></div></div>')
+
+
+def stream_name(stream_id: str, first: int) -> str:
+    """The file name of a stream chunk whose first sample is the stream's sample `first`."""
+    return f"{STREAM_PREFIX}{stream_id}-{first}.wav"
+
+
+def stream_position(name: str) -> tuple[str, int] | None:
+    """(stream id, first sample) from a stream chunk's name; None for any other name."""
+    m = _STREAM_NAME.fullmatch(name)
+    return (m.group(1), int(m.group(2))) if m else None
+
+
+def stream_ack_html(stream_id: str = "", have: int = 0) -> str:
+    """The hidden element that tells the page how many samples of its stream arrived."""
+    return (f'<span id="{ACK_ID}" data-stream="{html.escape(stream_id)}" '
+            f'data-have="{int(have)}" style="display:none"></span>')
+
+
+@dataclass
+class StreamCursor:
+    """How much of the page's stream the server has taken (samples at the page's rate), so
+    that chunks sent again or overlapping are taken once and gaps are counted."""
+
+    stream_id: str = ""
+    have: int = 0
+    """Samples of the stream taken so far (the next one expected)."""
+    lost: int = 0
+    """Samples that never arrived (the page gave up keeping them)."""
+
+    def take(self, stream_id: str, first: int, samples: np.ndarray) -> np.ndarray:
+        """The samples of a chunk not taken before (a new stream id starts afresh)."""
+        if stream_id != self.stream_id:
+            self.stream_id, self.have, self.lost = stream_id, 0, 0
+        if first > self.have:
+            self.lost += first - self.have
+            self.have = first
+        fresh = samples[self.have - first:]
+        self.have += len(fresh)
+        return fresh
 
 
 def stream_chunk(data: bytes) -> tuple[bytes, int] | str:

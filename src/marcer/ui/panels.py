@@ -8,6 +8,7 @@ work to the loop with `call`. `sync()` runs on the loop's thread and reads the S
 from __future__ import annotations
 
 import copy
+import logging
 import tempfile
 import threading
 from collections.abc import Callable
@@ -28,15 +29,20 @@ from marcer.system import System
 from marcer.ui.graph_png import draw_graph
 from marcer.ui.microphone import (
     MIC_FILENAME,
-    STREAM_FILENAME,
+    STREAM_PREFIX,
     UPLOAD_LABEL,
+    StreamCursor,
     always_on_html,
     check_recording,
     push_to_talk_html,
     save_recording,
+    stream_ack_html,
     stream_chunk,
+    stream_position,
 )
 from marcer.ui.scene_view import camera_presets
+
+log = logging.getLogger("marcer.ui")
 
 LOG_LINES = 12
 Call = Callable[[Callable[[], Any]], "Future[Any]"]
@@ -61,6 +67,8 @@ class ConversationPanel:
             self.talk = gui.add_html(push_to_talk_html())
             self.always_on = gui.add_html(always_on_html(system.settings.wake_word)) \
                 if always_on else None
+            self.stream_ack = gui.add_html(stream_ack_html())
+            """How much of the page's stream arrived: the page sends more once it changes."""
             self.microphone = gui.add_markdown("")
             """The always-on microphone's status: listening, heard …, I did not catch that."""
             self.stop = gui.add_button("Stop", color="red", icon=viser.Icon.PLAYER_STOP)
@@ -79,6 +87,9 @@ class ConversationPanel:
         self.notice = ""
         """Why the last recording was refused, shown on the error line until the next input."""
         self._shown: dict[str, str] = {}
+        self.cursor = StreamCursor()
+        """How much of the page's always-on stream has been taken."""
+        self._stream_lock = threading.Lock()
 
         @self.send.on_click
         def _(_: viser.GuiEvent) -> None:
@@ -100,21 +111,31 @@ class ConversationPanel:
         @self.recording.on_upload
         def _(_: viser.GuiEvent) -> None:
             upload = self.recording.value
-            if upload.name == STREAM_FILENAME:
-                self.stream(upload.content)
+            if upload.name.startswith(STREAM_PREFIX):
+                self.stream(upload.name, upload.content)
             else:
                 self.hear(upload.content, upload.name)
 
-    def stream(self, wav: bytes) -> bool:
-        """Pass a chunk of the page's always-on microphone to the live stream (a bad one, or
-        one while the stream is off, is dropped with a note)."""
-        chunk = stream_chunk(wav)
+    def stream(self, name: str, wav: bytes) -> bool:
+        """Pass a chunk of the page's always-on microphone to the live stream, each sample
+        once however often it is sent, and acknowledge it (a bad one, or one while the
+        stream is off, is dropped with a note)."""
+        where = stream_position(name)
+        chunk = stream_chunk(wav) if where is not None else f"a stream chunk's name {name!r}"
         source = getattr(self.system.speech.stream, "source", None)
-        if isinstance(chunk, str) or not isinstance(source, QueueSource):
+        if isinstance(chunk, str) or not isinstance(source, QueueSource) or where is None:
             self.notice = f"**Microphone:** {chunk if isinstance(chunk, str) else 'not on'}."
             return False
         raw, rate = chunk
-        source.put(resample(np.frombuffer(raw, dtype="<i2"), rate))
+        with self._stream_lock:  # viser may run two upload callbacks at once
+            lost = self.cursor.lost
+            fresh = self.cursor.take(*where, np.frombuffer(raw, dtype="<i2"))
+            if self.cursor.lost > lost:
+                log.warning("microphone stream: %.2f s never arrived from the page",
+                            (self.cursor.lost - lost) / rate)
+            if len(fresh):
+                source.put(resample(fresh, rate))
+            self.stream_ack.content = stream_ack_html(self.cursor.stream_id, self.cursor.have)
         return True
 
     def hear(self, wav: bytes, name: str = "") -> bool:
