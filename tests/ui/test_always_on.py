@@ -1,13 +1,17 @@
 """The always-on microphone end to end: Chromium's fake microphone plays two commands with
 chatter between them, the page streams it to `marcer demo --mic`'s server, and only the
-commands move the robot. "hey fetch" runs straight into each command (no pause)."""
+commands move the robot. "hey fetch" runs straight into each command (no pause). And the
+stream itself: a page whose thread stalls loses none of what its microphone heard."""
 
 from __future__ import annotations
 
+import http.server
 import shutil
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -27,7 +31,15 @@ pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(shutil.which("espeak-ng") is None,
                                  reason="espeak-ng is not installed")]
 
-from marcer.ui.harness import BackgroundDemo, fake_microphone_args, launch_chromium  # noqa: E402
+from marcer.speech.stream import QueueSource  # noqa: E402
+from marcer.ui.harness import (  # noqa: E402
+    BackgroundDemo,
+    fake_microphone_args,
+    free_port,
+    launch_chromium,
+)
+from marcer.ui.panels import ConversationPanel  # noqa: E402
+from tests.ui.test_microphone import FakeSystem  # noqa: E402
 
 FIRST = "hey fetch put the green block on the table"
 SECOND = "hey fetch put the blue block on the table"
@@ -109,3 +121,97 @@ def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
     assert r.on("yellow block", "table") and r.on("red block", "table")
     assert demo.call(lambda s: s.speech.latencies_s) and all(
         lat < 5.0 for lat in demo.call(lambda s: s.speech.latencies_s))
+
+
+TONES = 8
+TONE_S = 0.4
+"""The stall test's microphone: TONES tone bursts of TONE_S, TONE_S of silence after each."""
+
+
+def tone_bursts_wav(folder: Path) -> Path:
+    """Half a second of silence, then the bursts (each its own pitch), then a second: 48 kHz."""
+    rate = 48000
+    t = np.arange(int(TONE_S * rate)) / rate
+    parts = [np.zeros(rate // 2)]
+    for k in range(TONES):
+        parts += [8000 * np.sin(2 * np.pi * (300 + 60 * k) * t), np.zeros(int(TONE_S * rate))]
+    parts.append(np.zeros(rate))
+    return write_wav(folder / "tones.wav", np.concatenate(parts).astype(np.int16), rate)
+
+
+def bursts_in(samples: np.ndarray) -> list[float]:
+    """The length (s) of each run of loud 10 ms frames; holes under 60 ms do not split one
+    (Chromium's fake device skips a 10 ms buffer now and then when CPU is short)."""
+    n = SAMPLE_RATE // 100
+    frames = samples[: len(samples) // n * n].astype(np.float64).reshape(-1, n)
+    loud = np.flatnonzero(np.sqrt((frames ** 2).mean(axis=1)) > 1000)
+    if not loud.size:
+        return []
+    breaks = np.flatnonzero(np.diff(loud) > 6)
+    starts = np.concatenate([[loud[0]], loud[breaks + 1]])
+    ends = np.concatenate([loud[breaks], [loud[-1]]])
+    return [(b - a + 1) / 100 for a, b in zip(starts, ends, strict=True)]
+
+
+class SlowAnswer(http.server.BaseHTTPRequestHandler):
+    """Answers after STALL_S: a synchronous request to it blocks the page's thread without
+    using the CPU (a busy loop would also starve Chromium's fake capture device)."""
+
+    def do_GET(self) -> None:  # noqa: N802 (the handler's name)
+        time.sleep(STALL_S)
+        self.send_response(200)
+        self.send_header("Access-Control-Allow-Origin", "*")
+        self.end_headers()
+
+    def log_message(self, *_: object) -> None:
+        """Quiet."""
+
+
+STALL_S = 2.0
+
+
+def test_a_stalled_page_loses_none_of_the_stream(tmp_path: Path) -> None:
+    """The page's thread blocked for STALL_S in the middle of the bursts (software WebGL
+    blocked it 1.4-2.9 s on a loaded machine): every burst still reaches the live stream,
+    whole and once (a ScriptProcessor lost what it heard meanwhile)."""
+    import viser
+
+    wav = tone_bursts_wav(tmp_path)
+    server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
+    slow = http.server.ThreadingHTTPServer(("127.0.0.1", 0), SlowAnswer)
+    threading.Thread(target=slow.serve_forever, daemon=True).start()
+    system: Any = FakeSystem()
+    source = QueueSource()
+    system.speech.stream = SimpleNamespace(source=source)
+    panel = ConversationPanel(server, system, always_on=True)
+    try:
+        with playwright_api.sync_playwright() as pw:
+            browser = launch_chromium(pw, fake_microphone_args(wav))
+            page = browser.new_page()
+            page.set_default_timeout(LOAD_S * 1000)
+            page.goto(f"http://127.0.0.1:{server.get_port()}")
+            page.locator("#marcer-mic", has_text="Start listening").click()
+            page.wait_for_function("() => window.marcerMic && marcerMic.state() === 'on'")
+            time.sleep(1.5)
+            page.evaluate("url => { const x = new XMLHttpRequest(); x.open('GET', url, false);"
+                          " try { x.send(); } catch (e) {} }",
+                          f"http://127.0.0.1:{slow.server_address[1]}/")
+            end = time.monotonic() + 60
+            while panel.cursor.have < 9.5 * SAMPLE_RATE and time.monotonic() < end:
+                time.sleep(0.2)
+            tap = page.evaluate("marcerMic.tap()")
+            page.locator("#marcer-mic").click()
+            page.wait_for_function("() => marcerMic.state() === 'off'")
+            lost = page.evaluate("marcerMic.lost()")
+            browser.close()
+    finally:
+        server.stop()
+        slow.shutdown()
+    source.end()
+    heard = np.concatenate(list(source.chunks()))
+    bursts = bursts_in(heard)
+    assert tap == "worklet", tap
+    assert lost == 0 and panel.cursor.lost == 0
+    assert len(bursts) == TONES, bursts
+    # A lost block is 256 ms; the fake device may drop a few 10 ms buffers under load.
+    assert all(abs(b - TONE_S) <= 0.1 for b in bursts), bursts

@@ -192,9 +192,10 @@ if (!window.marcerAudio) window.marcerAudio = (function () {
   async function tap(s) {
     if (!s.ctx.audioWorklet || !window.AudioWorkletNode) return null;
     try {
-      var url = URL.createObjectURL(new Blob([TAP], {type: 'application/javascript'}));
+      // window.URL: inside an inline handler a bare URL is document.URL, a string.
+      var url = window.URL.createObjectURL(new Blob([TAP], {type: 'application/javascript'}));
       await s.ctx.audioWorklet.addModule(url);
-      return new AudioWorkletNode(s.ctx, 'marcer-tap', {channelCount: 1,
+      return new window.AudioWorkletNode(s.ctx, 'marcer-tap', {channelCount: 1,
         channelCountMode: 'explicit'});
     } catch (e) { return null; }
   }
@@ -329,8 +330,9 @@ if (!window.marcerMic) window.marcerMic = (function () {
   var KEEP_S = %(keep_s)s, RESEND_MS = %(resend_ms)s;
   var OFF = 'Start listening', ON = 'Listening (click to stop)';
   // chunks: the samples not yet acknowledged, from stream sample `base`; flight: the
-  // upload the server has not acknowledged yet (one at a time).
-  var s = {state: 'off', chunks: [], n: 0, sent: 0, base: 0, id: '', flight: null, lost: 0};
+  // upload the server has not acknowledged yet (one at a time); watch: the ack's observer.
+  var s = {state: 'off', chunks: [], n: 0, base: 0, id: '', flight: null, lost: 0,
+           watch: null};
   function show(label, note) {
     var b = document.getElementById('marcer-mic');
     var t = document.getElementById('marcer-mic-note');
@@ -338,7 +340,8 @@ if (!window.marcerMic) window.marcerMic = (function () {
     if (t && note !== undefined) t.textContent = note;
   }
   function off(note) {
-    A.cleanup(s); s.state = 'off'; s.chunks = []; s.n = 0; s.flight = null;
+    if (s.watch) s.watch.disconnect();
+    A.cleanup(s); s.state = 'off'; s.chunks = []; s.n = 0; s.flight = null; s.watch = null;
     document.body.classList.remove('marcer-streaming'); show(OFF, note || '');
   }
   function acked() {
@@ -362,9 +365,17 @@ if (!window.marcerMic) window.marcerMic = (function () {
     var over = s.n - Math.floor(KEEP_S * rate);
     if (over > 0) { s.lost += over; forget(s.base + over); }
     if (s.flight || s.n < CHUNK_S * rate) return;
-    if (A.deliver(UPLOAD, PREFIX + s.id + '-' + s.base + '.wav', A.wav(s.chunks, s.n, rate))) {
-      s.sent += 1; s.flight = {end: s.base + s.n, at: now};
-    } else off('Could not find the upload button; reload the page.');
+    if (A.deliver(UPLOAD, PREFIX + s.id + '-' + s.base + '.wav', A.wav(s.chunks, s.n, rate)))
+      s.flight = {end: s.base + s.n, at: now};
+    else off('Could not find the upload button; reload the page.');
+  }
+  function watch() {
+    // An acknowledgement sends what gathered meanwhile at once, not at the next block.
+    var e = document.getElementById(ACK);
+    if (!e || !window.MutationObserver) return null;
+    var w = new MutationObserver(function () { if (s.state === 'on') pump(); });
+    w.observe(e.parentElement, {childList: true, subtree: true, attributes: true});
+    return w;
   }
   async function start() {
     if (!A.secure()) { show(OFF, A.INSECURE); return; }
@@ -372,7 +383,7 @@ if (!window.marcerMic) window.marcerMic = (function () {
     s.id = Math.random().toString(36).slice(2, 10) || 'mic'; s.base = 0; s.lost = 0;
     show('Starting…', 'Starting the microphone…');
     if (!await A.open(s, 'on', CHUNK_S, pump, off)) return;
-    s.state = 'on';
+    s.state = 'on'; s.watch = watch();
     // Each chunk is an upload; their progress notices would bury the page.
     document.body.classList.add('marcer-streaming');
     show(ON, 'Say “%(wake)s” and a command, any time.');
@@ -384,8 +395,11 @@ if (!window.marcerMic) window.marcerMic = (function () {
       if (s.state === 'off') start(); else off();
     },
     state: function () { return s.state; },
-    sent: function () { return s.sent; },
-    lost: function () { return s.lost; }
+    // How many CHUNK_S chunks' worth of audio the server has acknowledged.
+    sent: function () { return s.ctx ? Math.floor(acked() / (CHUNK_S * s.ctx.sampleRate)) : 0; },
+    lost: function () { return s.lost; },
+    // What captures: 'worklet' (the audio thread) or 'script' (an old browser's fallback).
+    tap: function () { return s.proc ? (s.proc.port ? 'worklet' : 'script') : ''; }
   };
 })();
 """
