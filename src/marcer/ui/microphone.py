@@ -8,12 +8,14 @@ then travels over viser's own websocket like any uploaded file, and the server c
 
 The always-on stream keeps every sample however slow either side is. The page captures in
 an AudioWorklet (the audio thread: a busy page thread cannot lose samples, as a
-ScriptProcessor's callbacks do), and keeps what it captured until the server acknowledges
-it: one upload in flight at a time, named by its stream and first sample
-(`stream_name`), the next sent with everything not yet acknowledged. One at a time because
-viser's upload callback reads the button's latest value: two uploads finished before their
-callbacks ran were read as the newer one twice. The server (`StreamCursor`) takes only
-samples it has not had and writes how far it got into the ack element (`stream_ack_html`).
+ScriptProcessor's callbacks do) and keeps what it captured until the server acknowledges
+it. One upload is in flight at a time, named by its stream and first sample
+(`stream_name`); the next, sent as soon as the acknowledgement lands, carries everything
+gathered meanwhile. One at a time because viser's upload callback reads the button's
+latest value: uploads that finished before their callbacks ran (a burst after a stall) were
+all read as the newest. An upload not acknowledged in RESEND_MS is sent again, from the
+same first sample. The server (`StreamCursor`) takes only samples it has not had and writes
+how far it got into the ack element (`stream_ack_html`).
 """
 
 from __future__ import annotations
