@@ -128,29 +128,35 @@ TONE_S = 0.4
 """The stall test's microphone: TONES tone bursts of TONE_S, TONE_S of silence after each."""
 
 
+def pitch_hz(k: int) -> float:
+    """Burst k's pitch: 60 Hz apart, so each burst is known by it wherever it lands."""
+    return 300.0 + 60.0 * k
+
+
 def tone_bursts_wav(folder: Path) -> Path:
-    """Half a second of silence, then the bursts (each its own pitch), then a second: 48 kHz."""
+    """Half a second of silence, then the bursts, then a second: 48 kHz."""
     rate = 48000
     t = np.arange(int(TONE_S * rate)) / rate
     parts = [np.zeros(rate // 2)]
     for k in range(TONES):
-        parts += [8000 * np.sin(2 * np.pi * (300 + 60 * k) * t), np.zeros(int(TONE_S * rate))]
+        parts += [8000 * np.sin(2 * np.pi * pitch_hz(k) * t), np.zeros(int(TONE_S * rate))]
     parts.append(np.zeros(rate))
     return write_wav(folder / "tones.wav", np.concatenate(parts).astype(np.int16), rate)
 
 
-def bursts_in(samples: np.ndarray) -> list[float]:
-    """The length (s) of each run of loud 10 ms frames; holes under 60 ms do not split one
-    (Chromium's fake device skips a 10 ms buffer now and then when CPU is short)."""
-    n = SAMPLE_RATE // 100
-    frames = samples[: len(samples) // n * n].astype(np.float64).reshape(-1, n)
-    loud = np.flatnonzero(np.sqrt((frames ** 2).mean(axis=1)) > 1000)
-    if not loud.size:
-        return []
-    breaks = np.flatnonzero(np.diff(loud) > 6)
-    starts = np.concatenate([[loud[0]], loud[breaks + 1]])
-    ends = np.concatenate([loud[breaks], [loud[-1]]])
-    return [(b - a + 1) / 100 for a, b in zip(starts, ends, strict=True)]
+def seconds_of_each_pitch(samples: np.ndarray) -> list[float]:
+    """How long (s) each burst's pitch is heard: the loud 64 ms frames (32 ms apart) whose
+    strongest frequency is within 20 Hz of it. Chromium's fake device skips 10 ms buffers
+    when CPU is short; that shortens a burst a little, a lost block (256 ms) or a stall's
+    worth a lot, and a chunk taken twice doubles it."""
+    n, hop = 1024, 512
+    starts = range(0, len(samples) - n, hop)
+    frames = np.stack([samples[i:i + n] for i in starts]).astype(np.float64)
+    loud = np.sqrt((frames ** 2).mean(axis=1)) > 1000
+    spectrum = np.abs(np.fft.rfft(frames * np.hanning(n), axis=1))
+    peak_hz = np.argmax(spectrum, axis=1) * SAMPLE_RATE / n
+    return [float(np.count_nonzero(loud & (np.abs(peak_hz - pitch_hz(k)) <= 20.0))) * hop
+            / SAMPLE_RATE for k in range(TONES)]
 
 
 class SlowAnswer(http.server.BaseHTTPRequestHandler):
@@ -208,10 +214,7 @@ def test_a_stalled_page_loses_none_of_the_stream(tmp_path: Path) -> None:
         server.stop()
         slow.shutdown()
     source.end()
-    heard = np.concatenate(list(source.chunks()))
-    bursts = bursts_in(heard)
+    heard = seconds_of_each_pitch(np.concatenate(list(source.chunks())))
     assert tap == "worklet", tap
     assert lost == 0 and panel.cursor.lost == 0
-    assert len(bursts) == TONES, bursts
-    # A lost block is 256 ms; the fake device may drop a few 10 ms buffers under load.
-    assert all(abs(b - TONE_S) <= 0.1 for b in bursts), bursts
+    assert all(0.2 <= secs <= 0.75 for secs in heard), heard  # every burst once: ~0.45 s
