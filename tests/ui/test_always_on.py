@@ -84,13 +84,21 @@ def wait_for(demo: BackgroundDemo, cond: Any, timeout_s: float, what: str) -> No
     raise AssertionError(f"timed out waiting for {what}: {state}")
 
 
-# Written reason: on 2026-12-23 it failed 3 of 4 runs on the merged main (a full run under
-# load, CI alone, this file alone; the 4th, alone, passed), and passed the one run alone at
-# bb00f69 and at 3df7bda. Whisper heard one command wrong ("book to green block", "put it
-# in the blue block") or the first 11 s as one garbled segment. Cause not found yet: to be
-# found under issue 19 (the camera merge b053784 is the first suspect).
-@pytest.mark.xfail(strict=False, reason="issue 19: Whisper tiny.en mishears one of the two "
-                   "streamed commands in some runs")
+# Written reason (issue 19, measured 2026-12-23 with the server's received audio saved):
+# the camera merge was not the cause (3df7bda failed the same way under the same load). The
+# audio was: Whisper heard the received audio offline exactly as it had live. Two losses in
+# our code are fixed (ui/microphone.py): a ScriptProcessor on the page's thread lost 2 s of
+# the first command while software WebGL stalled that thread 2.9 s (heard "hey"), and
+# uploads finished in a burst after a 1.4 s stall were read as the newest (2 exact
+# duplicates; heard "the bottom the top on the table"). Left: Chromium's fake microphone
+# skips 10-90 ms of audio when the 2-core machine is short of CPU (load 3-8 from parallel
+# sessions); one skip inside a command makes Whisper hear "put in / put it in the green
+# block" and the command is not carried out. After the fix, this file alone: 5 of 7 runs
+# passed at load 3-5 (the two failures were those mishearings), 3 earlier runs at load 5.5
+# failed with the reason not kept.
+@pytest.mark.xfail(strict=False, reason="issue 19: Chromium's fake microphone skips 10-90 ms "
+                   "of audio when the machine is short of CPU, and Whisper tiny.en then "
+                   "mishears a command")
 def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
         demo: BackgroundDemo, tmp_path: Path) -> None:
     wav = stream_wav(tmp_path)
