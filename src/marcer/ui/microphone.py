@@ -13,8 +13,9 @@ it. One upload is in flight at a time, named by its stream and first sample
 (`stream_name`); the next, sent as soon as the acknowledgement lands, carries everything
 gathered meanwhile. One at a time because viser's upload callback reads the button's
 latest value: uploads that finished before their callbacks ran (a burst after a stall) were
-all read as the newest. An upload not acknowledged in RESEND_MS is sent again, from the
-same first sample. The server (`StreamCursor`) takes only samples it has not had and writes
+all read as the newest. An upload not acknowledged in RESEND_MS is sent again from the
+same first sample with what gathered since, so whichever the callback reads holds the
+other. The server (`StreamCursor`) takes only samples it has not had and writes
 how far it got into the ack element (`stream_ack_html`).
 """
 
@@ -54,8 +55,10 @@ CHUNK_S = 0.25
 KEEP_S = 20.0
 """The page keeps at most this much audio the server has not acknowledged (older is lost,
 and the server logs the gap): a chunk is normally CHUNK_S, longer after a stall."""
-RESEND_MS = 3000
-"""A chunk not acknowledged this long is sent again (with what came since)."""
+RESEND_MS = 1000
+"""A chunk not acknowledged this long is sent again with what came since: on a page whose
+thread is starved an acknowledgement took 1-4.5 s to land, and waiting for it held the
+audio back (a command reached the server 12 s after it was said)."""
 MAX_CHUNK_BYTES = 4 * 1024 * 1024
 """A chunk holds at most KEEP_S of audio: 1.9 MB at 48 kHz."""
 ACK_ID = "marcer-mic-ack"
