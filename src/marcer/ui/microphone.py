@@ -171,14 +171,16 @@ if (!window.marcerAudio) window.marcerAudio = (function () {
   }
   async function open(s, active, limitS, onFull, onFail) {
     // Opens the microphone into s (state 'starting'); while s.state is `active`, samples
-    // gather in s.chunks and onFull() runs once limitS seconds are there.
+    // gather in s.chunks and onFull() runs once limitS seconds are there. The tap loads
+    // while the microphone opens, so that its first words are not lost waiting for it.
+    var tapped = tap(s);
     try {
       s.stream = await navigator.mediaDevices.getUserMedia({audio: {channelCount: 1,
         echoCancellation: true, noiseSuppression: false, autoGainControl: false}});
     } catch (e) { onFail(why(e)); return false; }
     if (s.state !== 'starting') { cleanup(s); return false; }
     try {
-      await capture(s, function (x) {
+      await capture(s, tapped, function (x) {
         if (s.state !== active) return;
         s.chunks.push(new Float32Array(x)); s.n += x.length;
         if (s.n >= limitS * s.ctx.sampleRate) onFull();
@@ -204,11 +206,11 @@ if (!window.marcerAudio) window.marcerAudio = (function () {
         channelCountMode: 'explicit'});
     } catch (e) { return null; }
   }
-  async function capture(s, onData) {
+  async function capture(s, tapped, onData) {
     // Mono samples through a muted tap (no echo into the speakers): an AudioWorklet, else
     // (an old browser) a script processor.
     s.src = source(s, s.stream);
-    s.proc = await tap(s);
+    s.proc = await tapped;
     if (s.proc) s.proc.port.onmessage = function (ev) { onData(ev.data); };
     else {
       s.proc = s.ctx.createScriptProcessor(4096, 1, 1);
