@@ -90,15 +90,16 @@ def wait_for(demo: BackgroundDemo, cond: Any, timeout_s: float, what: str) -> No
 # our code are fixed (ui/microphone.py): a ScriptProcessor on the page's thread lost 2 s of
 # the first command while software WebGL stalled that thread 2.9 s (heard "hey"), and
 # uploads finished in a burst after a 1.4 s stall were read as the newest (2 exact
-# duplicates; heard "the bottom the top on the table"). Left: Chromium's fake microphone
-# skips 10-90 ms of audio when the 2-core machine is short of CPU (load 3-8 from parallel
-# sessions); one skip inside a command makes Whisper hear "put in / put it in the green
-# block" and the command is not carried out. After the fix, this file alone: 5 of 7 runs
-# passed at load 3-5 (the two failures were those mishearings), 3 earlier runs at load 5.5
-# failed with the reason not kept.
-@pytest.mark.xfail(strict=False, reason="issue 19: Chromium's fake microphone skips 10-90 ms "
-                   "of audio when the machine is short of CPU, and Whisper tiny.en then "
-                   "mishears a command")
+# duplicates; heard "the bottom the top on the table"). Left: Chromium's capture of its fake
+# microphone skips 10-90 ms of audio (10 ms buffers) when the 2-core machine is short of
+# CPU (load 3-8 from parallel sessions), with the worklet too; one skip inside a command
+# makes Whisper hear "put in / put it in the green block" and fails the test. With the
+# fix, this file alone at load 3.6-7.2: 7 of 8 runs passed, 1 heard "put a green block on
+# the table" (before the 1 s resend, 5 of 8 passed: 2 such mishearings, and once a command
+# reached the server 12 s late).
+@pytest.mark.xfail(strict=False, reason="issue 19: Chromium's fake-microphone capture skips "
+                   "10-90 ms of audio when the machine is short of CPU, and Whisper tiny.en "
+                   "then mishears a command")
 def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
         demo: BackgroundDemo, tmp_path: Path) -> None:
     wav = stream_wav(tmp_path)
