@@ -1,13 +1,17 @@
 """The always-on microphone end to end: Chromium's fake microphone plays two commands with
 chatter between them, the page streams it to `marcer demo --mic`'s server, and only the
-commands move the robot. "hey fetch" runs straight into each command (no pause)."""
+commands move the robot. "hey fetch" runs straight into each command (no pause). And the
+stream itself: a page whose thread stalls loses none of what its microphone heard."""
 
 from __future__ import annotations
 
+import http.server
 import shutil
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -27,7 +31,15 @@ pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(shutil.which("espeak-ng") is None,
                                  reason="espeak-ng is not installed")]
 
-from marcer.ui.harness import BackgroundDemo, fake_microphone_args, launch_chromium  # noqa: E402
+from marcer.speech.stream import QueueSource  # noqa: E402
+from marcer.ui.harness import (  # noqa: E402
+    BackgroundDemo,
+    fake_microphone_args,
+    free_port,
+    launch_chromium,
+)
+from marcer.ui.panels import ConversationPanel  # noqa: E402
+from tests.ui.test_microphone import FakeSystem  # noqa: E402
 
 FIRST = "hey fetch put the green block on the table"
 SECOND = "hey fetch put the blue block on the table"
@@ -72,13 +84,22 @@ def wait_for(demo: BackgroundDemo, cond: Any, timeout_s: float, what: str) -> No
     raise AssertionError(f"timed out waiting for {what}: {state}")
 
 
-# Written reason: on 2026-12-23 it failed 3 of 4 runs on the merged main (a full run under
-# load, CI alone, this file alone; the 4th, alone, passed), and passed the one run alone at
-# bb00f69 and at 3df7bda. Whisper heard one command wrong ("book to green block", "put it
-# in the blue block") or the first 11 s as one garbled segment. Cause not found yet: to be
-# found under issue 19 (the camera merge b053784 is the first suspect).
-@pytest.mark.xfail(strict=False, reason="issue 19: Whisper tiny.en mishears one of the two "
-                   "streamed commands in some runs")
+# Written reason (issue 19, measured 2026-12-23 with the server's received audio saved):
+# the camera merge was not the cause (3df7bda failed the same way under the same load). The
+# audio was: Whisper heard the received audio offline exactly as it had live. Two losses in
+# our code are fixed (ui/microphone.py): a ScriptProcessor on the page's thread lost 2 s of
+# the first command while software WebGL stalled that thread 2.9 s (heard "hey"), and
+# uploads finished in a burst after a 1.4 s stall were read as the newest (2 exact
+# duplicates; heard "the bottom the top on the table"). Left: Chromium's capture of its fake
+# microphone skips 10-90 ms of audio (10 ms buffers) when the 2-core machine is short of
+# CPU (load 3-8 from parallel sessions), with the worklet too; one skip inside a command
+# makes Whisper hear "put in / put it in the green block" and fails the test. With the
+# fix, this file alone at load 3.6-7.2: 7 of 8 runs passed, 1 heard "put a green block on
+# the table" (before the 1 s resend, 5 of 8 passed: 2 such mishearings, and once a command
+# reached the server 12 s late).
+@pytest.mark.xfail(strict=False, reason="issue 19: Chromium's fake-microphone capture skips "
+                   "10-90 ms of audio when the machine is short of CPU, and Whisper tiny.en "
+                   "then mishears a command")
 def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
         demo: BackgroundDemo, tmp_path: Path) -> None:
     wav = stream_wav(tmp_path)
@@ -109,3 +130,100 @@ def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
     assert r.on("yellow block", "table") and r.on("red block", "table")
     assert demo.call(lambda s: s.speech.latencies_s) and all(
         lat < 5.0 for lat in demo.call(lambda s: s.speech.latencies_s))
+
+
+TONES = 8
+TONE_S = 0.4
+"""The stall test's microphone: TONES tone bursts of TONE_S, TONE_S of silence after each."""
+
+
+def pitch_hz(k: int) -> float:
+    """Burst k's pitch: 60 Hz apart, so each burst is known by it wherever it lands."""
+    return 300.0 + 60.0 * k
+
+
+def tone_bursts_wav(folder: Path) -> Path:
+    """Half a second of silence, then the bursts, then a second: 48 kHz."""
+    rate = 48000
+    t = np.arange(int(TONE_S * rate)) / rate
+    parts = [np.zeros(rate // 2)]
+    for k in range(TONES):
+        parts += [8000 * np.sin(2 * np.pi * pitch_hz(k) * t), np.zeros(int(TONE_S * rate))]
+    parts.append(np.zeros(rate))
+    return write_wav(folder / "tones.wav", np.concatenate(parts).astype(np.int16), rate)
+
+
+def seconds_of_each_pitch(samples: np.ndarray) -> list[float]:
+    """How long (s) each burst's pitch is heard: the loud 64 ms frames (32 ms apart) whose
+    strongest frequency is within 20 Hz of it. Chromium's fake device skips 10 ms buffers
+    when CPU is short; that shortens a burst a little, a lost block (256 ms) or a stall's
+    worth a lot, and a chunk taken twice doubles it."""
+    n, hop = 1024, 512
+    starts = range(0, len(samples) - n, hop)
+    frames = np.stack([samples[i:i + n] for i in starts]).astype(np.float64)
+    loud = np.sqrt((frames ** 2).mean(axis=1)) > 1000
+    spectrum = np.abs(np.fft.rfft(frames * np.hanning(n), axis=1))
+    peak_hz = np.argmax(spectrum, axis=1) * SAMPLE_RATE / n
+    return [float(np.count_nonzero(loud & (np.abs(peak_hz - pitch_hz(k)) <= 20.0))) * hop
+            / SAMPLE_RATE for k in range(TONES)]
+
+
+class SlowAnswer(http.server.BaseHTTPRequestHandler):
+    """Answers after STALL_S: a synchronous request to it blocks the page's thread without
+    using the CPU (a busy loop would also starve Chromium's fake capture device)."""
+
+    def do_GET(self) -> None:  # noqa: N802 (the handler's name)
+        time.sleep(STALL_S)
+        self.send_response(200)
+        self.send_header("Access-Control-Allow-Origin", "*")
+        self.end_headers()
+
+    def log_message(self, *_: object) -> None:
+        """Quiet."""
+
+
+STALL_S = 2.0
+
+
+def test_a_stalled_page_loses_none_of_the_stream(tmp_path: Path) -> None:
+    """The page's thread blocked for STALL_S in the middle of the bursts (software WebGL
+    blocked it 1.4-2.9 s on a loaded machine): every burst still reaches the live stream,
+    whole and once (a ScriptProcessor lost what it heard meanwhile)."""
+    import viser
+
+    wav = tone_bursts_wav(tmp_path)
+    server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)
+    slow = http.server.ThreadingHTTPServer(("127.0.0.1", 0), SlowAnswer)
+    threading.Thread(target=slow.serve_forever, daemon=True).start()
+    system: Any = FakeSystem()
+    source = QueueSource()
+    system.speech.stream = SimpleNamespace(source=source)
+    panel = ConversationPanel(server, system, always_on=True)
+    try:
+        with playwright_api.sync_playwright() as pw:
+            browser = launch_chromium(pw, fake_microphone_args(wav))
+            page = browser.new_page()
+            page.set_default_timeout(LOAD_S * 1000)
+            page.goto(f"http://127.0.0.1:{server.get_port()}")
+            page.locator("#marcer-mic", has_text="Start listening").click()
+            page.wait_for_function("() => window.marcerMic && marcerMic.state() === 'on'")
+            time.sleep(1.5)
+            page.evaluate("url => { const x = new XMLHttpRequest(); x.open('GET', url, false);"
+                          " try { x.send(); } catch (e) {} }",
+                          f"http://127.0.0.1:{slow.server_address[1]}/")
+            end = time.monotonic() + 60
+            while panel.cursor.have < 9.5 * SAMPLE_RATE and time.monotonic() < end:
+                time.sleep(0.2)
+            tap = page.evaluate("marcerMic.tap()")
+            page.locator("#marcer-mic").click()
+            page.wait_for_function("() => marcerMic.state() === 'off'")
+            lost = page.evaluate("marcerMic.lost()")
+            browser.close()
+    finally:
+        server.stop()
+        slow.shutdown()
+    source.end()
+    heard = seconds_of_each_pitch(np.concatenate(list(source.chunks())))
+    assert tap == "worklet", tap
+    assert lost == 0 and panel.cursor.lost == 0
+    assert all(0.2 <= secs <= 0.75 for secs in heard), heard  # every burst once: ~0.45 s
