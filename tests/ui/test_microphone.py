@@ -17,12 +17,12 @@ from marcer.config import Settings
 from marcer.events import Audio
 from marcer.speech.audio import read_wav
 from marcer.ui.harness import free_port
+from marcer.ui.mic_page import push_to_talk_html
 from marcer.ui.microphone import (
     MAX_BYTES,
     MIC_FILENAME,
     UPLOAD_LABEL,
     check_recording,
-    push_to_talk_html,
 )
 from marcer.ui.panels import ConversationPanel
 
@@ -142,7 +142,8 @@ def test_the_button_finds_the_upload_input_and_runs_no_script_tag() -> None:
 
 
 def test_the_always_on_toggle_runs_no_script_tag_and_hides_upload_notices() -> None:
-    from marcer.ui.microphone import ACK_ID, STREAM_PREFIX, always_on_html
+    from marcer.ui.mic_page import always_on_html
+    from marcer.ui.microphone import ACK_ID, STREAM_PREFIX
 
     page = always_on_html("hey fetch")
     assert "<script" not in page and "Start listening" in page and "onclick=" in page

@@ -27,14 +27,13 @@ from marcer.speech.audio import resample
 from marcer.speech.stream import QueueSource
 from marcer.system import System
 from marcer.ui.graph_png import draw_graph
+from marcer.ui.mic_page import always_on_html, push_to_talk_html
 from marcer.ui.microphone import (
     MIC_FILENAME,
     STREAM_PREFIX,
     UPLOAD_LABEL,
     StreamCursor,
-    always_on_html,
     check_recording,
-    push_to_talk_html,
     save_recording,
     stream_ack_html,
     stream_chunk,
