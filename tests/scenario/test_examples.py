@@ -19,11 +19,11 @@ def test_example_scenario_passes(name: str, perception: str,
     # rgbd`, the command line's mode winning over the file's.
     if (name, perception) == ("timed_rules.yaml", "rgbd"):
         request.applymarker(pytest.mark.xfail(strict=False, reason=(
-            "issue 16: the glass's place on the top shelf failed ('it rests on nothing') in 1 "
-            "CI run (pytest-xdist, 2026-12-24) and in 1 helper's run; it passed 15 of 15 runs "
-            "here (alone, 3 at once, OMPL seeds 1-6, all rgbd examples in 2 workers). OMPL is "
-            "seeded once per process, so its paths depend on the tests a worker ran before; "
-            "the failing path is not yet found")))
+            "issue 16: with OMPL's random state as a pytest-xdist worker leaves it (seeded "
+            "once per process), the glass's place on the top shelf ends with the hand still "
+            "holding it, three times, and the glass slips on the way back to ready: failed in "
+            "2 of 2 CI runs and in the parallel part run alone (2026-12-24); passed 15 of 15 "
+            "runs of the scenario alone, 3 at once, or with OMPL seeds 1-6. Cause not found")))
     overrides = {"perception": perception} if perception != "mocap" else {}
     result = Runner(load_scenario(SCENARIOS / name), overrides=overrides).run()
     failed = [(s.index, s.kind, s.detail) for s in result.steps if not s.passed]
