@@ -187,7 +187,8 @@ class World:
         benchmarks, which time the render itself."""
         self._frames: dict[tuple[CameraSpec, bool], tuple[np.ndarray, CameraImage]] = {}
         self._drawn = 0
-        """Bumped when bodies are added or removed (the zones' bars): part of a frame's key."""
+        """Bumped when zones' bars are removed (and so before any are drawn): part of a
+        frame's key."""
         self.layout = layout or Layout(spec)
         self.client = p.connect(p.DIRECT)
         p.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
@@ -293,7 +294,6 @@ class World:
         self.remove_zone(zone.name)
         self.zones[zone.name] = zone
         self._draw_zone(zone)
-        self._drawn += 1
 
     def remove_zone(self, name: str) -> None:
         """Remove a zone's box, if it exists."""
@@ -407,11 +407,12 @@ class World:
         """
         cam = camera or CameraSpec.facing(self.spec.user.position)
         key = (cam, hide_zones)
-        still = self._still_key() if self.reuse_still_frames else np.zeros(0)
-        cached = self._frames.get(key)
-        if (cached is not None and cached[0].shape == still.shape
-                and (still.size == 0 or np.abs(cached[0] - still).max() <= STILL_TOL)):
-            return replace(cached[1].copy(), render_ms=0.0)
+        if self.reuse_still_frames:
+            still = self._still_key()
+            cached = self._frames.get(key)
+            if (cached is not None and cached[0].shape == still.shape
+                    and np.abs(cached[0] - still).max() <= STILL_TOL):
+                return replace(cached[1].copy(), render_ms=0.0)
         if hide_zones:
             self._park_zones(True)
         try:
