@@ -298,31 +298,29 @@ class PlanningScene:
                   ignore_robot: set[int] = frozenset(),  # type: ignore[assignment]
                   ignore_held: set[int] = frozenset()) -> list[str]:  # type: ignore[assignment]
         """Names of what the robot or held object comes within margin_m of at q (for reasons)."""
-        self.set_q(q)
-        labels, cid = self.world.labels, self.client
-        out = {labels.get(b, "?") for b in self.obstacles(ignore_robot)
-               if p.getClosestPoints(self.body, b, margin_m, physicsClientId=cid)}
+        robot, held = self.touching(q, margin_m, ignore_robot, ignore_held)
+        labels = self.world.labels
+        out = {labels.get(b, "?") for b in robot}
         if any(p.getClosestPoints(self.body, self.body, 0.0, linkIndexA=a, linkIndexB=b,
-                                  physicsClientId=cid) for a, b in self.self_pairs):
+                                  physicsClientId=self.client) for a, b in self.self_pairs):
             out.add("itself")
         if self.attached is not None:
-            held = self.object_body(self.attached.name)
-            out |= {f"{self.attached.name} with {labels.get(b, '?')}"
-                    for b in self.obstacles(ignore_held)
-                    if p.getClosestPoints(held, b, margin_m, physicsClientId=cid)}
+            out |= {f"{self.attached.name} with {labels.get(b, '?')}" for b in held}
         return sorted(out)
 
-    def touching(self, q: list[float] | tuple[float, ...],
-                 margin_m: float) -> tuple[set[int], set[int]]:
+    def touching(self, q: list[float] | tuple[float, ...], margin_m: float,
+                 ignore_robot: set[int] = frozenset(),  # type: ignore[assignment]
+                 ignore_held: set[int] = frozenset()  # type: ignore[assignment]
+                 ) -> tuple[set[int], set[int]]:
         """The obstacles within margin_m of the robot, and of the held object, at q."""
         self.set_q(q)
         cid = self.client
-        robot = {b for b in self.obstacles()
+        robot = {b for b in self.obstacles(ignore_robot)
                  if p.getClosestPoints(self.body, b, margin_m, physicsClientId=cid)}
         held: set[int] = set()
         if self.attached is not None:
             body = self.object_body(self.attached.name)
-            held = {b for b in self.obstacles()
+            held = {b for b in self.obstacles(ignore_held)
                     if p.getClosestPoints(body, b, margin_m, physicsClientId=cid)}
         return robot, held
 
