@@ -201,9 +201,12 @@ class System:
         if held != self.graph.held() and (held is None or held in self.graph.objects()):
             self.graph.set_held(held)
 
-    def refresh_belief(self) -> None:
-        """Look again with care (after a failure): as many frames as the tracker needs to
-        drop what the cameras now see through, so that what fell is found where it lies."""
+    def refresh_belief(self, what: str = "") -> None:
+        """Look again with care (after a failure about `what`): a close look at it, then as
+        many frames as the tracker needs to drop what the cameras now see through, so that
+        what fell is found where it lies."""
+        if what:
+            self._look_closely(what)
         for _ in range(self.tracker.miss_frames):
             self.perceive()
 

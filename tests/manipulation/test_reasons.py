@@ -200,3 +200,18 @@ def test_a_pick_logs_each_motion_plan_and_a_failure_its_kind(
     failed = [r for r in caplog.records if r.levelno == logging.INFO]
     assert len(failed) == 1 and failed[0].reason.kind is K.NO_IK  # type: ignore[attr-defined]
     assert "NO_IK (UNREACHABLE) in 'move to (1.50, 0.00, 0.30)'" in failed[0].getMessage()
+
+
+def test_the_same_free_move_plans_the_same_path_whatever_was_planned_before(
+        rig: tuple[World, Manipulator]) -> None:
+    world, manip = rig
+    manip.scene.sync(world.state().objects, list(manip.scene.robot.model.home),
+                     world.robot.gripper_width())
+    left, right = _ik(manip, (0.45, 0.3, 0.25)), _ik(manip, (0.45, -0.3, 0.25))
+    # Around the post: the straight joint line is blocked, so RRTConnect must search.
+    first = manip.motion.connect(left, right)
+    assert first.failure is None and first.detail == "RRTConnect"
+    other = manip.motion.connect(right, _ik(manip, (0.6, 0.3, 0.3)))  # draws OMPL numbers too
+    assert other.failure is None
+    again = manip.motion.connect(left, right)
+    assert again.path == first.path

@@ -8,6 +8,7 @@ import math
 import pytest
 
 from marcer.config import Settings
+from marcer.manipulation.geometry import top_down
 from marcer.perception import RgbdPerception
 from marcer.planning.goals import parse_goal
 from marcer.scene.spec import load_scene
@@ -37,5 +38,27 @@ def test_looks_before_the_grasp_and_after_the_place() -> None:
         assert math.dist(last.position[:2], truth[:2]) < 0.025
         glass = system.graph.object("glass")
         assert glass.kind == "cup" and math.dist(glass.position, truth) < 0.005
+    finally:
+        system.close()
+
+
+def test_the_refresh_after_a_failure_looks_closely_at_what_failed() -> None:
+    system = System(load_scene(SCENES / "blocks.yaml"), Settings(perception="rgbd"))
+    try:
+        mode = system.perception
+        assert isinstance(mode, RgbdPerception)
+        truth = system.world.object_state("blue block").position
+        # The hand above the stack's top block, as after a failed grasp or place there.
+        motion = system.motion.manipulator.motion
+        pose = top_down((truth[0], truth[1], truth[2] + 0.25), 90.0)
+        q = motion.ik(pose, motion.seeds_for(pose, list(motion.home)))
+        assert q is not None
+        system.world.robot.reset(q)
+        system.refresh_belief("")  # a failure about no object: no close look
+        assert not mode.looks
+        system.refresh_belief("blue block")
+        assert len(mode.looks) == 1 and mode.looks[0].color == "blue"
+        assert math.dist(mode.looks[0].position[:2], truth[:2]) < 0.01
+        assert math.dist(system.graph.object("blue block").position, truth) < 0.005
     finally:
         system.close()

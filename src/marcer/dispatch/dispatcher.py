@@ -70,10 +70,11 @@ class DispatchPorts:
     perceive: Callable[[], None]
     """Take a fresh perception into the scene graph now."""
     publish: Callable[[Feedback], None]
-    refresh: Callable[[], None] | None = None
-    """Look again with care after a failure (several frames; a close look where the
-    perception mode has one), so that recovery and re-planning start from what is on the
-    table now; None: one fresh perception."""
+    refresh: Callable[[str], None] | None = None
+    """Look again with care after a failure concerning the named object ("" for none):
+    several frames, and a close look at it where the perception mode has one, so that
+    recovery and re-planning start from what is on the table now; None: one fresh
+    perception."""
     engine: str = DEFAULT_ENGINE
     plan_timeout_s: float = DEFAULT_TIMEOUT_S
     """The task planner's time limit; past it the goal ends PLANNER_FAILED, nothing moved."""
@@ -269,7 +270,7 @@ class ActionDispatcher:
             log.info("job %d: replanning the goal from what is seen now (%d of %d) after %s",
                      job.id, job.replans, self.max_replans, _told(failure),
                      extra={"job": job.id, "code": failure.code})
-            self._refresh()
+            self._refresh(failure.what)
             job.pending = deque()
             self._plan_goal(job)
             return
@@ -366,16 +367,19 @@ class ActionDispatcher:
         return picks[-1] if picks else None
 
     # -- failures -------------------------------------------------------------------------
-    def _refresh(self) -> None:
-        """After a failure: the belief from a careful new look, not from before the failure."""
-        (self.ports.refresh or self.ports.perceive)()
+    def _refresh(self, what: str) -> None:
+        """After a failure about `what`: the belief from a careful new look, not from before."""
+        if self.ports.refresh is not None:
+            self.ports.refresh(what)
+        else:
+            self.ports.perceive()
 
     def _fail(self, failure: Failure) -> None:
         job, action = self.job, self.action
         assert job is not None
         if job.moved:
             # Whatever went wrong may have moved things (a knocked block, a dropped one).
-            self._refresh()
+            self._refresh(failure.what)
         if failure.code is ErrorCode.ROBOT_FAULT:
             # A controller that faulted is not commanded again (no re-place, re-plan or
             # return to ready): on a real arm the person looks first and decides.

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from marcer.errors import ErrorCode, Failure
 from marcer.execution import ExecStatus
 from marcer.manipulation.executor import ExecReport, execute
-from marcer.manipulation.motion import MotionPlanner, seed_planner
+from marcer.manipulation.motion import MotionPlanner
 from marcer.manipulation.scene import PlanningScene
 from marcer.manipulation.solution import Solution
 from marcer.manipulation.tasks.base import TaskContext, TaskFactory, TaskRequest, TaskState
@@ -51,10 +51,9 @@ class Manipulator:
 
     def __init__(self, spec: SceneSpec, layout: Layout | None = None, *, seed: int = 0,
                  timeout_s: float = 1.0):
-        seed_planner(seed)
         self.scene = PlanningScene(spec, layout)
         self.layout = self.scene.layout
-        self.motion = MotionPlanner(self.scene, timeout_s=timeout_s)
+        self.motion = MotionPlanner(self.scene, timeout_s=timeout_s, seed=seed)
         self.memory = TaskState()
 
     def plan(self, request: TaskRequest, state: WorldState, q: list[float],

@@ -30,16 +30,18 @@ MAX_CARTESIAN_JUMP_RAD = 0.2
 _LIMIT_PAD_RAD = 0.01
 UPRIGHT_TOL_DEG = 30.0
 """How far a held upright object may tilt during a free move."""
-_seeded = False
+ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
 
-def seed_planner(seed: int) -> None:
-    """Seed OMPL's random generator; OMPL honours this only once per process."""
-    global _seeded
-    if not _seeded:
+def reseed_ompl(seed: int) -> None:
+    """Restart OMPL's seed generator, so that the next plan draws the same numbers for the
+    same query whatever ran before it in this process (OMPL seeds each new RNG from one
+    process-wide generator; reseeding it later works, only OMPL logs an error about it)."""
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    try:
         ou.RNG.setSeed(seed + 1)  # OMPL refuses 0
+    finally:
         ou.setLogLevel(ou.LogLevel.LOG_WARN)
-        _seeded = True
 
 
 @dataclass
@@ -85,8 +87,10 @@ class Limits:
 class MotionPlanner:
     """IK, Cartesian moves and OMPL connections for one planning scene."""
 
-    def __init__(self, scene: PlanningScene, timeout_s: float = 1.0):
+    def __init__(self, scene: PlanningScene, timeout_s: float = 1.0, seed: int = 0):
         self.scene = scene
+        self.seed = seed
+        """Each RRTConnect try k is seeded with seed + k: the same query plans the same path."""
         model = scene.robot.model
         self.limits = Limits(tuple(lo + _LIMIT_PAD_RAD for lo in model.lower_limits),
                              tuple(hi - _LIMIT_PAD_RAD for hi in model.upper_limits))
@@ -228,7 +232,8 @@ class MotionPlanner:
                 return answer(densify([q_start, q_goal], WAYPOINT_STEP_RAD),
                               detail="straight joint line")
             used_rrt = True
-            for _ in range(attempts):
+            for attempt in range(attempts):
+                reseed_ompl(self.seed + attempt)
                 path = self._rrt(q_start, q_goal, margin)
                 if path is not None and self.dense_ok(path, margin):
                     return answer(densify(path, WAYPOINT_STEP_RAD), detail="RRTConnect")
