@@ -7,7 +7,8 @@ import math
 import pytest
 
 from marcer.bench import Progress
-from marcer.bench.perception import WIDE_REACH_M, random_scene, scale_metrics
+from marcer.bench.perception import scale_metrics
+from marcer.bench.perception_scenes import WIDE_REACH_M, random_scene
 
 
 def test_wide_scenes_place_every_object_within_reach() -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from marcer.bench import SUITES, BenchOptions, Progress
-from marcer.bench.perception import random_scene
+from marcer.bench.perception_scenes import random_scene
 
 NAMES = {"recall", "precision", "color_accuracy", "position_error_mm_mean",
          "position_error_mm_max", "yaw_error_deg_mean", "size_error_mm_mean",

@@ -11,7 +11,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from marcer.bench.perception import match
+from marcer.bench.perception_scenes import match
 from marcer.perception import RgbdPerception
 from marcer.perception.cameras import scene_cameras
 from marcer.perception.fusion import fuse

@@ -18,7 +18,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from marcer.bench.perception import hard_scene, match
+from marcer.bench.perception_scenes import hard_scene, match
 from marcer.perception import RgbdPerception
 from marcer.perception.rgbd import RgbdPipeline
 from marcer.scene.spec import load_scene

@@ -7,7 +7,7 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from marcer.bench.perception import match
+from marcer.bench.perception_scenes import match
 from marcer.perception import MocapPerception, RgbdPerception, create_mode
 from marcer.perception.cameras import head_camera
 from marcer.perception.classify import classify_kind

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from marcer.bench.perception import match
+from marcer.bench.perception_scenes import match
 from marcer.language.spatial import PersonView
 from marcer.perception import RgbdPerception, Tracker
 from marcer.scene.graph import SceneGraph
