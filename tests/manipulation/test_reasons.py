@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from collections.abc import Iterator
 
 import pytest
 
-from marcer.errors import ErrorCode, sentence
+from marcer.errors import ErrorCode, Failure, sentence
 from marcer.manipulation import FailureKind, Manipulator, Reason, TaskFailure, TaskRequest
 from marcer.manipulation.geometry import top_down
 from marcer.manipulation.reasons import worst
@@ -215,3 +216,18 @@ def test_the_same_free_move_plans_the_same_path_whatever_was_planned_before(
     assert other.failure is None
     again = manip.motion.connect(left, right)
     assert again.path == first.path
+
+
+def test_an_object_seen_only_by_the_cameras_is_refused_not_planned_for(
+        rig: tuple[World, Manipulator]) -> None:
+    world, manip = rig
+    state = world.state()
+    # A track the cameras started (no scene entry): the planning scene has no body for it.
+    extra = dataclasses.replace(state.objects["red block"], position=(0.6, 0.3, 0.025))
+    state = dataclasses.replace(state, objects={**state.objects, "red block 2": extra})
+    for request in (TaskRequest("pick", object="red block 2"),
+                    TaskRequest("place", target="red block 2")):
+        failure = manip.plan(request, state, world.robot.joint_positions(),
+                             world.robot.gripper_width())
+        assert isinstance(failure, Failure), failure
+        assert failure.code is ErrorCode.NOT_GRASPABLE and failure.what == "red block 2"

@@ -3,6 +3,7 @@ missed grasps, preemption, and pour / wipe / wave without collisions."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -51,10 +52,20 @@ def test_stack_three_blocks_into_a_tower_that_stands() -> None:
         manip.close()
 
 
+CEREAL = {"name": "cereal", "kind": "box", "color": "yellow", "size": [0.06, 0.16, 0.22],
+          "on": "table", "at": [0.5, 0.05], "mass": 0.4}
+
+
+def _gap_y(world: World) -> float:
+    """The free gap (m) between the red block and the cereal box, across y."""
+    red, cereal = world.object_pose("red block"), world.object_pose("cereal")
+    return abs(red.position[1] - cereal.position[1]) - 0.08 - footprint_half_extents(
+        (0.05, 0.05, 0.05), red.yaw_deg)[1]
+
+
 @pytest.mark.slow
 def test_place_beside_an_obstacle_without_touching_it() -> None:
-    obstacle = {"name": "cereal", "kind": "box", "color": "yellow", "size": [0.06, 0.16, 0.22],
-                "on": "table", "at": [0.5, 0.05], "mass": 0.4}
+    obstacle = CEREAL
     spec = scene([block("red block", (0.45, -0.25)), obstacle])
     with World(spec) as world:
         manip = Manipulator(spec)
@@ -70,10 +81,46 @@ def test_place_beside_an_obstacle_without_touching_it() -> None:
         after = world.object_pose("cereal")
         assert math.dist(before.position, after.position) < 0.001
         assert abs(before.yaw_deg - after.yaw_deg) < 0.5
-        red = world.object_pose("red block")
-        gap_y = abs(red.position[1] - after.position[1]) - 0.08 - footprint_half_extents(
-            (0.05, 0.05, 0.05), red.yaw_deg)[1]
-        assert 0.0 < gap_y < 0.06  # beside it, and clear of it
+        assert 0.0 < _gap_y(world) < 0.06  # beside it, and clear of it
+        manip.close()
+
+
+def test_a_held_pad_keeps_the_held_object_clearer() -> None:
+    spec = scene([block("red block", (0.45, -0.25)),
+                  block("blue block", (0.6, 0.2), color="blue")])
+    with World(spec) as world:
+        manip = Manipulator(spec)
+        assert manip.run(world, TaskRequest("pick", object="red block")).ok
+        state, q = world.state(), world.robot.joint_positions()
+        # In the planning copy, the blue block floats 1 cm from the lifted red one (in x,
+        # clear of the fingers).
+        red = state.objects["red block"]
+        beside = (red.position[0] + 0.06, red.position[1], red.position[2])
+        manip.scene.sync({**state.objects, "blue block": dataclasses.replace(
+            state.objects["blue block"], position=beside)}, q, world.robot.gripper_width(),
+            held="red block")
+        assert manip.scene.valid(q, margin_m=0.005)
+        manip.scene.held_pad_m = 0.015  # how far an rgbd belief of it may be off in the hand
+        assert not manip.scene.valid(q, margin_m=0.005)
+        manip.close()
+
+
+def test_the_planning_copy_sees_an_object_where_it_was_moved_to() -> None:
+    spec = scene([block("red block", (0.45, -0.25)),
+                  block("blue block", (0.6, 0.2), color="blue")])
+    with World(spec) as world:
+        manip = Manipulator(spec)
+        assert manip.run(world, TaskRequest("pick", object="red block")).ok
+        state, q = world.state(), world.robot.joint_positions()
+        # Once checked where it stood, the blue block is believed inside the lifted red one:
+        # the copy's boxes must follow it (a stale box once culled exactly this contact).
+        manip.scene.sync(state.objects, q, world.robot.gripper_width(), held="red block")
+        assert manip.scene.valid(q, margin_m=0.005)
+        inside = dataclasses.replace(state.objects["blue block"],
+                                     position=state.objects["red block"].position)
+        manip.scene.sync({**state.objects, "blue block": inside}, q,
+                         world.robot.gripper_width(), held="red block")
+        assert not manip.scene.valid(q, margin_m=0.005)
         manip.close()
 
 

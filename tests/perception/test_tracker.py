@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from marcer.perception.tracker import Tracker
 from marcer.scene.detection import Detection
 
@@ -163,3 +165,40 @@ def test_without_a_held_object_the_same_detection_becomes_a_new_track() -> None:
     for t in (0.2, 0.4, 0.6):
         out = tr.update([_seen_in_the_hand(t)], t)
     assert "green box" in {d.id for d in out}
+
+
+# -- views that disagree with a block's known size (`_fit_known`) ---------------------------
+def _view(x: float, y: float, size: tuple[float, float, float], z: float | None = None,
+          yaw: float = 0.0, t: float = 0.2) -> Detection:
+    return Detection("", "box", "green", (x, y, size[2] / 2 if z is None else z), yaw, size,
+                     1.0, t)
+
+
+def test_a_view_cut_short_keeps_the_block_where_it_covers_what_was_seen() -> None:
+    tr = _seeded()  # the green block: 5 cm, at (0.4, 0.0), yaw 0
+    # An arm hides the block's left part: a 2 cm sliver at its right edge, its long side
+    # taken for the x axis (yaw 90).
+    out = {d.id: d for d in tr.update([_view(0.415, 0.0, (0.05, 0.02, 0.05), yaw=90.0)], 0.2)}
+    green = out["green block"]
+    assert math.dist(green.position[:2], (0.4, 0.0)) < 1e-3  # the block still covers it
+    assert green.yaw_deg == 0.0  # a partial view's yaw is not taken
+    # A sliver the believed block cannot cover: moved the least that makes it cover it.
+    out = {d.id: d for d in tr.update([_view(0.43, 0.0, (0.02, 0.05, 0.05))], 0.4)}
+    assert out["green block"].position[0] == pytest.approx(0.415, abs=1e-6)
+
+
+def test_a_whole_view_still_moves_the_block_and_a_far_one_is_taken_as_it_is() -> None:
+    tr = _seeded()
+    out = {d.id: d for d in tr.update([_view(0.403, 0.002, (0.05, 0.05, 0.05), yaw=10.0)], 0.2)}
+    assert out["green block"].position[:2] == pytest.approx((0.403, 0.002))
+    assert out["green block"].yaw_deg == 10.0
+    # Seen cut short 7 cm away: a person moved it; no pose near the belief explains that.
+    out = {d.id: d for d in tr.update([_view(0.47, 0.0, (0.02, 0.05, 0.05))], 0.4)}
+    assert out["green block"].position[:2] == pytest.approx((0.47, 0.0))
+
+
+def test_a_column_taller_than_the_block_has_the_block_on_top() -> None:
+    tr = _seeded()
+    # Seen from above, the green block on another reads as one 10 cm column, centred 5 cm up.
+    out = {d.id: d for d in tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.10))], 0.2)}
+    assert out["green block"].position[2] == pytest.approx(0.075)

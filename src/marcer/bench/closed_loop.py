@@ -31,6 +31,7 @@ The scene distribution, frozen before any tuning (change it only with a new name
 
 from __future__ import annotations
 
+import logging
 import math
 import random
 import statistics
@@ -42,6 +43,8 @@ from marcer.bench.registry import Metric, Progress
 from marcer.config import Settings
 from marcer.planning.goals import Goal, Literal
 from marcer.scene.spec import SceneSpec, parse_scene
+
+log = logging.getLogger("marcer.bench")
 
 TASKS = ("pick-place", "stack-3", "stack-4", "unstack-rebuild", "pour-into-glass",
          "wipe-table")
@@ -244,8 +247,9 @@ def _p95(xs: list[float]) -> float:
 def closed_loop_metrics(tasks: list[str], modes: list[str], seeds: list[int],
                         progress: Progress) -> list[Metric]:
     """closed_loop_success_rate per mode x task over the seeds (its params name each failed
-    seed and why), and the belief's position errors after each action (all objects; objects
-    resting on another object apart)."""
+    seed and why; a trial that raises counts as failed, its exception named and logged), and
+    the belief's position errors after each action (all objects; objects resting on another
+    object apart)."""
     out: list[Metric] = []
     progress.start("closed loop", len(tasks) * len(modes) * len(seeds))
     for mode in modes:
@@ -255,7 +259,11 @@ def closed_loop_metrics(tasks: list[str], modes: list[str], seeds: list[int],
             free: list[float] = []
             stacked: list[float] = []
             for seed in seeds:
-                result = run_trial(make_trial(task, seed), mode, seed)
+                try:
+                    result = run_trial(make_trial(task, seed), mode, seed)
+                except Exception as exc:  # noqa: BLE001 - one trial's bug must not lose the run
+                    log.exception("closed loop %s %s seed %d crashed", task, mode, seed)
+                    result = Outcome(False, f"crashed: {type(exc).__name__}: {exc}")
                 oks.append(result.ok)
                 free += result.errors_mm
                 stacked += result.stacked_errors_mm

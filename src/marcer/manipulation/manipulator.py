@@ -9,6 +9,7 @@ except in `run`, the plan-and-execute shortcut for tests and benchmarks.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 from marcer.errors import ErrorCode, Failure
@@ -22,6 +23,8 @@ from marcer.scene.layout import Layout
 from marcer.scene.spec import SceneSpec
 from marcer.scene.state import WorldState
 from marcer.sim.world import World
+
+log = logging.getLogger("marcer.manipulation")
 
 DONE = "DONE"
 
@@ -50,11 +53,14 @@ class Manipulator:
     """Plans manipulation tasks on a planning copy of the scene; never touches the sim."""
 
     def __init__(self, spec: SceneSpec, layout: Layout | None = None, *, seed: int = 0,
-                 timeout_s: float = 1.0):
+                 timeout_s: float = 1.0, held_pad_m: float = 0.0):
         self.scene = PlanningScene(spec, layout)
         self.layout = self.scene.layout
         self.motion = MotionPlanner(self.scene, timeout_s=timeout_s, seed=seed)
         self.memory = TaskState()
+        self.held_pad_m = held_pad_m
+        """Extra clearance for the held object, tried first: how far its pose in the hand may
+        be off unseen (the perception mode's `held_pose_error_m`)."""
 
     def plan(self, request: TaskRequest, state: WorldState, q: list[float],
              width_m: float) -> Solution | Failure:
@@ -66,12 +72,35 @@ class Manipulator:
             task = TaskFactory.create(request.type)
         except KeyError as exc:
             return Failure(ErrorCode.NOT_UNDERSTOOD, request.type, str(exc))
+        unmodelled = [n for n in (request.object, request.target)
+                      if n and n in state.objects and n not in self.scene.world.objects]
+        if unmodelled:
+            # Found by the cameras only (not in the scene file): planning has no body for it.
+            log.info("%s refused: %s is seen but not in the planning scene", request.type,
+                     unmodelled[0])
+            return Failure(ErrorCode.NOT_GRASPABLE, unmodelled[0],
+                           "seen by perception only; the planning scene has no model of it")
         held = self.memory.held if self.memory.held in state.objects else None
         self.memory.held = held
+        self.scene.held_pad_m = self.held_pad_m if held else 0.0
+        try:
+            result = task.plan(self._context(state, q, width_m, held), request)
+            if isinstance(result, Failure) and self.scene.held_pad_m > 0.0:
+                log.info("%s: no plan keeps %s %.0f mm clear (its pose in the hand may be off);"
+                         " planning with the normal margin", request.type, held,
+                         self.held_pad_m * 1000)
+                self.scene.held_pad_m = 0.0
+                result = task.plan(self._context(state, q, width_m, held), request)
+            return result
+        finally:
+            self.scene.held_pad_m = 0.0
+
+    def _context(self, state: WorldState, q: list[float], width_m: float,
+                 held: str | None) -> TaskContext:
+        """The planning copy synced to state, and a fresh context over it."""
         self.scene.sync(state.objects, q, width_m, held=held)
-        ctx = TaskContext(self.scene, self.motion, self.layout, state, list(q), width_m,
-                          self.memory)
-        return task.plan(ctx, request)
+        return TaskContext(self.scene, self.motion, self.layout, state, list(q), width_m,
+                           self.memory)
 
     def run(self, world: World, request: TaskRequest) -> TaskRun:
         """Plan from the world's true state and execute to the end (tests, benchmarks, scripts)."""

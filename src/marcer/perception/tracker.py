@@ -20,7 +20,11 @@ hidden one is believed stands on it (a tower's middle block, measured from its s
 The hand: the held object moves with it, at the offset it had when the grasp closed, and
 the camera's view of it (cut by the fingers, off its support) never moves it; an object
 the hand covers (grasping it, or just letting go) keeps its pose. The scene's own objects
-(seeded) keep the scene's sizes: perception moves them, it does not resize them.
+(seeded) keep the scene's sizes: perception moves them, it does not resize them, and for a
+block or box a view that disagrees with that size is read for what it shows (`_fit_known`):
+one cut short (by the arm, or what stands in front) only says the object covers what was
+seen, and one taller than the object (a tower seen from above reads as one column) has it
+on top.
 """
 
 from __future__ import annotations
@@ -42,6 +46,13 @@ HAND_ABOVE_M = 0.15
 """How high over an object's top the hand still covers it (m)."""
 OVERLAP_M = 0.01
 """How far two believed boxes may interpenetrate before one is put on the other (m)."""
+PARTIAL_M = 0.006
+"""How much smaller than its known footprint an object may look and still be seen whole (m):
+a smaller view is partial, so its yaw is not taken."""
+FLAT_SIDED = ("block", "box")
+MOVED_M = 0.02
+"""How far beyond the poses a view allows the belief may lie and still be refined by it
+(m); farther, the object moved and the view is taken as it is."""
 
 
 @dataclass
@@ -64,6 +75,9 @@ class Track:
     """When something seen last rested on it (a stack's lower block, hidden by the top one)."""
     known_size: bool = False
     """Its size is the scene's (seeded): perception moves it but never resizes it."""
+    flat_sided: bool = False
+    """A seeded block or box: what a camera sees of it, even cut short, bounds where it is
+    (a round object's partial views are not boxes of it)."""
     before: Detection | None = None
     """The estimate before this frame's detection (which stands on which, in a tower)."""
 
@@ -77,6 +91,37 @@ def _footprint_key(size: Iterable[float]) -> np.ndarray:
     """Extents with x and y sorted: the same box reads alike at any yaw."""
     s = list(size)
     return np.array([*sorted(s[:2]), s[2]])
+
+
+def _fit_known(t: Track, d: Detection, time_s: float) -> Detection:
+    """The detection with the pose it gives a flat-sided object of known size: the believed
+    x, y moved as little as makes the object cover what was seen (a partial view allows a
+    range of poses; a whole one, just its own), and on top of a column taller than it. A
+    detection farther off than that is taken as it is: the object moved."""
+    lo, hi, h = (float(v) for v in t.size_m)
+    seen = np.asarray(d.size_m, dtype=float)
+    known_xy = np.array([hi, lo] if seen[0] >= seen[1] else [lo, hi])
+    partial = bool(np.any(known_xy - seen[:2] > PARTIAL_M))
+    # A partial view's own yaw means little: bound it in the believed box's frame instead.
+    yaw = t.last.yaw_deg if partial else d.yaw_deg
+    turn = math.radians(d.yaw_deg - yaw)
+    ac, as_ = abs(math.cos(turn)), abs(math.sin(turn))
+    extent = np.array([ac * seen[0] + as_ * seen[1], as_ * seen[0] + ac * seen[1]])
+    box = np.asarray(t.last.size_m[:2], dtype=float) if partial else known_xy
+    slack = np.maximum(0.0, (box - extent) / 2)
+    belief = t.predict(time_s)
+    c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+    rot = np.array([[c, -s], [s, c]])
+    centre = np.asarray(d.position[:2], dtype=float)
+    local = rot.T @ (belief[:2] - centre)
+    if np.any(np.abs(local) > slack + MOVED_M):
+        return d
+    x, y = centre + rot @ np.clip(local, -slack, slack)
+    z = d.position[2]
+    if seen[2] > max(lo, hi, h) + PARTIAL_M:  # taller than it stands, however it lies
+        z = d.position[2] + seen[2] / 2 - h / 2
+    return replace(d, position=(float(x), float(y), float(z)),
+                   yaw_deg=t.last.yaw_deg if partial else d.yaw_deg)
 
 
 class Tracker:
@@ -114,7 +159,8 @@ class Tracker:
         """Start confirmed tracks for known objects (e.g. the scene file's), ids as given."""
         for d in detections:
             self.tracks[d.id] = Track(d.id, d, size_m=_footprint_key(d.size_m),
-                                      last_seen_s=time_s, vouched_s=time_s, known_size=True)
+                                      last_seen_s=time_s, vouched_s=time_s, known_size=True,
+                                      flat_sided=d.kind in FLAT_SIDED)
 
     def _cost(self, tracks: list[Track], dets: list[Detection], time_s: float,
               gated: bool) -> np.ndarray:
@@ -143,6 +189,8 @@ class Tracker:
         return [(int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < _FAR]
 
     def _update_track(self, t: Track, d: Detection, time_s: float) -> None:
+        if t.flat_sided and t.id not in self._frozen:
+            d = _fit_known(t, d, time_s)
         dt = time_s - t.last_seen_s
         if dt > 1e-6:
             v = (np.asarray(d.position) - np.asarray(t.last.position)) / dt
