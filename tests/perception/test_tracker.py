@@ -202,3 +202,10 @@ def test_a_column_taller_than_the_block_has_the_block_on_top() -> None:
     # Seen from above, the green block on another reads as one 10 cm column, centred 5 cm up.
     out = {d.id: d for d in tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.10))], 0.2)}
     assert out["green block"].position[2] == pytest.approx(0.075)
+
+
+def test_a_view_cut_short_from_above_leaves_the_block_standing_where_it_stands() -> None:
+    tr = _seeded()
+    # Only its lower half is seen (the arm hides the top): its centre is not 1.25 cm up.
+    out = {d.id: d for d in tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.025))], 0.2)}
+    assert out["green block"].position[2] == pytest.approx(0.025)

@@ -95,9 +95,10 @@ def _footprint_key(size: Iterable[float]) -> np.ndarray:
 
 def _fit_known(t: Track, d: Detection, time_s: float) -> Detection:
     """The detection with the pose it gives a flat-sided object of known size: the believed
-    x, y moved as little as makes the object cover what was seen (a partial view allows a
-    range of poses; a whole one, just its own), and on top of a column taller than it. A
-    detection farther off than that is taken as it is: the object moved."""
+    pose moved as little as makes the object cover what was seen (a partial view allows a
+    range of poses; a whole one, just its own; heights within PARTIAL_M), and on top of a
+    column taller than it. A detection farther off than that in x, y is taken as it is: the
+    object moved."""
     lo, hi, h = (float(v) for v in t.size_m)
     seen = np.asarray(d.size_m, dtype=float)
     known_xy = np.array([hi, lo] if seen[0] >= seen[1] else [lo, hi])
@@ -117,9 +118,11 @@ def _fit_known(t: Track, d: Detection, time_s: float) -> Detection:
     if np.any(np.abs(local) > slack + MOVED_M):
         return d
     x, y = centre + rot @ np.clip(local, -slack, slack)
-    z = d.position[2]
+    z, top, bottom = d.position[2], d.top_z, d.bottom_z
     if seen[2] > max(lo, hi, h) + PARTIAL_M:  # taller than it stands, however it lies
-        z = d.position[2] + seen[2] / 2 - h / 2
+        z = top - h / 2
+    elif seen[2] < h - PARTIAL_M:  # cut short: anywhere it still covers what was seen
+        z = float(np.clip(belief[2], top - h / 2 - PARTIAL_M, bottom + h / 2 + PARTIAL_M))
     return replace(d, position=(float(x), float(y), float(z)),
                    yaw_deg=t.last.yaw_deg if partial else d.yaw_deg)
 
