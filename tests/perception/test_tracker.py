@@ -209,3 +209,18 @@ def test_a_view_cut_short_from_above_leaves_the_block_standing_where_it_stands()
     # Only its lower half is seen (the arm hides the top): its centre is not 1.25 cm up.
     out = {d.id: d for d in tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.025))], 0.2)}
     assert out["green block"].position[2] == pytest.approx(0.025)
+
+
+def test_a_whole_view_of_the_held_block_says_where_across_the_hand_it_sits() -> None:
+    tr = _seeded()
+    tr.update([], 0.2, hand=(0.4, 0.0, 0.03))  # the grasp closes on the green block
+    tr.carry("green block", (0.4, 0.0, 0.15), 0.4)
+    # Lifted, it is seen whole 1.2 cm off, pushed as the fingers closed; cut by the fingers
+    # (the sliver of the test above), a view says nothing.
+    for seen, x in ((_seen_in_the_hand(0.4), 0.4), (_view(0.412, 0.0, (0.05, 0.05, 0.15)), 0.412)):
+        out = {d.id: d for d in tr.update([seen], 0.4, keep=["green block"],
+                                          hand=(0.4, 0.0, 0.15))}
+        assert out["green block"].position[0] == pytest.approx(x)
+        assert out["green block"].position[2] == pytest.approx(0.15 + 0.025 - 0.03)
+    tr.carry("green block", (0.3, 0.1, 0.2), 0.6)  # and it keeps that grip as the hand moves
+    assert tr.tracks["green block"].last.position[:2] == pytest.approx((0.312, 0.1))

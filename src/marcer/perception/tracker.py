@@ -18,13 +18,14 @@ capture) an unseen track is kept for a grace period, then dropped. A block seen 
 hidden one is believed stands on it (a tower's middle block, measured from its sides).
 
 The hand: the held object moves with it, at the offset it had when the grasp closed, and
-the camera's view of it (cut by the fingers, off its support) never moves it; an object
-the hand covers (grasping it, or just letting go) keeps its pose. The scene's own objects
-(seeded) keep the scene's sizes: perception moves them, it does not resize them, and for a
-block or box a view that disagrees with that size is read for what it shows (`_fit_known`):
-one cut short (by the arm, or what stands in front) only says the object covers what was
-seen, and one taller than the object (a tower seen from above reads as one column) has it
-on top.
+the camera's view of it (cut by the fingers, off its support) never moves it, unless that
+view is whole (its known footprint): then it says where across the hand it sits
+(`_regrip`). An object the hand covers (grasping it, or just letting go) keeps its pose.
+The scene's own objects (seeded) keep the scene's sizes: perception moves them, it does not
+resize them, and for a block or box a view that disagrees with that size is read for what
+it shows (`_fit_known`): one cut short (by the arm, or what stands in front) only says the
+object covers what was seen, and one taller than the object (a tower seen from above reads
+as one column) has it on top.
 """
 
 from __future__ import annotations
@@ -373,6 +374,7 @@ class Tracker:
             others = [t.predict(time_s)[:2] for t in self.tracks.values()
                       if t.id not in self._frozen and t.last.color == held.last.color]
             hxy = np.asarray(held.last.position[:2])
+            mine = []
             for j in list(free):
                 d = dets[j]
                 dist = float(np.linalg.norm(np.asarray(d.position[:2]) - hxy))
@@ -380,6 +382,23 @@ class Tracker:
                     continue
                 if all(np.linalg.norm(np.asarray(d.position[:2]) - o) > dist for o in others):
                     free.remove(j)
+                    mine.append(d)
+            if len(mine) == 1:
+                self._regrip(held, mine[0])
+
+    def _regrip(self, held: Track, d: Detection) -> None:
+        """A whole view of the held object (its known footprint, the fingers cutting none of
+        it) says where it sits in the hand across: it may have been pushed as the fingers
+        closed, or slid in a pour. Only x, y: below the hand nothing supports it, so what
+        the camera makes of its height means nothing."""
+        if not held.known_size or held.id not in self._grip or self._hand_now is None:
+            return
+        if np.any(np.abs(_footprint_key(d.size_m)[:2] - held.size_m[:2]) > PARTIAL_M):
+            return
+        grip = self._grip[held.id]
+        grip[:2] = np.asarray(d.position[:2]) - self._hand_now[:2]
+        p = self._hand_now + grip
+        held.last = replace(held.last, position=(float(p[0]), float(p[1]), float(p[2])))
 
     def _absorb_inside(self, dets: list[Detection], free: list[int], seen: set[str]) -> None:
         """A leftover detection centred inside an object of its colour seen in this frame is
