@@ -51,6 +51,7 @@ PARTIAL_M = 0.006
 """How much smaller than its known footprint an object may look and still be seen whole (m):
 a smaller view is partial, so its yaw is not taken."""
 FLAT_SIDED = ("block", "box")
+"""Kinds whose every view is a box inside the object's box (`_fit_known`)."""
 MOVED_M = 0.02
 """How far beyond the poses a view allows the belief may lie and still be refined by it
 (m); farther, the object moved and the view is taken as it is."""
@@ -366,7 +367,8 @@ class Tracker:
     def _absorb_held(self, dets: list[Detection], free: list[int], time_s: float) -> None:
         """What the camera sees in the hand is the held object, whatever shape the fingers
         and the missing support make of it: it must not start a track of its own, nor
-        continue another. A detection nearer another object of its colour is that one's."""
+        continue another (a whole one re-measures its grip). A detection nearer another
+        object of its colour is that one's."""
         for tid in self._frozen:
             held = self.tracks.get(tid)
             if held is None:
