@@ -224,3 +224,15 @@ def test_a_whole_view_of_the_held_block_says_where_across_the_hand_it_sits() -> 
         assert out["green block"].position[2] == pytest.approx(0.15 + 0.025 - 0.03)
     tr.carry("green block", (0.3, 0.1, 0.2), 0.6)  # and it keeps that grip as the hand moves
     assert tr.tracks["green block"].last.position[:2] == pytest.approx((0.312, 0.1))
+
+
+def test_partial_views_do_not_walk_a_still_block_away() -> None:
+    tr = _seeded()
+    # Seen whole 2 mm low once (a settling wobble), then, as a tower's bottom block, cut
+    # short by the block on it: each view allows the believed height, so none may move it
+    # (taking the predicted pose, the wobble's velocity walked it 1 mm a frame into the table).
+    tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.05), z=0.023)], 0.2)
+    for k in range(2, 16):
+        out = {d.id: d for d in tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.037), z=0.020,
+                                                 t=0.2 * k)], 0.2 * k)}
+    assert out["green block"].position[2] == pytest.approx(0.023)

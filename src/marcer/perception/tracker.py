@@ -95,7 +95,7 @@ def _footprint_key(size: Iterable[float]) -> np.ndarray:
     return np.array([*sorted(s[:2]), s[2]])
 
 
-def _fit_known(t: Track, d: Detection, time_s: float) -> Detection:
+def _fit_known(t: Track, d: Detection) -> Detection:
     """The detection with the pose it gives a flat-sided object of known size: the believed
     pose moved as little as makes the object cover what was seen (a partial view allows a
     range of poses; a whole one, just its own; heights within PARTIAL_M), and on top of a
@@ -112,7 +112,9 @@ def _fit_known(t: Track, d: Detection, time_s: float) -> Detection:
     extent = np.array([ac * seen[0] + as_ * seen[1], as_ * seen[0] + ac * seen[1]])
     box = np.asarray(t.last.size_m[:2], dtype=float) if partial else known_xy
     slack = np.maximum(0.0, (box - extent) / 2)
-    belief = t.predict(time_s)
+    # The estimate, not the prediction: a view that allows it keeps it, and the velocity a
+    # partial view's small moves give would otherwise walk a still block away.
+    belief = np.asarray(t.last.position, dtype=float)
     c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
     rot = np.array([[c, -s], [s, c]])
     centre = np.asarray(d.position[:2], dtype=float)
@@ -195,7 +197,7 @@ class Tracker:
 
     def _update_track(self, t: Track, d: Detection, time_s: float) -> None:
         if t.flat_sided and t.id not in self._frozen:
-            d = _fit_known(t, d, time_s)
+            d = _fit_known(t, d)
         dt = time_s - t.last_seen_s
         if dt > 1e-6:
             v = (np.asarray(d.position) - np.asarray(t.last.position)) / dt
