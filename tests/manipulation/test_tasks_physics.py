@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Iterator
 
 import pytest
 
@@ -85,43 +86,48 @@ def test_place_beside_an_obstacle_without_touching_it() -> None:
         manip.close()
 
 
-def test_a_held_pad_keeps_the_held_object_clearer() -> None:
+@pytest.fixture
+def lifted() -> Iterator[tuple[World, Manipulator]]:
+    """The red block picked up and held; a blue block stands elsewhere."""
     spec = scene([block("red block", (0.45, -0.25)),
                   block("blue block", (0.6, 0.2), color="blue")])
     with World(spec) as world:
         manip = Manipulator(spec)
         assert manip.run(world, TaskRequest("pick", object="red block")).ok
-        state, q = world.state(), world.robot.joint_positions()
-        # In the planning copy, the blue block floats 1 cm from the lifted red one (in x,
-        # clear of the fingers).
-        red = state.objects["red block"]
-        beside = (red.position[0] + 0.06, red.position[1], red.position[2])
-        manip.scene.sync({**state.objects, "blue block": dataclasses.replace(
-            state.objects["blue block"], position=beside)}, q, world.robot.gripper_width(),
-            held="red block")
-        assert manip.scene.valid(q, margin_m=0.005)
-        manip.scene.held_pad_m = 0.015  # how far an rgbd belief of it may be off in the hand
-        assert not manip.scene.valid(q, margin_m=0.005)
+        yield world, manip
         manip.close()
 
 
-def test_the_planning_copy_sees_an_object_where_it_was_moved_to() -> None:
-    spec = scene([block("red block", (0.45, -0.25)),
-                  block("blue block", (0.6, 0.2), color="blue")])
-    with World(spec) as world:
-        manip = Manipulator(spec)
-        assert manip.run(world, TaskRequest("pick", object="red block")).ok
-        state, q = world.state(), world.robot.joint_positions()
-        # Once checked where it stood, the blue block is believed inside the lifted red one:
-        # the copy's boxes must follow it (a stale box once culled exactly this contact).
-        manip.scene.sync(state.objects, q, world.robot.gripper_width(), held="red block")
-        assert manip.scene.valid(q, margin_m=0.005)
-        inside = dataclasses.replace(state.objects["blue block"],
-                                     position=state.objects["red block"].position)
-        manip.scene.sync({**state.objects, "blue block": inside}, q,
-                         world.robot.gripper_width(), held="red block")
-        assert not manip.scene.valid(q, margin_m=0.005)
-        manip.close()
+def _believe_blue_at(rig: tuple[World, Manipulator], where: tuple[float, ...]) -> list[float]:
+    """The planning copy synced with the blue block believed at `where`; the arm's q."""
+    world, manip = rig
+    state, q = world.state(), world.robot.joint_positions()
+    blue = dataclasses.replace(state.objects["blue block"], position=where)
+    manip.scene.sync({**state.objects, "blue block": blue}, q, world.robot.gripper_width(),
+                     held="red block")
+    return q
+
+
+def test_a_held_pad_keeps_the_held_object_clearer(lifted: tuple[World, Manipulator]) -> None:
+    world, manip = lifted
+    # The blue block floats 1 cm from the lifted red one (in x, clear of the fingers).
+    red = world.state().objects["red block"].position
+    q = _believe_blue_at(lifted, (red[0] + 0.06, red[1], red[2]))
+    assert manip.scene.valid(q, margin_m=0.005)
+    manip.scene.held_pad_m = 0.015  # how far an rgbd belief of it may be off in the hand
+    assert not manip.scene.valid(q, margin_m=0.005)
+
+
+def test_the_planning_copy_sees_an_object_where_it_was_moved_to(
+        lifted: tuple[World, Manipulator]) -> None:
+    world, manip = lifted
+    # Once checked where it stands, the blue block is believed inside the lifted red one:
+    # the copy's boxes must follow it (a stale box once culled exactly this contact).
+    state = world.state().objects
+    assert manip.scene.valid(_believe_blue_at(lifted, state["blue block"].position),
+                             margin_m=0.005)
+    assert not manip.scene.valid(_believe_blue_at(lifted, state["red block"].position),
+                                 margin_m=0.005)
 
 
 @pytest.mark.slow
