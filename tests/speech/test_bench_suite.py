@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 
 import numpy as np
@@ -33,8 +34,10 @@ def test_sox_mixes_noise_at_the_asked_snr(tmp_path):
 
 
 @pytest.mark.slow
-def test_quick_speech_suite_reports_every_metric():
-    rows = SUITES["speech"](BenchOptions(quick=True, extra={"commands": 6, "corpus": "dev"}),
+def test_quick_speech_suite_reports_every_metric(tmp_path):
+    report = tmp_path / "speech.json"
+    rows = SUITES["speech"](BenchOptions(quick=True, extra={"commands": 6, "corpus": "dev",
+                                                            "report": str(report)}),
                             Progress())
     names = {r.name for r in rows}
     assert names == {"vad_frame_accuracy", "exact_intent_rate", "asked_rate", "word_error_rate",
@@ -49,3 +52,16 @@ def test_quick_speech_suite_reports_every_metric():
     vad = {r.params["vad"]: r.value for r in rows if r.name == "vad_frame_accuracy"
            and r.params["noise"] == "10"}
     assert vad["silero"] > vad["energy"]
+    # The report holds every command once per condition; a miss says whose it was.
+    heard = json.loads(report.read_text())["conditions"]
+    exact = {r.params["noise"]: r.value for r in rows if r.name == "exact_intent_rate"
+             and r.params.get("voice") == "all"}
+    assert set(heard) == {"clean", "10"}
+    for condition, found in heard.items():
+        commands = found["commands"]
+        assert len(commands) == 6
+        assert sum(c.get("exact", False) for c in commands) == round(exact[condition] * 6)
+        for c in commands:
+            assert ("miss" in c) != c.get("exact", False)
+            assert c.get("miss", "wake") in {"wake", "bare", "recogniser", "chooser", "parser"}
+        assert sum(found["misses"].values()) == sum("miss" in c for c in commands)

@@ -14,19 +14,23 @@ expected intent), WER of that text, wake detection rate, false wakes per minute 
 seconds from the end of speech to the intent (median, p90: the segmenter's wait for silence
 plus recognition and choice), and the voice detectors' frame accuracy. Settings (`--set`):
 corpus=unseen|dev, backends=whisper (or pocketsphinx, or both comma-separated),
-commands=N (default all; quick 10), conditions=clean,20,10, vad=silero.
+commands=N (default all; quick 10), conditions=clean,20,10, vad=silero, whisper_model=NAME or a
+CTranslate2 Whisper folder (as `speech.whisper_model`). `--report FILE` writes every command
+heard (n-best, choice, outcome, and which kind of miss it was) as JSON.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 import subprocess
 import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -41,7 +45,7 @@ from marcer.paths import examples_dir
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import SceneSpec, load_scene
 from marcer.speech.audio import SAMPLE_RATE, read_wav, speech_power, write_wav
-from marcer.speech.pipeline import Heard, Hearing, Listener
+from marcer.speech.pipeline import Heard, Hearing, Listener, candidates_of
 from marcer.speech.tts import synthesize
 from marcer.speech.vad import WINDOW, Segmenter, create_vad
 
@@ -203,6 +207,8 @@ class Tally:
     chatter_s: float = 0.0
     audio_s: float = 0.0
     compute_s: float = 0.0
+    log: list[dict[str, Any]] = field(default_factory=list)
+    """Every command's hearing, for `--report`."""
 
 
 def run_stream(listener: Listener, stream: np.ndarray, placed: list[Placed],
@@ -250,35 +256,56 @@ def run_stream(listener: Listener, stream: np.ndarray, placed: list[Placed],
                 continue
             done.add(id(owner))
             latencies.append(ready_s + spent)
-            _score(heard, owner, entry, scenes, tally, by_voice)
+            _score(heard, owner, entry, scenes, tally, by_voice, listener)
+            tally.log[-1]["latency_s"] = round(ready_s + spent, 3)
     for p in placed:
         if p.entry is None:
             tally.chatter_s += (p.end - p.start) / SAMPLE_RATE
         else:
             tally.commands += 1
             by_voice.setdefault(p.voice, [0, 0])[1] += 1
+            if id(p) not in done:
+                tally.log.append({"said": p.text, "scene": p.entry.scene, "voice": p.voice,
+                                  "miss": "wake" if id(p) not in woke else "bare"})
     tally.woke = len(woke)
     return tally, latencies, by_voice
 
 
+def _exact(text: str, owner: Placed, entry: Entry, scenes: Scenes) -> bool:
+    """Whether the text gives the command's expected intent."""
+    if entry.category == "dev":
+        expect = scenes.interpreter(entry).interpret(owner.text).to_json()
+        got = scenes.interpreter(entry).interpret(text).to_json()
+        return bool(got.get("intent") == expect.get("intent") and got.get("error") ==
+                    expect.get("error"))
+    return matches(entry.expect, scenes.interpreter(entry).interpret(text).to_json())
+
+
 def _score(heard: Heard, owner: Placed, entry: Entry, scenes: Scenes, tally: Tally,
-           by_voice: dict[str, list[int]]) -> None:
+           by_voice: dict[str, list[int]], listener: Listener) -> None:
     text = heard.chosen or heard.heard
     errs, n = word_errors(owner.text, text)
     tally.errors += errs
     tally.words += n
-    if heard.chosen is None:
-        return
-    if entry.category == "dev":
-        expect = scenes.interpreter(entry).interpret(owner.text).to_json()
-        got = scenes.interpreter(entry).interpret(heard.chosen).to_json()
-        exact = got.get("intent") == expect.get("intent") and got.get("error") == \
-            expect.get("error")
-    else:
-        exact = matches(entry.expect, scenes.interpreter(entry).interpret(heard.chosen).to_json())
+    exact = heard.chosen is not None and _exact(heard.chosen, owner, entry, scenes)
     tally.exact += exact
     tally.asked += heard.unsure
     by_voice.setdefault(owner.voice, [0, 0])[0] += exact
+    row: dict[str, Any] = {
+        "said": owner.text, "scene": entry.scene, "voice": owner.voice,
+        "n_best": heard.n_best, "scores": [round(x, 3) for x in heard.scores],
+        "wake_score": round(heard.wake_score, 3), "chosen": heard.chosen,
+        "unsure": heard.unsure, "word_errors": errs, "exact": exact}
+    if not exact:
+        # A miss is the recogniser's (no hypothesis gives the intent), the chooser's (one
+        # did, another or none was taken) or the parser's (the words were right).
+        ranked = candidates_of(heard, listener.words(scenes.graph(entry.scene)))
+        right = [t for t, _ in ranked if _exact(t, owner, entry, scenes)]
+        words_right = any(word_errors(owner.text, t)[0] == 0 for t, _ in ranked)
+        row["right_hypotheses"] = right
+        row["miss"] = "parser" if words_right and not right else (
+            "chooser" if right else "recogniser")
+    tally.log.append(row)
 
 
 def _vad_rows(stream: np.ndarray, clean: np.ndarray, condition: str) -> list[Metric]:
@@ -306,8 +333,13 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     conditions = str(opts.extra.get("conditions", "clean,10" if opts.quick else
                                     "clean,20,10")).split(",")
     scenes = Scenes()
+    options: dict[str, Any] = {"model_path": opts.extra["whisper_model"]} if opts.extra.get(
+        "whisper_model") else {}
     listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
-                                                                              "silero")))
+                                                                              "silero")),
+                        **options)
+    report: dict[str, Any] = {"settings": {k: v for k, v in opts.extra.items()
+                                           if k != "report"}, "conditions": {}}
     rows: list[Metric] = []
     progress.start("speech", len(conditions))
     with tempfile.TemporaryDirectory() as tmp:
@@ -320,8 +352,21 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
             tally, lat, by_voice = _run_by_scene(listener, stream, placed, scenes)
             rows += _rows(tally, lat, by_voice, {"backend": backend, "noise": condition,
                                                  "corpus": opts.extra.get("corpus", "unseen")})
+            report["conditions"][condition] = {"misses": _miss_counts(tally.log),
+                                               "commands": tally.log}
             progress.advance()
+    if opts.extra.get("report"):
+        Path(str(opts.extra["report"])).write_text(json.dumps(report, indent=1) + "\n")
     return rows
+
+
+def _miss_counts(log: list[dict[str, Any]]) -> dict[str, int]:
+    """How many commands were missed, by kind."""
+    counts: dict[str, int] = {}
+    for row in log:
+        if "miss" in row:
+            counts[row["miss"]] = counts.get(row["miss"], 0) + 1
+    return counts
 
 
 def _run_by_scene(listener: Listener, stream: np.ndarray, placed: list[Placed],

@@ -226,8 +226,9 @@ class WhisperRecognizer(Recognizer):
         from faster_whisper.tokenizer import Tokenizer
 
         self.model = WhisperModel(str(path), device="cpu", compute_type="int8", cpu_threads=2)
-        self._tokenizer = Tokenizer(self.model.hf_tokenizer, False, task="transcribe",
-                                    language="en")
+        # A multilingual model needs the language token (else it guesses the language).
+        self._tokenizer = Tokenizer(self.model.hf_tokenizer, self.model.model.is_multilingual,
+                                    task="transcribe", language="en")
         self.prompt = ""
         self._prompt_ids: list[int] = []
         words = " ".join(w.capitalize() for w in wake_word.split())

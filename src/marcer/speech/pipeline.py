@@ -285,9 +285,7 @@ class Listener:
         c = self.confidence
         chosen: str | None = None
         score = math.nan
-        ranked = candidates(heard.n_best, _padded(heard.scores, len(heard.n_best)),
-                            self.words(interpreter.graph))
-        for text, sc in ranked:
+        for text, sc in candidates_of(heard, self.words(interpreter.graph)):
             if sc < c.reject:
                 continue
             trial = interpret_trial(text, interpreter)
@@ -347,6 +345,11 @@ class Hearing:
             ready_s = wait_s + time.perf_counter() - t0
         self.listener.commit(heard)
         return heard, ready_s
+
+
+def candidates_of(heard: Heard, words: Words) -> list[tuple[str, float]]:
+    """The heard hypotheses and their repairs, in the order `Listener.decide` tries them."""
+    return candidates(heard.n_best, _padded(heard.scores, len(heard.n_best)), words)
 
 
 def _scores(tr: Transcript) -> list[float]:
