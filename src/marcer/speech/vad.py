@@ -119,13 +119,16 @@ class SegmenterConfig:
     hangover_s: float = 0.4
     """Silence this long ends it: longer than the pauses inside a command (espeak's comma
     pause is 0.25 s), short enough for a quick reply."""
-    early_s: float = 0.16
-    """Silence this long gives a tentative utterance, recognised while the hangover runs
-    (kept if no speech follows): the reply does not wait for hangover plus recognition."""
+    early_s: float = 0.096
+    """Silence this long (3 windows) gives a tentative utterance, recognised while the
+    hangover runs (kept if no speech follows): the reply does not wait for hangover plus
+    recognition. On the development streams 0.096 s against 0.16 s: end of speech to intent
+    0.52 s against 0.66 s median clean, the same exact intent, 2 % more compute."""
     pre_roll_s: float = 0.2
     """Audio kept before the onset (word beginnings are quiet)."""
-    tail_s: float = 0.1
-    """Audio kept after the last speech window."""
+    tail_s: float = 0.096
+    """Audio kept after the last speech window (no more than early_s, so that a tentative
+    utterance holds the same samples as the final one)."""
     min_speech_s: float = 0.25
     """Shorter utterances are dropped (clicks, coughs)."""
     max_s: float = 20.0
