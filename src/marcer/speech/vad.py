@@ -122,8 +122,8 @@ class SegmenterConfig:
     early_s: float = 0.096
     """Silence this long (3 windows) gives a tentative utterance, recognised while the
     hangover runs (kept if no speech follows): the reply does not wait for hangover plus
-    recognition. On the development streams 0.096 s against 0.16 s: end of speech to intent
-    0.52–0.55 s against 0.66 s median clean, the same exact intent, 2 % more compute."""
+    recognition. 0.096 s rather than 0.16 s: 0.02-0.04 s sooner (median, development
+    stream, docs/DESIGN.md "Speech as people use it")."""
     pre_roll_s: float = 0.2
     """Audio kept before the onset (word beginnings are quiet)."""
     tail_s: float = 0.096
