@@ -376,6 +376,4 @@ def prompt_text(graph: SceneGraph, wake_word: str = "hey fetch") -> str:
     v = Vocabulary.of(graph)
     names = ", ".join(sorted({*v.objects.values(), *v.places.values()}))
     return (f"{wake_word.capitalize()}, stack the red block on the blue block. Put it in "
-            f"zone 1. Pick it up, put it down, unstack it, pour it, wipe it, build a tower. "
-            f"Wave hello, go home, open your hand, stop. Where is it? In 10 seconds, every 5 "
-            f"minutes, when the cup is on the table, move it to the shelf. {names}.")
+            f"zone 1. When the cup is on the table, move it to the shelf. {names}.")
