@@ -128,9 +128,8 @@ class System:
                                       rate_hz=self.settings.perception_rate_hz)
         self.tracker = Tracker()
         self.tracker.seed(self.graph.detections())
-        self.motion = SimMotion(self.world, Manipulator(
-            spec, self.layout, seed=self.settings.seed,
-            held_pad_m=self.perception.held_pose_error_m))
+        self.motion = SimMotion(self.world, Manipulator(spec, self.layout,
+                                                               seed=self.settings.seed))
         self.motion.on_look = self._look_closely
         self.dispatcher = ActionDispatcher(DispatchPorts(
             self.motion, self.graph, perceive=self.perceive, publish=self._on_feedback,

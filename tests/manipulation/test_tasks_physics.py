@@ -108,16 +108,6 @@ def _believe_blue_at(rig: tuple[World, Manipulator], where: tuple[float, ...]) -
     return q
 
 
-def test_a_held_pad_keeps_the_held_object_clearer(lifted: tuple[World, Manipulator]) -> None:
-    world, manip = lifted
-    # The blue block floats 1 cm from the lifted red one (in x, clear of the fingers).
-    red = world.state().objects["red block"].position
-    q = _believe_blue_at(lifted, (red[0] + 0.06, red[1], red[2]))
-    assert manip.scene.valid(q, margin_m=0.005)
-    manip.scene.held_pad_m = 0.015  # how far an rgbd belief of it may be off in the hand
-    assert not manip.scene.valid(q, margin_m=0.005)
-
-
 def test_the_planning_copy_sees_an_object_where_it_was_moved_to(
         lifted: tuple[World, Manipulator]) -> None:
     world, manip = lifted

@@ -53,14 +53,11 @@ class Manipulator:
     """Plans manipulation tasks on a planning copy of the scene; never touches the sim."""
 
     def __init__(self, spec: SceneSpec, layout: Layout | None = None, *, seed: int = 0,
-                 timeout_s: float = 1.0, held_pad_m: float = 0.0):
+                 timeout_s: float = 1.0):
         self.scene = PlanningScene(spec, layout)
         self.layout = self.scene.layout
         self.motion = MotionPlanner(self.scene, timeout_s=timeout_s, seed=seed)
         self.memory = TaskState()
-        self.held_pad_m = held_pad_m
-        """Extra clearance for the held object, tried first: how far its pose in the hand may
-        be off unseen (the perception mode's `held_pose_error_m`)."""
 
     def plan(self, request: TaskRequest, state: WorldState, q: list[float],
              width_m: float) -> Solution | Failure:
@@ -82,25 +79,10 @@ class Manipulator:
                            "seen by perception only; the planning scene has no model of it")
         held = self.memory.held if self.memory.held in state.objects else None
         self.memory.held = held
-        self.scene.held_pad_m = self.held_pad_m if held else 0.0
-        try:
-            result = task.plan(self._context(state, q, width_m, held), request)
-            if isinstance(result, Failure) and self.scene.held_pad_m > 0.0:
-                log.info("%s: no plan keeps %s %.0f mm clear (its pose in the hand may be off);"
-                         " planning with the normal margin", request.type, held,
-                         self.held_pad_m * 1000)
-                self.scene.held_pad_m = 0.0
-                result = task.plan(self._context(state, q, width_m, held), request)
-            return result
-        finally:
-            self.scene.held_pad_m = 0.0
-
-    def _context(self, state: WorldState, q: list[float], width_m: float,
-                 held: str | None) -> TaskContext:
-        """The planning copy synced to state, and a fresh context over it."""
         self.scene.sync(state.objects, q, width_m, held=held)
-        return TaskContext(self.scene, self.motion, self.layout, state, list(q), width_m,
-                           self.memory)
+        ctx = TaskContext(self.scene, self.motion, self.layout, state, list(q), width_m,
+                          self.memory)
+        return task.plan(ctx, request)
 
     def run(self, world: World, request: TaskRequest) -> TaskRun:
         """Plan from the world's true state and execute to the end (tests, benchmarks, scripts)."""

@@ -74,9 +74,6 @@ class PlanningScene:
         """Collision checks done so far (callers take differences)."""
         self.upright_cos: float | None = None
         """When set, a held object must keep its z axis this close to vertical (cos of tilt)."""
-        self.held_pad_m = 0.0
-        """Clearance the held object keeps beyond the margin: how far its pose in the hand
-        may be off unseen (the Manipulator sets it, and drops it when nothing plans with it)."""
         self._held_pose: Transform | None = None
         self.static_bodies = [b for bs in self.world.static.values() for b in bs]
         self.floor = next(b for b, n in self.world.labels.items() if n == "floor")
@@ -240,12 +237,11 @@ class PlanningScene:
         if self.attached is None:
             return True
         held = self.object_body(self.attached.name)
-        held_m = margin_m + self.held_pad_m
         hlo, hhi = (np.asarray(v) for v in p.getAABB(held, physicsClientId=cid))
         bodies, olo, ohi = self._obstacle_boxes(ignore_held)
-        near_held = np.all((hlo - held_m <= ohi) & (olo - held_m <= hhi), axis=1)
+        near_held = np.all((hlo - margin_m <= ohi) & (olo - margin_m <= hhi), axis=1)
         for oi in np.nonzero(near_held)[0]:
-            if p.getClosestPoints(held, bodies[oi], held_m, physicsClientId=cid):
+            if p.getClosestPoints(held, bodies[oi], margin_m, physicsClientId=cid):
                 return False
         rows = self._held_rows
         meet = np.all((hlo <= hi[rows]) & (lo[rows] <= hhi), axis=1)
@@ -295,7 +291,7 @@ class PlanningScene:
             return True
         held = self.object_body(self.attached.name)
         for body in self.obstacles(ignore_held):
-            if p.getClosestPoints(held, body, margin_m + self.held_pad_m, physicsClientId=cid):
+            if p.getClosestPoints(held, body, margin_m, physicsClientId=cid):
                 return False
         return not any(p.getClosestPoints(held, self.body, 0.0, linkIndexB=link,
                                           physicsClientId=cid)

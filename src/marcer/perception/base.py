@@ -16,9 +16,6 @@ class PerceptionMode(ABC):
 
     default_rate_hz: ClassVar[float]
     """Frames per simulated second unless a setting chooses another."""
-    held_pose_error_m: ClassVar[float] = 0.0
-    """How far a held object's pose in the hand may be off without the mode seeing it (a
-    push as the fingers close): planning keeps the held object that much clearer first."""
 
     def __init__(self, rate_hz: float | None = None):
         rate_hz = self.default_rate_hz if rate_hz is None else rate_hz

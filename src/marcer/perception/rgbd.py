@@ -375,9 +375,6 @@ class RgbdPerception(PerceptionMode):
     default_rate_hz = 5.0
     """The default cameras' renders (480 x 360 and 320 x 240) and the pipeline take about
     65 ms of CPU a tick with 16 objects (`marcer bench perception`: tick_cpu_ms_median)."""
-    held_pose_error_m = 0.015
-    """The camera's view of a held object never moves it (the fingers cut it), so a push at
-    the grasp goes unseen: 14-16 mm measured on the kitchen's mustard, grasped from the side."""
 
     def __init__(self, world: CameraSource, *, config: RgbdConfig | None = None,
                  rate_hz: float | None = None, cameras: list[CameraSpec] | None = None):
