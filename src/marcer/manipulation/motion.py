@@ -30,6 +30,8 @@ MAX_CARTESIAN_JUMP_RAD = 0.2
 _LIMIT_PAD_RAD = 0.01
 UPRIGHT_TOL_DEG = 30.0
 """How far a held upright object may tilt during a free move."""
+CARRY_SIMPLIFY_S = 0.5
+"""OMPL's whole path simplification may take this long on a move that carries an object."""
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
 
@@ -282,13 +284,20 @@ class MotionPlanner:
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
         if not ss.solve(self.timeout_s) or not ss.haveExactSolutionPath():
             return None
-        path = ss.getSolutionPath()
-        # A bounded simplification: SimpleSetup.simplifySolution runs its whole pipeline
-        # (often 0.1-0.3 s, far more than the search); shortcutting does most of the good.
-        simplifier = ss.getPathSimplifier()
-        simplifier.reduceVertices(path)
-        simplifier.partialShortcutPath(path)
-        simplifier.reduceVertices(path)
+        if self.scene.attached is not None:
+            # Carrying: the whole simplification (up to CARRY_SIMPLIFY_S). A bent carry path
+            # turns the wrist back and forth and the object slips round in the fingers until
+            # they cannot open at the release (the kitchen's mustard, timed_rules).
+            ss.simplifySolution(CARRY_SIMPLIFY_S)
+            path = ss.getSolutionPath()
+        else:
+            # A bounded simplification: SimpleSetup.simplifySolution runs its whole pipeline
+            # (often 0.1-0.3 s, far more than the search); shortcutting does most of the good.
+            path = ss.getSolutionPath()
+            simplifier = ss.getPathSimplifier()
+            simplifier.reduceVertices(path)
+            simplifier.partialShortcutPath(path)
+            simplifier.reduceVertices(path)
         return [[path.getState(k)[i] for i in range(n)] for k in range(path.getStateCount())]
 
     def dense_ok(self, path: list[list[float]], margin_m: float = MARGIN_M, **ignore: set[int],
