@@ -400,7 +400,10 @@ class Tracker:
         if np.any(np.abs(_footprint_key(d.size_m)[:2] - held.size_m[:2]) > PARTIAL_M):
             return
         grip = self._grip[held.id]
-        grip[:2] = np.asarray(d.position[:2]) - self._hand_now[:2]
+        seen = np.asarray(d.position[:2]) - self._hand_now[:2]
+        if np.linalg.norm(seen - grip[:2]) <= PARTIAL_M:
+            return  # within what a whole view's noise moves it: the grip stands
+        grip[:2] = seen
         p = self._hand_now + grip
         held.last = replace(held.last, position=(float(p[0]), float(p[1]), float(p[2])))
 
