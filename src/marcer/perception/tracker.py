@@ -128,7 +128,7 @@ def _fit_known(t: Track, d: Detection) -> Detection:
     elif seen[2] < h - PARTIAL_M:  # cut short: anywhere it still covers what was seen
         z = float(np.clip(belief[2], top - h / 2 - PARTIAL_M, bottom + h / 2 + PARTIAL_M))
     return replace(d, position=(float(x), float(y), float(z)),
-                   yaw_deg=t.last.yaw_deg if partial else d.yaw_deg)
+                   yaw_deg=yaw)
 
 
 class Tracker:
