@@ -21,6 +21,12 @@ ZONE_RULE = {"name": "green_back_home",
                             "block"}
 
 
+def _dispatcher_idle(ros: RosGraph, timeout_s: float) -> None:
+    """Wait until the dispatcher says it is not busy: the goal it ran (verify included) ended."""
+    ros.wait(lambda: '"busy":false' in ros.latest(names.DISPATCH_STATE), timeout_s,
+             "the dispatcher to report it is not busy")
+
+
 def test_nodes_wait_for_their_peers_with_a_log_line(ros: RosGraph) -> None:
     """Started before the sim and the scene graph, the dispatcher said what it waited for."""
     ros.wait(lambda: "action dispatcher ready" in ros.log("action_dispatcher"), 60,
@@ -36,8 +42,7 @@ def test_a_text_command_on_user_input_stacks_the_blocks(ros: RosGraph) -> None:
     ros.node("speech", "--text", "stack the red block on the blue block")
     ros.settled_support("red block", "blue block", timeout_s=150)
     assert "heard 'stack the red block on the blue block'" in ros.log("rule_generator")
-    ros.wait(lambda: '"busy":false' in ros.latest(names.DISPATCH_STATE), 10,
-             "the dispatcher to report it is not busy")
+    _dispatcher_idle(ros, 10)
     ros.kill("speech")
 
 
@@ -64,6 +69,7 @@ def test_a_zone_rule_added_through_the_monitor_service_fires(ros: RosGraph) -> N
              "the green block to be in zone 1")
     ros.settled_support("green block", "yellow block", timeout_s=150)
     assert "rule green_back_home fired" in ros.log("rule_monitor")
+    _dispatcher_idle(ros, 60)
 
 
 def test_a_killed_rule_monitor_restarts_with_its_rules(ros: RosGraph) -> None:
@@ -79,6 +85,8 @@ def test_a_killed_rule_monitor_restarts_with_its_rules(ros: RosGraph) -> None:
         [(r["name"], r["enabled"], r["trigger"]) for r in before]
     ros.call(names.SIM_MOVE_OBJECT, {"object": "green block", "to": "zone 1"})
     ros.settled_support("green block", "yellow block", timeout_s=150)
+    # The block rests before the firing ends (retreat, verify): the next tests start after.
+    _dispatcher_idle(ros, 60)
 
 
 @pytest.mark.parametrize("topic, text, node, why", [
@@ -161,6 +169,8 @@ def test_the_monitor_services_reorder_disable_enable_and_remove(ros: RosGraph) -
 def test_a_rule_firing_lost_with_the_dispatcher_is_ended_as_failed(ros: RosGraph) -> None:
     """Kill the dispatcher mid-firing and restart it: the monitor ends that firing (so the
     rule is free to fire again) instead of waiting forever for its result."""
+    # A rule does not fire again while its last firing runs: let that one end first.
+    _dispatcher_idle(ros, 60)
     fired = ros.log("action_dispatcher").count("goal rule-")
     ros.call(names.SIM_MOVE_OBJECT, {"object": "green block", "to": "zone 1"})
     ros.wait(lambda: ros.log("action_dispatcher").count("goal rule-") > fired, 30,
