@@ -236,3 +236,19 @@ def test_partial_views_do_not_walk_a_still_block_away() -> None:
         out = {d.id: d for d in tr.update([_view(0.4, 0.0, (0.05, 0.05, 0.037), z=0.020,
                                                  t=0.2 * k)], 0.2 * k)}
     assert out["green block"].position[2] == pytest.approx(0.023)
+
+
+def test_a_block_let_go_a_gap_above_its_support_falls_onto_it_by_a_gap_at_most() -> None:
+    tr = _seeded()
+    tr.update([], 0.2, hand=(0.4, 0.0, 0.03))  # the grasp closes on the green block
+    tr.carry("green block", (0.5, -0.25, 0.084), 0.4)  # over red block 1, 4 mm above it
+    tr.update([], 0.4, keep=["green block"], hand=(0.5, -0.25, 0.084))
+    assert tr.tracks["green block"].last.position[2] == pytest.approx(0.079)
+    # Let go, the hand still over it. Fingers cut its top off and hide red block 1: that
+    # view puts it on the table, and it may fall the gap only.
+    hand = (0.5, -0.25, 0.09)
+    out = {d.id: d for d in tr.update([_view(0.5, -0.25, (0.05, 0.05, 0.03))], 0.6, hand=hand)}
+    assert out["green block"].position == pytest.approx((0.5, -0.25, 0.079 - 0.006))
+    # Seen as one column with red block 1: it rests on it, its top 10 cm up.
+    out = {d.id: d for d in tr.update([_view(0.5, -0.25, (0.05, 0.05, 0.10))], 0.8, hand=hand)}
+    assert out["green block"].position == pytest.approx((0.5, -0.25, 0.075))

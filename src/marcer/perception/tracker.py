@@ -161,6 +161,8 @@ class Tracker:
         """The hand's position at the last update that was told it."""
         self._now = 0.0
         self._hand_now: np.ndarray | None = None
+        self._released: dict[str, float] = {}
+        """Ids let go while the hand still covers them → their height when let go."""
 
     def seed(self, detections: Iterable[Detection], time_s: float = 0.0) -> None:
         """Start confirmed tracks for known objects (e.g. the scene file's), ids as given."""
@@ -196,6 +198,7 @@ class Tracker:
         return [(int(i), int(j)) for i, j in zip(rows, cols, strict=True) if cost[i, j] < _FAR]
 
     def _update_track(self, t: Track, d: Detection, time_s: float) -> None:
+        raw = d
         if t.flat_sided and t.id not in self._frozen:
             d = _fit_known(t, d)
         dt = time_s - t.last_seen_s
@@ -206,7 +209,18 @@ class Tracker:
         if self._under_hand(t.last):
             # The fingers cover it (closing on it, or just let go): what the camera sees is
             # cut short. Keep the pose it had, in which the grasp was planned or it was set down.
-            d = replace(d, position=t.last.position, yaw_deg=t.last.yaw_deg)
+            x, y, z = t.last.position
+            released = self._released.get(t.id)
+            if released is not None and t.known_size:
+                # Let go a gap above its support, it fell onto it, by a gap at most. Where to,
+                # the view says twice: from what it rests on and from its top. Each errs low
+                # (a tower read as one column rests on the table; fingers cut the top off).
+                h = float(t.size_m[2])
+                rest = max(raw.bottom_z + h / 2, raw.top_z - h / 2)
+                z = float(np.clip(rest, released - PARTIAL_M, released))
+            d = replace(d, position=(x, y, z), yaw_deg=t.last.yaw_deg)
+        else:
+            self._released.pop(t.id, None)
         if t.id not in self._frozen and not t.known_size:
             w = max(0.1, 1.0 / t.hits)  # a running mean that settles: sizes do not change
             t.size_m = (1 - w) * t.size_m + w * _footprint_key(d.size_m)
@@ -272,7 +286,12 @@ class Tracker:
         dets = list(detections)
         free = list(range(len(dets)))
         self._hand_now = None if hand is None else np.asarray(hand, dtype=float)
+        for tid in self._frozen.difference(keep):
+            if tid in self.tracks:
+                self._released[tid] = self.tracks[tid].last.position[2]
         self._frozen = set(keep)
+        for tid in self._frozen:
+            self._released.pop(tid, None)
         self._grip = {k: v for k, v in self._grip.items() if k in self._frozen}
         # Ids a sensor already knows (motion capture markers) are trusted as they are.
         for j, d in enumerate(dets):
