@@ -238,7 +238,7 @@ def test_partial_views_do_not_walk_a_still_block_away() -> None:
     assert out["green block"].position[2] == pytest.approx(0.023)
 
 
-def test_a_block_let_go_a_gap_above_its_support_falls_onto_it_by_a_gap_at_most() -> None:
+def test_a_block_let_go_falls_onto_its_support_and_a_whole_view_says_where_it_rests() -> None:
     tr = _seeded()
     tr.update([], 0.2, hand=(0.4, 0.0, 0.03))  # the grasp closes on the green block
     tr.carry("green block", (0.5, -0.25, 0.084), 0.4)  # over red block 1, 4 mm above it
@@ -249,6 +249,9 @@ def test_a_block_let_go_a_gap_above_its_support_falls_onto_it_by_a_gap_at_most()
     hand = (0.5, -0.25, 0.09)
     out = {d.id: d for d in tr.update([_view(0.5, -0.25, (0.05, 0.05, 0.03))], 0.6, hand=hand)}
     assert out["green block"].position == pytest.approx((0.5, -0.25, 0.079 - 0.006))
-    # Seen as one column with red block 1: it rests on it, its top 10 cm up.
-    out = {d.id: d for d in tr.update([_view(0.5, -0.25, (0.05, 0.05, 0.10))], 0.8, hand=hand)}
-    assert out["green block"].position == pytest.approx((0.5, -0.25, 0.075))
+    # Seen whole as one column with red block 1, 3 mm across from where it was let go: it
+    # rests on it there, its top 10 cm up (a view cut by the fingers would not move it).
+    out = {d.id: d for d in tr.update([_view(0.503, -0.25, (0.05, 0.05, 0.10))], 0.8, hand=hand)}
+    assert out["green block"].position == pytest.approx((0.503, -0.25, 0.075))
+    out = {d.id: d for d in tr.update([_view(0.52, -0.25, (0.03, 0.05, 0.10))], 1.0, hand=hand)}
+    assert out["green block"].position == pytest.approx((0.503, -0.25, 0.075))

@@ -95,6 +95,11 @@ def _footprint_key(size: Iterable[float]) -> np.ndarray:
     return np.array([*sorted(s[:2]), s[2]])
 
 
+def _whole(t: Track, d: Detection) -> bool:
+    """Whether a view shows the object's whole known footprint: nothing cut, nothing added."""
+    return not np.any(np.abs(_footprint_key(d.size_m)[:2] - t.size_m[:2]) > PARTIAL_M)
+
+
 def _fit_known(t: Track, d: Detection) -> Detection:
     """The detection with the pose it gives a flat-sided object of known size: the believed
     pose moved as little as makes the object cover what was seen (a partial view allows a
@@ -210,15 +215,20 @@ class Tracker:
             # The fingers cover it (closing on it, or just let go): what the camera sees is
             # cut short. Keep the pose it had, in which the grasp was planned or it was set down.
             x, y, z = t.last.position
+            yaw = t.last.yaw_deg
             released = self._released.get(t.id)
             if released is not None and t.known_size:
+                if _whole(t, raw):
+                    # Where it came to rest across, if the fingers hide none of it: the grip
+                    # belief is a few mm off, and the release may push it.
+                    x, y, yaw = d.position[0], d.position[1], d.yaw_deg
                 # Let go a gap above its support, it fell onto it, by a gap at most. Where to,
                 # the view says twice: from what it rests on and from its top. Each errs low
                 # (a tower read as one column rests on the table; fingers cut the top off).
                 h = float(t.size_m[2])
                 rest = max(raw.bottom_z + h / 2, raw.top_z - h / 2)
                 z = float(np.clip(rest, released - PARTIAL_M, released))
-            d = replace(d, position=(x, y, z), yaw_deg=t.last.yaw_deg)
+            d = replace(d, position=(x, y, z), yaw_deg=yaw)
         else:
             self._released.pop(t.id, None)
         if t.id not in self._frozen and not t.known_size:
@@ -416,7 +426,7 @@ class Tracker:
         the camera makes of its height means nothing."""
         if not held.known_size or held.id not in self._grip or self._hand_now is None:
             return
-        if np.any(np.abs(_footprint_key(d.size_m)[:2] - held.size_m[:2]) > PARTIAL_M):
+        if not _whole(held, d):
             return
         grip = self._grip[held.id]
         seen = np.asarray(d.position[:2]) - self._hand_now[:2]
