@@ -13,7 +13,7 @@ import pytest
 
 from marcer.perception.rgbd import RgbdPerception
 from marcer.perception.tracker import Tracker
-from marcer.perception.visibility import Visibility, visibility
+from marcer.perception.visibility import Visibility, covered_by, visibility
 from marcer.scene.detection import Detection
 from marcer.scene.spec import load_scene
 from marcer.sim.camera import CameraImage
@@ -179,3 +179,31 @@ def test_a_sliver_seen_inside_a_believed_object_starts_no_object() -> None:
         block = Detection("", "block", "green", (0.549, 0.15, 0.125), 0.0, (0.05, 0.05, 0.05))
         out = tr.update([block, sliver], 0.2 * k)
     assert [d.id for d in out] == ["green block"]
+
+
+def test_the_robot_or_what_it_holds_in_front_of_an_object_is_told_from_other_things(
+        world: World) -> None:
+    image = _frame(world)
+    truth = _truth(world)
+    # The green block stands on the yellow one, in front of its top face: had the robot
+    # held it there, the camera's view of the yellow block would be cut by what it holds.
+    assert covered_by(truth["yellow block"], image, {"green block"})
+    assert not covered_by(truth["yellow block"], image, {"robot"})
+    assert not covered_by(truth["red block"], image, {"green block"})
+    assert not covered_by(truth["yellow block"], image, {"no such thing"})
+
+
+@pytest.mark.parametrize("held", [[], ["green block"]])
+def test_a_view_cut_by_what_the_robot_holds_does_not_move_the_object(
+        world: World, held: list[str]) -> None:
+    image = _frame(world)
+    tr = _tracker(world)
+    yellow = _truth(world)["yellow block"]
+    x, y, z = yellow.position
+    # A 2 cm sliver reaching 1.5 cm past the yellow block's believed side: the least move
+    # that covers it is 1.5 cm, unless what the robot holds stands in front of the block.
+    sliver = Detection("", "box", "yellow", (x + 0.03, y, z), 0.0, (0.02, 0.05, 0.05), 1.0,
+                       0.2, image.camera)
+    out = {d.id: d for d in tr.update([sliver], 0.2, keep=held, views=[image])}
+    moved = 0.0 if held else 0.015
+    assert out["yellow block"].position == pytest.approx((x + moved, y, z))

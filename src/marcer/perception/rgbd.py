@@ -52,6 +52,7 @@ from marcer.perception.segment import (
     sorted_quantile,
     voxel_components,
 )
+from marcer.perception.visibility import ROBOT_LABEL
 from marcer.scene.detection import Detection, Vec3
 from marcer.scene.layout import (
     BOARD_THICKNESS_M,
@@ -173,7 +174,7 @@ class RgbdPipeline:
         rows, cols = np.divmod(flat[keep], depth.shape[1])
         rgb = image.rgb[rows, cols]
         hsv = cv2.cvtColor(rgb[:, None, :], cv2.COLOR_RGB2HSV)[:, 0, :]
-        robot = [b for b, n in image.labels.items() if n == "robot"]
+        robot = [b for b, n in image.labels.items() if n == ROBOT_LABEL]
         own = (np.isin(image.segmentation[rows, cols], robot) if robot
                else np.zeros(len(rows), dtype=bool))
         return pts, hsv, rgb, own
@@ -314,7 +315,7 @@ class RgbdPipeline:
         # What stands above a surface and has no colour to go by (white, grey, black,
         # glass-like): depth finds it. Only where the robot's own pixels are known (a URDF
         # self filter; the sim's frames), else the grey arm would be taken for objects.
-        self_filter = "robot" in image.labels.values()
+        self_filter = ROBOT_LABEL in image.labels.values()
         pale = above & ~saturated & ~own if self_filter else np.zeros_like(above)
         eye = np.asarray(image.spec.eye, dtype=np.float64)
         pixel_rad = 2.0 * math.tan(math.radians(fov_of(image.spec)) / 2) / image.spec.height

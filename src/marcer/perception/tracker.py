@@ -37,7 +37,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from marcer.perception.visibility import DepthView, seen_through
+from marcer.perception.visibility import ROBOT_LABEL, DepthView, covered_by, seen_through
 from marcer.scene.detection import Detection, Vec3
 
 _FAR = 1e6
@@ -166,6 +166,8 @@ class Tracker:
         """The hand's position at the last update that was told it."""
         self._now = 0.0
         self._hand_now: np.ndarray | None = None
+        self._views: dict[str, DepthView] = {}
+        """This frame's camera images by camera name."""
         self._released: dict[str, float] = {}
         """Ids let go while the hand still covers them → their height when let go."""
 
@@ -211,15 +213,17 @@ class Tracker:
             v = (np.asarray(d.position) - np.asarray(t.last.position)) / dt
             t.velocity = 0.5 * t.velocity + 0.5 * v
         t.hits += 1
-        if self._under_hand(t.last):
-            # The fingers cover it (closing on it, or just let go): what the camera sees is
-            # cut short. Keep the pose it had, in which the grasp was planned or it was set down.
+        covered = self._covered(t, raw)
+        if covered or self._under_hand(t.last):
+            # The fingers cover it (closing on it, or just let go), or the arm or what it
+            # holds stands in front of it: what the camera sees is cut short. Keep the pose
+            # it had, in which the grasp was planned or it was set down.
             x, y, z = t.last.position
             yaw = t.last.yaw_deg
             released = self._released.get(t.id)
             if released is not None and t.known_size:
-                if _whole(t, raw):
-                    # Where it came to rest across, if the fingers hide none of it: the grip
+                if not covered and _whole(t, raw):
+                    # Where it came to rest across, if the robot hides none of it: the grip
                     # belief is a few mm off, and the release may push it.
                     x, y, yaw = d.position[0], d.position[1], d.yaw_deg
                 # Let go a gap above its support, it fell onto it, by a gap at most. Where to,
@@ -252,6 +256,12 @@ class Tracker:
         reach = max(obj.size_m[0], obj.size_m[1]) / 2 + HAND_COVER_M
         return (math.hypot(hand[0] - obj.position[0], hand[1] - obj.position[1]) <= reach
                 and obj.bottom_z <= hand[2] <= obj.top_z + HAND_ABOVE_M)
+
+    def _covered(self, t: Track, d: Detection) -> bool:
+        """Whether the robot, or what it holds, stands in front of part of t in the camera
+        that gave d."""
+        image = self._views.get(d.camera)
+        return image is not None and covered_by(t.last, image, {ROBOT_LABEL, *self._frozen})
 
     def _new_id(self, d: Detection) -> str:
         base = f"{d.color} {d.kind}"
@@ -296,6 +306,7 @@ class Tracker:
         dets = list(detections)
         free = list(range(len(dets)))
         self._hand_now = None if hand is None else np.asarray(hand, dtype=float)
+        self._views = {v.camera: v for v in views}
         for tid in self._frozen.difference(keep):
             if tid in self.tracks:
                 self._released[tid] = self.tracks[tid].last.position[2]
@@ -437,14 +448,16 @@ class Tracker:
         held.last = replace(held.last, position=(float(p[0]), float(p[1]), float(p[2])))
 
     def _absorb_inside(self, dets: list[Detection], free: list[int], seen: set[str]) -> None:
-        """A leftover detection centred inside an object of its colour seen in this frame is
-        a piece of it (a sliver beside the hand, seen by one camera, made into a tall thin
-        thing down to the table): it must not start an object of its own."""
+        """A leftover detection centred inside an object of its colour seen in this frame,
+        or one the robot stands in front of, is a piece of it (a sliver beside the hand, seen
+        by one camera, made into a tall thin thing down to the table): it must not start an
+        object of its own."""
         for j in list(free):
             d = dets[j]
             for t in self.tracks.values():
                 b = t.last
-                if t.id not in seen or not t.confirmed or b.color != d.color:
+                if not t.confirmed or b.color != d.color or (
+                        t.id not in seen and not self._covered(t, d)):
                     continue
                 u, v = b.local_xy(d.position[0], d.position[1])
                 if (abs(u) <= b.size_m[0] / 2 and abs(v) <= b.size_m[1] / 2

@@ -104,6 +104,11 @@ class CameraImage:
     """Body id → scene name."""
     render_ms: float = 0.0
 
+    @property
+    def camera(self) -> str:
+        """The scene's name for the camera that took it."""
+        return self.spec.name
+
     def copy(self) -> CameraImage:
         """A copy whose images the caller may change (a frame kept for reuse)."""
         return replace(self, rgb=self.rgb.copy(), depth_m=self.depth_m.copy(),
