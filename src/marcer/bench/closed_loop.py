@@ -40,6 +40,7 @@ from typing import Any
 
 from marcer.actions import Action
 from marcer.bench.registry import Metric, Progress
+from marcer.bench.stats import percentile
 from marcer.config import Settings
 from marcer.planning.goals import Goal, Literal
 from marcer.scene.spec import SceneSpec, parse_scene
@@ -240,10 +241,6 @@ def run_trial(trial: Trial, mode: str, seed: int) -> Outcome:
         system.close()
 
 
-def _p95(xs: list[float]) -> float:
-    return sorted(xs)[min(len(xs) - 1, math.ceil(0.95 * len(xs)) - 1)]
-
-
 def closed_loop_metrics(tasks: list[str], modes: list[str], seeds: list[int],
                         progress: Progress) -> list[Metric]:
     """closed_loop_success_rate per mode x task over the seeds (its params name each failed
@@ -278,5 +275,5 @@ def closed_loop_metrics(tasks: list[str], modes: list[str], seeds: list[int],
                 if xs:
                     out.append(Metric(f"{label}_median", round(statistics.median(xs), 2), "mm",
                                       params))
-                    out.append(Metric(f"{label}_p95", round(_p95(xs), 2), "mm", params))
+                    out.append(Metric(f"{label}_p95", round(percentile(xs, 0.95), 2), "mm", params))
     return out

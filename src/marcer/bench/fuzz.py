@@ -24,6 +24,7 @@ from marcer.bench.fuzz_inputs import (
     utterance,
 )
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.stats import percentile
 from marcer.errors import _SENTENCES, ErrorCode
 from marcer.language.interpreter import Interpreter
 from marcer.language.rulegen import draft_rule
@@ -272,7 +273,7 @@ def bench_fuzz(opts: BenchOptions, progress: Progress) -> list[Metric]:
         Metric("utterances", said_.count, "count", p),
         Metric("utterance_failures", len(said_.failures), "count", p),
         Metric("utterances_per_s", said_.count / utter_s, "1/s", p),
-        Metric("reply_cpu_p99", cpu[int(0.99 * (len(cpu) - 1))] * 1000, "ms", p),
+        Metric("reply_cpu_p99", percentile(cpu, 0.99) * 1000, "ms", p),
         Metric("reply_cpu_max", cpu[-1] * 1000, "ms", p),
         Metric("reply_wall_max", wall[-1] * 1000, "ms", p),
         Metric("programs", programs.count, "count", {**p, "hostile": programs.hostile}),

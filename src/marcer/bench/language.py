@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.stats import percentile
 from marcer.language.corpus import CORPORA, CorpusRunner, Entry, load_corpus, matches
 from marcer.scene.graph import SceneGraph
 
@@ -71,7 +72,7 @@ def _score(runner: CorpusRunner, corpus: list[Entry], backend: str,
     times.sort()
     metrics.append(Metric("interpret_ms_median", round(statistics.median(times), 3), "ms",
                           {"corpus": name, "backend": backend}))
-    metrics.append(Metric("interpret_ms_p95", round(times[int(0.95 * (len(times) - 1))], 3), "ms",
+    metrics.append(Metric("interpret_ms_p95", round(percentile(times, 0.95), 3), "ms",
                           {"corpus": name, "backend": backend}))
     return metrics
 

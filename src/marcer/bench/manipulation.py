@@ -15,6 +15,7 @@ from typing import Any
 
 from marcer import robots
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.stats import percentile
 from marcer.manipulation import Manipulator, Solution, TaskRequest, TaskRun
 from marcer.manipulation.verify import planned_penetration_mm
 from marcer.scene.relations import Relations
@@ -155,6 +156,11 @@ def med(xs: list[float]) -> float:
     return float(statistics.median(xs)) if xs else 0.0
 
 
+def p95(xs: list[float]) -> float:
+    """The 95th percentile (0 when there are none)."""
+    return percentile(xs, 0.95, empty=0.0)
+
+
 CLUTTER = {
     "name": "clutter",
     "surfaces": [
@@ -204,13 +210,6 @@ def clutter_free_moves(seed: int, n: int, robot: str = "panda",
     return times, solved
 
 
-def _p95(values: list[float]) -> float:
-    if not values:
-        return 0.0
-    ordered = sorted(values)
-    return ordered[min(len(ordered) - 1, math.ceil(0.95 * len(ordered)) - 1)]
-
-
 @suite("manipulation")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     """Run the suite; metric names as in spec/cli-json.md."""
@@ -233,12 +232,12 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
         Metric("pick_place_success_rate", rate(tally.pick_place), "ratio", params),
         Metric("stack_success_rate", rate(tally.stack), "ratio", params),
         Metric("motion_plan_seconds_median", med(tally.free_moves), "s", moves),
-        Metric("motion_plan_seconds_p95", _p95(tally.free_moves), "s", moves),
+        Metric("motion_plan_seconds_p95", p95(tally.free_moves), "s", moves),
         Metric("motion_plan_seconds_median", med(clutter_s), "s", hard),
-        Metric("motion_plan_seconds_p95", _p95(clutter_s), "s", hard),
+        Metric("motion_plan_seconds_p95", p95(clutter_s), "s", hard),
         Metric("motion_plan_seconds_median", med(tally.task_plans), "s",
                {**params, "per": "task"}),
-        Metric("motion_plan_seconds_p95", _p95(tally.task_plans), "s", {**params, "per": "task"}),
+        Metric("motion_plan_seconds_p95", p95(tally.task_plans), "s", {**params, "per": "task"}),
         Metric("robot_seconds_per_pick_place_median", med(tally.robot_s), "s", params),
         Metric("max_penetration_mm", tally.penetration_mm, "mm",
                {**params, "checked": "in physics, every 1/240 s tick"}),

@@ -27,6 +27,7 @@ from marcer.bench.perception_scenes import (
     random_xy,
 )
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.stats import percentile
 from marcer.perception.rgbd import RgbdConfig, RgbdPerception, RgbdPipeline
 from marcer.perception.segment import canonical_yaw
 from marcer.perception.tracker import Tracker
@@ -344,7 +345,7 @@ def tick_metrics(seeds: list[int], progress: Progress, *, frames: int = 5) -> li
 
     def p95(v: list[float]) -> float:
         """95th percentile rounded to 2 places."""
-        return round(float(np.percentile(v, 95)), 2)
+        return round(percentile(v, 0.95), 2)
 
     return [Metric("tick_ms_median", med(total), "ms", p),
             Metric("tick_ms_p95", p95(total), "ms", p),

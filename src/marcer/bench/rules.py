@@ -16,6 +16,7 @@ from pathlib import Path
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.bench.scenes import random_block_scene
+from marcer.bench.stats import percentile
 from marcer.rules import (
     Rule,
     RuleMonitor,
@@ -182,10 +183,6 @@ def _validate_ms(repeats: int) -> list[float]:
     return per
 
 
-def _quantile(sorted_values: list[float], q: float) -> float:
-    return sorted_values[min(len(sorted_values) - 1, int(q * len(sorted_values)))]
-
-
 def _ms(seconds: float) -> float:
     return round(seconds * 1000, 4)
 
@@ -204,8 +201,8 @@ def _tick_metrics(n: int, ticks: int, seed: int, tmp: Path) -> list[Metric]:
     # CPU time too: on a shared machine the wall-clock tail is mostly other processes.
     for prefix, seconds in (("tick", wall), ("tick_cpu", cpu)):
         rows += [Metric(f"{prefix}_ms", _ms(statistics.median(seconds)), "ms", params),
-                 Metric(f"{prefix}_ms_p95", _ms(_quantile(seconds, 0.95)), "ms", params),
-                 Metric(f"{prefix}_ms_p99", _ms(_quantile(seconds, 0.99)), "ms", params)]
+                 Metric(f"{prefix}_ms_p95", _ms(percentile(seconds, 0.95)), "ms", params),
+                 Metric(f"{prefix}_ms_p99", _ms(percentile(seconds, 0.99)), "ms", params)]
     rows.append(Metric("tick_us_per_rule", round(statistics.median(wall) * 1e6 / n, 3), "us",
                        params))
     return rows

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.stats import percentile
 from marcer.config import Settings
 from marcer.events import Approve, Audio, Say
 from marcer.paths import examples_dir
@@ -95,11 +96,6 @@ def _tone_wav(seconds: float = 1.0, rate: int = 16000) -> bytes:
         w.setframerate(rate)
         w.writeframes(frames.tobytes())
     return buf.getvalue()
-
-
-def _percentile(xs: array[float], q: float) -> float:
-    s = sorted(xs)
-    return s[min(len(s) - 1, int(q * len(s)))] if s else math.nan
 
 
 @dataclass
@@ -373,8 +369,8 @@ class Soak:
             for label, w in (("start", first), ("end", last)):
                 xs = w.times_ms.get(kind, array("d"))
                 key = kind.replace(" ", "_")
-                ticks[f"{key}_p50_{label}_ms"] = _percentile(xs, 0.5)
-                ticks[f"{key}_p99_{label}_ms"] = _percentile(xs, 0.99)
+                ticks[f"{key}_p50_{label}_ms"] = percentile(xs, 0.5)
+                ticks[f"{key}_p99_{label}_ms"] = percentile(xs, 0.99)
         due = self._due()
         slack = max(a + b for a, b in zip(self.written, self.written[1:] + [0], strict=True))
         counts = dict(self.counts)
