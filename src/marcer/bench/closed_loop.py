@@ -23,7 +23,7 @@ The scene distribution, frozen before any tuning (change it only with a new name
 - `pour-into-glass`: the kitchen's water bottle (blue, 5.5 x 18 cm) and its glass (pale blue, 6.5 x
   10 cm) at random free spots; pick the bottle, pour into the glass, put it back on the
   table. Success: no error, the three actions executed, bottle and glass upright on the
-  table, nothing held.
+  table once at rest (up to 5 s after the last action), nothing held.
 - `wipe-table`: the kitchen's sponge (yellow, 7 x 5 x 3 cm) at a random spot and 1-3 blocks;
   pick the sponge, wipe the table, put it down. Success: no error, the three actions done,
   nothing held.
@@ -43,6 +43,7 @@ from marcer.bench.registry import Metric, Progress
 from marcer.bench.stats import percentile
 from marcer.config import Settings
 from marcer.planning.goals import Goal, Literal
+from marcer.scene.relations import is_settled
 from marcer.scene.spec import SceneSpec, parse_scene
 
 log = logging.getLogger("marcer.bench")
@@ -59,6 +60,9 @@ SPACING_M = 0.11
 PLACE_TOLERANCE_M = 0.02
 TIMEOUT_S = 240.0
 """Simulated seconds a task may take (a 4-high tower with re-planning takes about 60)."""
+SETTLE_STEP_S = 0.5
+SETTLE_MAX_S = 5.0
+"""Simulated seconds given to what was set down to come to rest before the judging."""
 STACKED_TARGET_MM = 5.0
 
 
@@ -213,6 +217,17 @@ def _belief_errors(system: Any, out: Outcome) -> None:
         (out.stacked_errors_mm if support in truth else out.errors_mm).append(err)
 
 
+def _settle(system: Any) -> None:
+    """Let what was set down come to rest before judging: a tall bottle let go a degree off
+    upright rocks on its rim for a second or two (at most SETTLE_MAX_S, then judge as is)."""
+    waited = 0.0
+    while waited < SETTLE_MAX_S:
+        system.advance(SETTLE_STEP_S)
+        waited += SETTLE_STEP_S
+        if all(is_settled(o) for o in system.world.state().objects.values()):
+            return
+
+
 def run_trial(trial: Trial, mode: str, seed: int) -> Outcome:
     """Run one trial headless with one perception mode."""
     from marcer.system import System  # the simulator, only when a trial runs
@@ -234,7 +249,7 @@ def run_trial(trial: Trial, mode: str, seed: int) -> Outcome:
         if system.dispatcher.busy:
             out.detail = f"still busy after {TIMEOUT_S:g} s"
             return out
-        system.advance(0.5)  # let what was set down settle before judging
+        _settle(system)
         out.ok, out.detail = _judge(trial, system)
         return out
     finally:
