@@ -34,14 +34,7 @@ def _fits(spec: SceneSpec, obj: str, target: str) -> bool:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("obj", OBJECTS)
-def test_pick_and_place_each_object_on_each_surface(obj: str,
-                                                   request: pytest.FixtureRequest) -> None:
-    if obj == "pringles":
-        request.applymarker(pytest.mark.xfail(strict=False, reason=(
-            "issue 16: since carry paths get OMPL's whole simplification (38daadf, which cured "
-            "timed_rules' mustard slipping round in the fingers), the pringles can set down on "
-            "the dish area ends with no support (tipped, 2026-12-24 CI and alone); the bounded "
-            "simplification passes it. Cause not found yet")))
+def test_pick_and_place_each_object_on_each_surface(obj: str) -> None:
     failures = []
     for target in TARGETS:
         if not _fits(KITCHEN, obj, target):

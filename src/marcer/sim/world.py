@@ -31,6 +31,12 @@ STILL_TOL = 1e-4
 DEFAULT_MASS_KG = {"block": 0.1, "box": 0.2, "cylinder": 0.15, "cup": 0.12, "bottle": 0.2,
                    "sponge": 0.02}
 DEFAULT_FRICTION = 0.8
+OBJECT_SPINNING_FRICTION = 0.002
+FINGER_SPINNING_FRICTION = 1.0
+"""Bullet multiplies two bodies' coefficients: a finger pad on an object then resists
+turning about the pad's normal with 0.002 m of torsional friction, a centimetre-wide pad's.
+At 0.02 it was 4e-5 m, none: a bottle pivoted 22 degrees in the fingers in a pour, the
+pringles can turned on its carry until a finger hooked it, the mustard slipped round."""
 MIMIC_FORCE = 100.0
 """Motor force (N or N m) that holds a mimic joint to the joint it follows."""
 
@@ -74,8 +80,9 @@ class Robot:
         """The two links whose contacts tell what the hand holds."""
         self.ee = self.link_index[model.ee_link]
         for f in self.finger_links:
-            p.changeDynamics(self.body, f, lateralFriction=1.0, spinningFriction=0.02,
-                             frictionAnchor=True, physicsClientId=client)
+            p.changeDynamics(self.body, f, lateralFriction=1.0,
+                             spinningFriction=FINGER_SPINNING_FRICTION, frictionAnchor=True,
+                             physicsClientId=client)
         first, span0 = self.fingers[0], model.gripper_open[0] - model.gripper_closed[0]
         self._follow = [(f, c, (o - c) / span0) for f, o, c in
                         zip(self.fingers[1:], model.gripper_open[1:], model.gripper_closed[1:],
@@ -263,7 +270,8 @@ class World:
         body = p.createMultiBody(mass, col, vis, pos, orn, physicsClientId=self.client)
         # Bodies at rest may sleep (skipped by the solver) until something touches them.
         p.changeDynamics(body, -1, lateralFriction=obj.friction or DEFAULT_FRICTION,
-                         spinningFriction=0.002, rollingFriction=0.0002, restitution=0.0,
+                         spinningFriction=OBJECT_SPINNING_FRICTION, rollingFriction=0.0002,
+                         restitution=0.0,
                          activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING,
                          physicsClientId=self.client)
         self.objects[obj.name] = body
