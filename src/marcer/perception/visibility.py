@@ -57,26 +57,18 @@ class DepthView(Protocol):
         """The scene's name for the camera (what a detection's `camera` says)."""
 
 
-def _samples(obj: Detection) -> np.ndarray:
-    """World points on the believed top face (centre and four inset corners), N x 3."""
-    c, s = np.cos(np.radians(obj.yaw_deg)), np.sin(np.radians(obj.yaw_deg))
-    hx, hy = obj.size_m[0] / 2 * INSET, obj.size_m[1] / 2 * INSET
-    local = [(0.0, 0.0), (hx, hy), (-hx, hy), (hx, -hy), (-hx, -hy)]
-    z = obj.top_z - 0.002
-    return np.array([(obj.position[0] + c * u - s * v, obj.position[1] + s * u + c * v, z)
-                     for u, v in local])
-
-
-def _box_samples(obj: Detection, inset: float = COVER_INSET) -> np.ndarray:
-    """World points on the believed box's top and four sides (each face's centre and four
-    inset corners), N x 3."""
+def _samples(obj: Detection, inset: float = INSET, sides: bool = False,
+             below_top_m: float = 0.002) -> np.ndarray:
+    """World points on the believed box's top face, below_top_m under it (and with sides, on
+    its four sides): each face's centre and four corners inset by inset, N x 3."""
     c, s = np.cos(np.radians(obj.yaw_deg)), np.sin(np.radians(obj.yaw_deg))
     hx, hy, hz = (v / 2 for v in obj.size_m)
     grid = [(0.0, 0.0), (inset, inset), (-inset, inset), (inset, -inset), (-inset, -inset)]
-    local = [(a * hx, b * hy, hz) for a, b in grid]
-    for sign in (-1.0, 1.0):
-        local += [(sign * hx, a * hy, b * hz) for a, b in grid]
-        local += [(a * hx, sign * hy, b * hz) for a, b in grid]
+    local = [(a * hx, b * hy, hz - below_top_m) for a, b in grid]
+    if sides:
+        for sign in (-1.0, 1.0):
+            local += [(sign * hx, a * hy, b * hz) for a, b in grid]
+            local += [(a * hx, sign * hy, b * hz) for a, b in grid]
     x, y, z = obj.position
     return np.array([(x + c * u - s * v, y + s * u + c * v, z + w) for u, v, w in local])
 
@@ -124,6 +116,7 @@ def covered_by(obj: Detection, image: DepthView, names: set[str],
     ids = [b for b, n in image.labels.items() if n in names]
     if not ids:
         return False
-    rows, cols, expected = _pixels(_box_samples(obj), image)
+    rows, cols, expected = _pixels(_samples(obj, COVER_INSET, sides=True, below_top_m=0.0),
+                                     image)
     front = image.depth_m[rows, cols] < expected - tolerance_m
     return bool(np.any(front & np.isin(image.segmentation[rows, cols], ids)))
