@@ -57,8 +57,9 @@ def test_kill_mid_motion_and_mid_approval_then_restart(tmp_path: Path) -> None:
         demo.say("every 5 minutes, wave")  # a draft, never answered
         wait_for("the second draft", lambda: query(
             tmp_path, "SELECT value FROM meta WHERE key='pending_draft'"))
-        state = demo.page_text()
-        assert "**State:** IDLE" not in state, (_events(tmp_path, stack), state[-1500:])
+        # The kill must land mid-motion: the page shows the dispatch a refresh after the store.
+        wait_for("the page to show the robot busy",
+                 lambda: "**State:** IDLE" not in demo.page_text())
         before = rules_cli(tmp_path, "list")["rules"]
         phases = dict(query(tmp_path, "SELECT name, data FROM rule_state"))
         draft = query(tmp_path, "SELECT value FROM meta WHERE key='pending_draft'")[0][0]
