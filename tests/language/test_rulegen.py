@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from marcer.errors import ErrorCode
+from marcer.language.failures import ParseError
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.lexicon import normalize
 from marcer.language.reference import Resolver
@@ -95,3 +97,12 @@ def test_unclear_feedback_gives_no_revision(graph: SceneGraph) -> None:
 def test_not_a_rule(graph: SceneGraph) -> None:
     assert draft_rule(normalize("put the cheezit on the top shelf"), "", graph,
                       Resolver(graph)) is None
+
+
+@pytest.mark.parametrize("text", ["when the cheezit is in zone 1 then",
+                                  "when the cheezit is in zone 1 wait twenty seconds and then"])
+def test_a_rule_that_does_nothing_is_not_understood(graph: SceneGraph, text: str) -> None:
+    # It once compiled to an `if` with an empty body, which the sandbox refused as unsafe.
+    with pytest.raises(ParseError) as caught:
+        draft_rule(normalize(text), text, graph, Resolver(graph))
+    assert caught.value.code is ErrorCode.NOT_UNDERSTOOD

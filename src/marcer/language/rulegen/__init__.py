@@ -40,6 +40,8 @@ def finish_draft(parse: TriggerParse, utterance: str, graph: SceneGraph,
     loop = looped[0] if looped else loop
     subject = None if loop else parse.subject
     actions, stand_in = parse_actions(words, graph, resolver, subject)
+    if not actions:  # "when the cup is in zone 1 then": a rule that would do nothing
+        raise ParseError(ErrorCode.NOT_UNDERSTOOD, parse.action_text)
     program = build_program(parse.trigger, actions, stand_in, subject, loop)
     try:
         checked = validate(program.source)
