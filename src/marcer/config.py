@@ -37,6 +37,8 @@ class SpeechSettings(BaseModel):
     """Whisper: the wake phrase's mean token log-probability that wakes the robot."""
     strong_wake_score: float = -4.0
     """A wake this sure is answered "I did not catch that" when nothing usable was heard."""
+    repair_wake_score: float = -6.0
+    """Misheard words are respelled by sound only after a wake at least this sure."""
     reject_score: float = -0.9
     """Hypotheses below this mean token log-probability are never acted on."""
     sure_score: float = -0.45

@@ -15,8 +15,11 @@ seconds from the end of speech to the intent (median, p90: the segmenter's wait 
 plus recognition and choice), and the voice detectors' frame accuracy. Settings (`--set`):
 corpus=unseen|dev, backends=whisper (or pocketsphinx, or both comma-separated),
 commands=N (default all; quick 10), conditions=clean,20,10, vad=silero, whisper_model=NAME or a
-CTranslate2 Whisper folder (as `speech.whisper_model`). `--report FILE` writes every command
-heard (n-best, choice, outcome, and which kind of miss it was) as JSON.
+CTranslate2 Whisper folder (as `speech.whisper_model`), and the thresholds by their speech
+settings' names (wake_score=-7.0, strong_wake_score, repair_wake_score, reject_score,
+sure_score). `--report FILE` writes every command
+heard (n-best, choice, outcome, and which kind of miss it was) and every chatter sentence
+that woke the robot (n-best, choice, whether it answered) as JSON.
 """
 
 from __future__ import annotations
@@ -36,6 +39,7 @@ import numpy as np
 import yaml
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.stats import percentile
 from marcer.language.corpus import Entry, load_corpus, matches
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.interpreter import Interpreter
@@ -45,7 +49,7 @@ from marcer.paths import examples_dir
 from marcer.scene.graph import SceneGraph
 from marcer.scene.spec import SceneSpec, load_scene
 from marcer.speech.audio import SAMPLE_RATE, read_wav, speech_power, write_wav
-from marcer.speech.pipeline import Heard, Hearing, Listener, candidates_of
+from marcer.speech.pipeline import Confidence, Heard, Hearing, Listener, candidates_of
 from marcer.speech.tts import synthesize
 from marcer.speech.vad import WINDOW, Segmenter, create_vad
 
@@ -53,6 +57,10 @@ VOICES = [("en-us", 165), ("en-us+f2", 165), ("en-us+m3", 140), ("en-us+f3", 185
 """espeak-ng voices and speeds (words per minute), used in turn."""
 CONDITIONS = {"clean": None, "20": 20.0, "10": 10.0}
 """Noise conditions: SNR in dB of white noise against the stream's speech."""
+CONFIDENCE_SETTINGS = {"wake_score": "wake", "strong_wake_score": "strong_wake",
+                       "repair_wake_score": "repair_wake", "reject_score": "reject",
+                       "sure_score": "sure"}
+"""`--set` keys (as in the speech settings) → the `pipeline.Confidence` thresholds."""
 GAP_S = 1.0
 """Silence between a chatter sentence and the command after it, and after a command."""
 DEV: list[tuple[str, str]] = [(scene, text) for scene, items in {
@@ -209,6 +217,8 @@ class Tally:
     compute_s: float = 0.0
     log: list[dict[str, Any]] = field(default_factory=list)
     """Every command's hearing, for `--report`."""
+    chatter_log: list[dict[str, Any]] = field(default_factory=list)
+    """Every chatter sentence that woke the robot, and whether it answered, for `--report`."""
 
 
 def run_stream(listener: Listener, stream: np.ndarray, placed: list[Placed],
@@ -219,6 +229,7 @@ def run_stream(listener: Listener, stream: np.ndarray, placed: list[Placed],
     by_voice: dict[str, list[int]] = {}
     done: set[int] = set()
     woke: set[int] = set()
+    scene = next((p.entry.scene for p in placed if p.entry), "")
     seg = listener.segmenter
     seg.reset()
     listener.awake_until = None
@@ -248,8 +259,14 @@ def run_stream(listener: Listener, stream: np.ndarray, placed: list[Placed],
                 continue
             if entry is None:
                 # Chatter the robot answers: acts on, asks about, or says it did not catch.
-                tally.false_wakes += not heard.ignored and not heard.bare
+                answered = not heard.ignored and not heard.bare
+                tally.false_wakes += answered
                 tally.wake_hits += 1
+                tally.chatter_log.append({
+                    "said": owner.text, "scene": scene, "n_best": heard.n_best,
+                    "scores": [round(x, 3) for x in heard.scores],
+                    "wake_score": round(heard.wake_score, 3), "bare": heard.bare,
+                    "chosen": heard.chosen, "answered": answered})
                 continue
             woke.add(id(owner))
             if heard.bare or id(owner) in done:
@@ -299,7 +316,8 @@ def _score(heard: Heard, owner: Placed, entry: Entry, scenes: Scenes, tally: Tal
     if not exact:
         # A miss is the recogniser's (no hypothesis gives the intent), the chooser's (one
         # did, another or none was taken) or the parser's (the words were right).
-        ranked = candidates_of(heard, listener.words(scenes.graph(entry.scene)))
+        ranked = candidates_of(heard, listener.words(scenes.graph(entry.scene)),
+                               listener.confidence)
         right = [t for t, _ in ranked if _exact(t, owner, entry, scenes)]
         words_right = any(word_errors(owner.text, t)[0] == 0 for t, _ in ranked)
         row["right_hypotheses"] = right
@@ -335,9 +353,11 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     scenes = Scenes()
     options: dict[str, Any] = {"model_path": opts.extra["whisper_model"]} if opts.extra.get(
         "whisper_model") else {}
+    confidence = Confidence(**{field: float(opts.extra[key]) for key, field in
+                               CONFIDENCE_SETTINGS.items() if key in opts.extra})
     listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
                                                                               "silero")),
-                        **options)
+                        confidence=confidence, **options)
     report: dict[str, Any] = {"settings": {k: v for k, v in opts.extra.items()
                                            if k != "report"}, "conditions": {}}
     rows: list[Metric] = []
@@ -353,7 +373,8 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
             rows += _rows(tally, lat, by_voice, {"backend": backend, "noise": condition,
                                                  "corpus": opts.extra.get("corpus", "unseen")})
             report["conditions"][condition] = {"misses": _miss_counts(tally.log),
-                                               "commands": tally.log}
+                                               "commands": tally.log,
+                                               "chatter_woke": tally.chatter_log}
             progress.advance()
     if opts.extra.get("report"):
         Path(str(opts.extra["report"])).write_text(json.dumps(report, indent=1) + "\n")
@@ -403,7 +424,7 @@ def _run_by_scene(listener: Listener, stream: np.ndarray, placed: list[Placed],
 def _rows(t: Tally, lat: list[float], by_voice: dict[str, list[int]],
           params: dict[str, object]) -> list[Metric]:
     minutes = t.chatter_s / 60.0
-    lat_sorted = sorted(lat) or [math.nan]
+    median = float(np.median(lat)) if lat else math.nan
     rows = [
         Metric("exact_intent_rate", round(t.exact / max(t.commands, 1), 4), "ratio",
                {**params, "voice": "all", "commands": t.commands}),
@@ -414,10 +435,10 @@ def _rows(t: Tally, lat: list[float], by_voice: dict[str, list[int]],
                {**params, "minutes_of_other_speech": round(minutes, 2)}),
         Metric("chatter_wakes_per_minute", round(t.wake_hits / max(minutes, 1e-9), 3), "1/min",
                {**params, "minutes_of_other_speech": round(minutes, 2)}),
-        Metric("end_of_speech_to_intent_s", round(float(np.median(lat_sorted)), 3), "s",
+        Metric("end_of_speech_to_intent_s", round(median, 3), "s",
                {**params, "stat": "median"}),
         Metric("end_of_speech_to_intent_s",
-               round(lat_sorted[int(0.9 * (len(lat_sorted) - 1))], 3), "s",
+               round(percentile(lat, 0.9), 3), "s",
                {**params, "stat": "p90"}),
         Metric("realtime_factor", round(t.compute_s / max(t.audio_s, 1e-9), 4), "ratio",
                params),

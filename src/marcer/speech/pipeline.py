@@ -122,6 +122,10 @@ class Confidence:
     strong_wake: float = -4.0
     """A wake this sure is answered "I did not catch that" when nothing heard is usable;
     a weaker one is ignored then (most chatter that wakes gives no usable command)."""
+    repair_wake: float = -6.0
+    """Hypotheses are respelled by sound (`repair.Words.respell`) only after a wake phrase
+    this sure: chatter that wakes the robot scores under it, and respelled it reads as a
+    command too easily."""
     reject: float = -0.9
     """Below this, nothing is chosen."""
     sure: float = -0.45
@@ -165,7 +169,8 @@ class Listener:
         for name in names.split(","):
             options |= SPEECH_BACKENDS.load_class(name.strip(), Recognizer).options(sp)
         return cls(graph, names, settings.wake_word, sp.wake_threshold, vad=sp.vad,
-                   confidence=Confidence(sp.wake_score, sp.strong_wake_score, sp.reject_score,
+                   confidence=Confidence(sp.wake_score, sp.strong_wake_score,
+                                         sp.repair_wake_score, sp.reject_score,
                                          sp.sure_score, sp.confirm_rules), **options)
 
     @property
@@ -187,6 +192,7 @@ class Listener:
         self.graph = graph or self.graph
         for r in self.recognizers:
             r.set_scene(self.graph)
+        self.words(self.graph)  # built here, not on the tick that decides the first command
 
     def hear(self, samples: Samples, interpreter: Interpreter | None = None) -> list[Heard]:
         """Every utterance in the recording addressed to the robot, each decided (a weak
@@ -285,7 +291,7 @@ class Listener:
         c = self.confidence
         chosen: str | None = None
         score = math.nan
-        for text, sc in candidates_of(heard, self.words(interpreter.graph)):
+        for text, sc in candidates_of(heard, self.words(interpreter.graph), c):
             if sc < c.reject:
                 continue
             trial = interpret_trial(text, interpreter)
@@ -347,9 +353,12 @@ class Hearing:
         return heard, ready_s
 
 
-def candidates_of(heard: Heard, words: Words) -> list[tuple[str, float]]:
-    """The heard hypotheses and their repairs, in the order `Listener.decide` tries them."""
-    return candidates(heard.n_best, _padded(heard.scores, len(heard.n_best)), words)
+def candidates_of(heard: Heard, words: Words, confidence: Confidence
+                  ) -> list[tuple[str, float]]:
+    """The heard hypotheses and their repairs, in the order `Listener.decide` tries them:
+    repairs by sound only after a wake phrase at least `confidence.repair_wake` sure."""
+    return candidates(heard.n_best, _padded(heard.scores, len(heard.n_best)), words,
+                      by_sound=not heard.wake_score < confidence.repair_wake)
 
 
 def _scores(tr: Transcript) -> list[float]:

@@ -1,0 +1,107 @@
+"""How words sound: pronunciations from the CMU dictionary that pocketsphinx ships (espeak-ng
+for words it lacks), and a distance between pronunciations that counts near sounds (b/p,
+m/n, one vowel for another) as partly the same.
+
+An open-vocabulary recogniser mishears a word as another that sounds alike ("bottle" →
+"model", "tray" → "tree"); the command language's own words are found again by sound.
+"""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+VOWELS = frozenset({"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER", "EY", "IH", "IY", "OW", "OY",
+                    "UH", "UW"})
+_CLASSES = ({"P", "B"}, {"T", "D"}, {"K", "G"}, {"F", "V"}, {"TH", "DH"}, {"S", "Z"},
+            {"SH", "ZH"}, {"CH", "JH"}, {"M", "N", "NG"}, {"B", "M"}, {"D", "N"}, {"L", "R"},
+            {"W", "V"}, {"TH", "F"}, {"S", "SH"}, {"CH", "SH"}, {"JH", "ZH"}, {"T", "TH"},
+            {"D", "DH"}, {"G", "NG"})
+"""Consonants one is often heard as the other (voicing, nasal, place or liquid pairs)."""
+NEAR = 0.4
+"""What swapping two near sounds costs (a whole substitution costs 1)."""
+VOWEL = 0.5
+"""What one vowel for another costs."""
+WEAK = 0.6
+"""What inserting or deleting a weak sound (a schwa, h, or a t/d/n at a word's edge) costs."""
+_WEAK = frozenset({"AH", "HH", "T", "D", "N"})
+Phones = tuple[str, ...]
+
+
+def _cmudict() -> Path | None:
+    """The dictionary file inside the pocketsphinx package, if installed."""
+    try:
+        import pocketsphinx
+    except ImportError:
+        return None
+    path = Path(pocketsphinx.__file__).parent / "model" / "en-us" / "cmudict-en-us.dict"
+    return path if path.is_file() else None
+
+
+@functools.cache
+def dictionary() -> dict[str, tuple[str, ...]]:
+    """Word → its first pronunciation (ARPABET phones), from the CMU dictionary."""
+    path = _cmudict()
+    out: dict[str, tuple[str, ...]] = {}
+    if path is None:
+        return out
+    for line in path.read_text(encoding="utf-8", errors="replace").splitlines():
+        word, _, phones = line.partition(" ")
+        if word and "(" not in word:
+            out[word] = tuple(phones.split())
+    return out
+
+
+@functools.cache
+def phones(word: str) -> tuple[str, ...]:
+    """A word's phones: the dictionary's, else espeak-ng's (empty when neither knows it)."""
+    found = dictionary().get(word)
+    if found is not None:
+        return found
+    if word.isdigit():
+        from marcer.speech.grammar import spoken
+
+        return tuple(p for w in spoken(word).split() for p in phones(w))
+    from marcer.speech.asr import pronounce
+
+    said = pronounce(word)
+    return tuple(said.split()) if said else ()
+
+
+def of_text(words: str) -> tuple[str, ...]:
+    """The phones of a word string, word after word."""
+    return tuple(p for w in words.split() for p in phones(w))
+
+
+def _substitution(a: str, b: str) -> float:
+    if a == b:
+        return 0.0
+    if a in VOWELS and b in VOWELS:
+        return VOWEL
+    if any(a in c and b in c for c in _CLASSES):
+        return NEAR
+    return 1.0
+
+
+def _indel(p: str) -> float:
+    return WEAK if p in _WEAK else 1.0
+
+
+def distance(a: tuple[str, ...], b: tuple[str, ...]) -> float:
+    """Weighted edit distance between two phone strings."""
+    prev = [0.0]
+    for q in b:
+        prev.append(prev[-1] + _indel(q))
+    for p in a:
+        cur = [prev[0] + _indel(p)]
+        for j, q in enumerate(b, 1):
+            cur.append(min(prev[j] + _indel(p), cur[j - 1] + _indel(q),
+                           prev[j - 1] + _substitution(p, q)))
+        prev = cur
+    return prev[-1]
+
+
+def similarity_cost(a: tuple[str, ...], b: tuple[str, ...]) -> float:
+    """The distance as a share of the longer pronunciation (0 same, 1 nothing alike)."""
+    n = max(len(a), len(b))
+    return distance(a, b) / n if n else 1.0
