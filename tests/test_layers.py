@@ -24,7 +24,7 @@ def test_the_graph_holds_lazy_and_type_only_imports() -> None:
     # The reader must see what the rules are about: the System imports speech inside a
     # function, and the CLI imports Settings only under TYPE_CHECKING.
     graph = read_graph(SRC)
-    assert "marcer.speech.pipeline" in {i.imported for i in graph["marcer.system"]}
+    assert "marcer.speech.part" in {i.imported for i in graph["marcer.system"]}
     assert "marcer.config" in {i.imported for i in graph["marcer.cli"]}
 
 

@@ -119,7 +119,7 @@ class System:
         """Everything said to the person, in order (the UI shows them; speech speaks them)."""
         self.feedback: list[Feedback] = []
         """Every dispatcher report, in order (the UI and speech read these too)."""
-        from marcer.speech.pipeline import SpeechPart  # the edge: audio in, voice out
+        from marcer.speech.part import SpeechPart  # the edge: audio in, voice out
 
         self.speech = SpeechPart(self, self.settings)
         """Speech through its ports (graph, interpreter, say, report); speaks every reply."""

@@ -112,7 +112,7 @@ def test_an_unsure_hearing_is_asked_about_then_done_on_yes(system):
 
 
 def test_no_to_the_question_asks_again(system):
-    from marcer.speech.pipeline import ASK_AGAIN
+    from marcer.speech.part import ASK_AGAIN
 
     system.submit(heard(("pick up the yellow block",), (-0.6,)))
     system.advance(0.05)

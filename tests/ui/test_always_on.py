@@ -19,7 +19,7 @@ import pytest
 
 from marcer.scene.spec import load_scene
 from marcer.speech.audio import SAMPLE_RATE, read_wav, resample, write_wav
-from marcer.speech.pipeline import NOT_CAUGHT
+from marcer.speech.part import NOT_CAUGHT
 from marcer.speech.tts import synthesize
 from marcer.system import System
 from tests.conftest import SCENES

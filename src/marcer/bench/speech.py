@@ -353,8 +353,9 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     scenes = Scenes()
     options: dict[str, Any] = {"model_path": opts.extra["whisper_model"]} if opts.extra.get(
         "whisper_model") else {}
-    confidence = Confidence(**{field: float(opts.extra[key]) for key, field in
-                               CONFIDENCE_SETTINGS.items() if key in opts.extra})
+    thresholds: dict[str, Any] = {field: float(opts.extra[key]) for key, field in
+                                  CONFIDENCE_SETTINGS.items() if key in opts.extra}
+    confidence = Confidence(**thresholds)
     listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
                                                                               "silero")),
                         confidence=confidence, **options)

@@ -111,8 +111,8 @@ class Words:
         words = text.split()
         n = len(words)
         # best[i]: the cheapest reading of words[:i] as (penalty, sound cost, words).
-        best: list[tuple[float, float, list[str]]] = [(0.0, 0.0, [])] + [
-            (math.inf, 0.0, [])] * n
+        unreached: tuple[float, float, list[str]] = (math.inf, 0.0, [])
+        best = [(0.0, 0.0, []), *[unreached] * n]
         for i in range(n):
             pen, cost, out = best[i]
             if pen == math.inf:
