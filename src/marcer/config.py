@@ -33,7 +33,7 @@ class SpeechSettings(BaseModel):
     backend decides whether the robot was addressed)."""
     vad: VadName = VOICE_ACTIVITY.default
     """What cuts the stream into utterances, one of `plugins.VOICE_ACTIVITY`."""
-    wake_score: float = -7.0
+    wake_score: float = -8.0
     """Whisper: the wake phrase's mean token log-probability that wakes the robot."""
     strong_wake_score: float = -4.0
     """A wake this sure is answered "I did not catch that" when nothing usable was heard."""

@@ -16,7 +16,7 @@ plus recognition and choice), and the voice detectors' frame accuracy. Settings 
 corpus=unseen|dev, backends=whisper (or pocketsphinx, or both comma-separated),
 commands=N (default all; quick 10), conditions=clean,20,10, vad=silero, whisper_model=NAME or a
 CTranslate2 Whisper folder (as `speech.whisper_model`), and the thresholds by their speech
-settings' names (wake_score=-7.0, strong_wake_score, repair_wake_score, reject_score,
+settings' names (wake_score=-8.0, strong_wake_score, repair_wake_score, reject_score,
 sure_score). `--report FILE` writes every command
 heard (n-best, choice, outcome, and which kind of miss it was) and every chatter sentence
 that woke the robot (n-best, choice, whether it answered) as JSON.

@@ -110,11 +110,13 @@ class Confidence:
     """Thresholds on a hypothesis's mean token log-probability (tuned by `marcer bench
     speech` on its development commands and the frozen chatter set, never on `unseen`)."""
 
-    wake: float = -7.0
+    wake: float = -8.0
     """The wake phrase's mean token log-probability at an utterance's start must reach this
     (Whisper). On the development streams commands scored -1.2 to -4.5 clean and down to
     -7.9 at 10 dB; chatter mostly under -7, but up to -4.9 ("hey Jack, are you coming …"):
-    the parser and `strong_wake` have the last word on those."""
+    the parser and `strong_wake` have the last word on those. -8 rather than -7: on the
+    template stream at 10 dB it wakes for 19 more of 308 commands (exact intent 0.474 → 0.497,
+    at 20 dB 0.750 → 0.763), and the chatter it also wakes for is ignored."""
     strong_wake: float = -4.0
     """A wake this sure is answered "I did not catch that" when nothing heard is usable;
     a weaker one is ignored then (most chatter that wakes gives no usable command)."""
