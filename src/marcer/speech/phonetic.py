@@ -73,14 +73,8 @@ def of_text(words: str) -> tuple[str, ...]:
     return tuple(p for w in words.split() for p in phones(w))
 
 
-def _substitution(a: str, b: str) -> float:
-    if a == b:
-        return 0.0
-    if a in VOWELS and b in VOWELS:
-        return VOWEL
-    if any(a in c and b in c for c in _CLASSES):
-        return NEAR
-    return 1.0
+_NEAR_PAIRS = {(a, b): VOWEL for a in VOWELS for b in VOWELS} | {
+    (a, b): NEAR for c in _CLASSES for a in c for b in c}
 
 
 def _indel(p: str) -> float:
@@ -89,14 +83,17 @@ def _indel(p: str) -> float:
 
 def distance(a: tuple[str, ...], b: tuple[str, ...]) -> float:
     """Weighted edit distance between two phone strings."""
+    near = _NEAR_PAIRS
     prev = [0.0]
     for q in b:
         prev.append(prev[-1] + _indel(q))
+    cost_b = [_indel(q) for q in b]
     for p in a:
-        cur = [prev[0] + _indel(p)]
+        cost_p = _indel(p)
+        cur = [prev[0] + cost_p]
         for j, q in enumerate(b, 1):
-            cur.append(min(prev[j] + _indel(p), cur[j - 1] + _indel(q),
-                           prev[j - 1] + _substitution(p, q)))
+            sub = 0.0 if p == q else near.get((p, q), 1.0)
+            cur.append(min(prev[j] + cost_p, cur[j - 1] + cost_b[j - 1], prev[j - 1] + sub))
         prev = cur
     return prev[-1]
 

@@ -9,6 +9,7 @@ shapes and the scene's names), so what can be typed ranks above what only sounds
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass, field
@@ -64,6 +65,8 @@ class Words:
     _heard: dict[tuple[str, bool], tuple[str, float] | None] = field(
         default_factory=dict, compare=False, repr=False)
     """Spans already looked up by sound (the same mishearing recurs across an n-best)."""
+    _spelled: dict[str, str | None] = field(default_factory=dict, compare=False, repr=False)
+    """Spellings already looked up among the names."""
 
     @classmethod
     def of(cls, graph: SceneGraph, wake_word: str = "hey fetch") -> Words:
@@ -83,7 +86,7 @@ class Words:
     def unknown(self, text: str) -> int:
         """How many of the text's words the language does not know (numbers are known;
         contractions count as the parser reads them: "what's" → what is)."""
-        return sum(1 for w in normalize(text).split() if w not in self.known and not w.isdigit())
+        return sum(1 for w in _normalized(text) if w not in self.known and not w.isdigit())
 
     def snap(self, text: str) -> str:
         """The text with one- and two-word near spellings of known names replaced."""
@@ -169,6 +172,11 @@ class Words:
         return self._heard[key]
 
     def _nearest(self, letters: str) -> str | None:
+        if letters not in self._spelled:
+            self._spelled[letters] = self._nearest_spelling(letters)
+        return self._spelled[letters]
+
+    def _nearest_spelling(self, letters: str) -> str | None:
         best, best_d = None, math.inf
         for key, phrase in self.names.items():
             if abs(len(key) - len(letters)) > 2:
@@ -177,6 +185,12 @@ class Words:
             if d <= MAX_EDITS_PER_LETTER * len(key) and d < best_d:
                 best, best_d = phrase, d
         return best
+
+
+@functools.lru_cache(maxsize=16384)
+def _normalized(text: str) -> tuple[str, ...]:
+    """The words as the parser reads them (cached: every span of every hypothesis asks)."""
+    return tuple(normalize(text).split())
 
 
 def _sounds(phrases: set[str]) -> tuple[tuple[Phones, str], ...]:
