@@ -12,8 +12,6 @@ from __future__ import annotations
 import importlib.util
 import math
 import re
-import shutil
-import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +24,7 @@ from marcer.plugins import SPEECH_BACKENDS
 from marcer.scene.graph import SceneGraph
 from marcer.speech.audio import SAMPLE_RATE, Samples, add_noise
 from marcer.speech.grammar import accepts, build_jsgf, matcher, prompt_text, to_text
+from marcer.speech.phonetic import pronounce
 
 N_BEST = 10
 COMFORT_NOISE_SNR_DB = 40.0
@@ -89,44 +88,6 @@ def create(name: str, graph: SceneGraph, wake_word: str = "hey fetch",
     """The backend declared under name in `marcer.plugins.SPEECH_BACKENDS` (a KeyError names
     the known ones)."""
     return SPEECH_BACKENDS.load_class(name, Recognizer)(graph, wake_word=wake_word, **options)
-
-
-# -- pronunciations for words the dictionary lacks (from espeak-ng's phonemes) -------------
-_ESPEAK_TO_ARPABET = {
-    "aI@": "AY ER", "aU@": "AW ER", "eI@": "EY ER", "i@3": "IY ER", "A@": "AA R",
-    "e@": "EH R", "i@": "IY R", "O@": "AO R", "o@": "AO R", "U@": "UH R", "aI": "AY",
-    "aU": "AW", "eI": "EY", "oU": "OW", "OI": "OY", "A:": "AA", "i:": "IY", "u:": "UW",
-    "O:": "AO", "3:": "ER", "@L": "AH L", "I2": "IH", "I#": "IH", "@2": "AH", "@5": "AH",
-    "a#": "AH", "tS": "CH", "dZ": "JH", "t#": "T", "n-": "N", "l-": "L", "3": "ER",
-    "@": "AH", "V": "AH", "E": "EH", "I": "IH", "i": "IY", "0": "AA", "a": "AE", "U": "UH",
-    "u": "UW", "O": "AO", "e": "EH", "o": "OW", "A": "AA", "T": "TH", "D": "DH", "S": "SH",
-    "Z": "ZH", "N": "NG", "j": "Y", "h": "HH", "?": "T", "L": "L", "p": "P", "b": "B",
-    "t": "T", "d": "D", "k": "K", "g": "G", "f": "F", "v": "V", "s": "S", "z": "Z",
-    "m": "M", "n": "N", "l": "L", "r": "R", "w": "W", "x": "K",
-}
-_TOKENS = sorted(_ESPEAK_TO_ARPABET, key=len, reverse=True)
-
-
-def pronounce(word: str) -> str | None:
-    """An ARPABET pronunciation for a word, from espeak-ng's phonemes (None without it)."""
-    exe = shutil.which("espeak-ng")
-    if exe is None:
-        return None
-    out = subprocess.run([exe, "-q", "-x", "-v", "en-us", word], capture_output=True,
-                         text=True, timeout=10).stdout
-    s = re.sub(r"[',_;!=|\s]", "", out)  # stress marks and separators
-    s = re.sub(r"(?<![Ai3uO]):", "", s)  # length marks, except in the long vowels
-    phones: list[str] = []
-    i = 0
-    while i < len(s):
-        for tok in _TOKENS:
-            if s.startswith(tok, i):
-                phones.append(_ESPEAK_TO_ARPABET[tok])
-                i += len(tok)
-                break
-        else:
-            i += 1
-    return " ".join(phones) or None
 
 
 class PocketsphinxRecognizer(Recognizer):

@@ -9,7 +9,12 @@ An open-vocabulary recogniser mishears a word as another that sounds alike ("bot
 from __future__ import annotations
 
 import functools
+import re
+import shutil
+import subprocess
 from pathlib import Path
+
+from marcer.speech.grammar import spoken
 
 VOWELS = frozenset({"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER", "EY", "IH", "IY", "OW", "OY",
                     "UH", "UW"})
@@ -34,8 +39,46 @@ def _cmudict() -> Path | None:
         import pocketsphinx
     except ImportError:
         return None
-    path = Path(pocketsphinx.__file__).parent / "model" / "en-us" / "cmudict-en-us.dict"
+    path = Path(pocketsphinx.get_model_path()) / "en-us" / "cmudict-en-us.dict"
     return path if path.is_file() else None
+
+
+# -- pronunciations for words the dictionary lacks (from espeak-ng's phonemes) -------------
+_ESPEAK_TO_ARPABET = {
+    "aI@": "AY ER", "aU@": "AW ER", "eI@": "EY ER", "i@3": "IY ER", "A@": "AA R",
+    "e@": "EH R", "i@": "IY R", "O@": "AO R", "o@": "AO R", "U@": "UH R", "aI": "AY",
+    "aU": "AW", "eI": "EY", "oU": "OW", "OI": "OY", "A:": "AA", "i:": "IY", "u:": "UW",
+    "O:": "AO", "3:": "ER", "@L": "AH L", "I2": "IH", "I#": "IH", "@2": "AH", "@5": "AH",
+    "a#": "AH", "tS": "CH", "dZ": "JH", "t#": "T", "n-": "N", "l-": "L", "3": "ER",
+    "@": "AH", "V": "AH", "E": "EH", "I": "IH", "i": "IY", "0": "AA", "a": "AE", "U": "UH",
+    "u": "UW", "O": "AO", "e": "EH", "o": "OW", "A": "AA", "T": "TH", "D": "DH", "S": "SH",
+    "Z": "ZH", "N": "NG", "j": "Y", "h": "HH", "?": "T", "L": "L", "p": "P", "b": "B",
+    "t": "T", "d": "D", "k": "K", "g": "G", "f": "F", "v": "V", "s": "S", "z": "Z",
+    "m": "M", "n": "N", "l": "L", "r": "R", "w": "W", "x": "K",
+}
+_TOKENS = sorted(_ESPEAK_TO_ARPABET, key=len, reverse=True)
+
+
+def pronounce(word: str) -> str | None:
+    """An ARPABET pronunciation for a word, from espeak-ng's phonemes (None without it)."""
+    exe = shutil.which("espeak-ng")
+    if exe is None:
+        return None
+    out = subprocess.run([exe, "-q", "-x", "-v", "en-us", word], capture_output=True,
+                         text=True, timeout=10).stdout
+    s = re.sub(r"[',_;!=|\s]", "", out)  # stress marks and separators
+    s = re.sub(r"(?<![Ai3uO]):", "", s)  # length marks, except in the long vowels
+    phones: list[str] = []
+    i = 0
+    while i < len(s):
+        for tok in _TOKENS:
+            if s.startswith(tok, i):
+                phones.append(_ESPEAK_TO_ARPABET[tok])
+                i += len(tok)
+                break
+        else:
+            i += 1
+    return " ".join(phones) or None
 
 
 @functools.cache
@@ -59,11 +102,7 @@ def phones(word: str) -> tuple[str, ...]:
     if found is not None:
         return found
     if word.isdigit():
-        from marcer.speech.grammar import spoken
-
         return tuple(p for w in spoken(word).split() for p in phones(w))
-    from marcer.speech.asr import pronounce
-
     said = pronounce(word)
     return tuple(said.split()) if said else ()
 
