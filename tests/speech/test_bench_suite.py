@@ -65,3 +65,11 @@ def test_quick_speech_suite_reports_every_metric(tmp_path):
             assert ("miss" in c) != c.get("exact", False)
             assert c.get("miss", "wake") in {"wake", "bare", "recogniser", "chooser", "parser"}
         assert sum(found["misses"].values()) == sum("miss" in c for c in commands)
+
+
+def test_a_threshold_set_for_the_benchmark_is_checked_by_its_speech_setting():
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match="wake_score"):
+        SUITES["speech"](BenchOptions(quick=True, extra={"corpus": "dev", "wake_score": "loud"}),
+                         Progress())

@@ -109,6 +109,21 @@ def test_rules_can_be_confirmed_first():
     assert not decided(lis, ["pick up the mustard"], [-0.1]).unsure
 
 
+def test_every_threshold_comes_from_its_own_speech_setting():
+    from dataclasses import fields
+
+    from marcer.config import SpeechSettings
+    from marcer.speech.pipeline import Confidence
+
+    assert set(Confidence.SETTINGS) == {f.name for f in fields(Confidence)}
+    # Distinct values, so a field read from another's setting shows.
+    values = {key: -1.0 - i for i, key in enumerate(Confidence.SETTINGS.values())
+              if key != "confirm_rules"}
+    got = Confidence.of(SpeechSettings(**values, confirm_rules=True))
+    for name, key in Confidence.SETTINGS.items():
+        assert getattr(got, name) == (True if key == "confirm_rules" else values[key]), name
+
+
 def test_grammar_follows_a_scene_change():
     lis = Listener(SceneGraph(load_scene(SCENES / "blocks.yaml")), backend="pocketsphinx")
     lis.refresh(SceneGraph(load_scene(SCENES / "kitchen.yaml")))

@@ -40,6 +40,7 @@ import yaml
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.bench.stats import percentile
+from marcer.config import SpeechSettings
 from marcer.language.corpus import Entry, load_corpus, matches
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.interpreter import Interpreter
@@ -57,10 +58,6 @@ VOICES = [("en-us", 165), ("en-us+f2", 165), ("en-us+m3", 140), ("en-us+f3", 185
 """espeak-ng voices and speeds (words per minute), used in turn."""
 CONDITIONS = {"clean": None, "20": 20.0, "10": 10.0}
 """Noise conditions: SNR in dB of white noise against the stream's speech."""
-CONFIDENCE_SETTINGS = {"wake_score": "wake", "strong_wake_score": "strong_wake",
-                       "repair_wake_score": "repair_wake", "reject_score": "reject",
-                       "sure_score": "sure"}
-"""`--set` keys (as in the speech settings) → the `pipeline.Confidence` thresholds."""
 GAP_S = 1.0
 """Silence between a chatter sentence and the command after it, and after a command."""
 DEV: list[tuple[str, str]] = [(scene, text) for scene, items in {
@@ -353,9 +350,8 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     scenes = Scenes()
     options: dict[str, Any] = {"model_path": opts.extra["whisper_model"]} if opts.extra.get(
         "whisper_model") else {}
-    thresholds: dict[str, Any] = {field: float(opts.extra[key]) for key, field in
-                                  CONFIDENCE_SETTINGS.items() if key in opts.extra}
-    confidence = Confidence(**thresholds)
+    confidence = Confidence.of(SpeechSettings(**{
+        key: opts.extra[key] for key in Confidence.SETTINGS.values() if key in opts.extra}))
     listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
                                                                               "silero")),
                         confidence=confidence, **options)

@@ -14,11 +14,11 @@ import copy
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from marcer.config import Settings
+from marcer.config import Settings, SpeechSettings
 from marcer.errors import ErrorCode, Failure
 from marcer.language.intents import RuleDraftIntent
 from marcer.language.interpreter import Interpreter
@@ -108,28 +108,40 @@ def interpret_trial(text: str, interpreter: Interpreter) -> ErrorCode | None | b
 @dataclass(frozen=True)
 class Confidence:
     """Thresholds on a hypothesis's mean token log-probability (tuned by `marcer bench
-    speech` on its development commands and the frozen chatter set, never on `unseen`)."""
+    speech` on its development commands and the frozen chatter set, never on `unseen`);
+    their values are the speech settings' (`config.SpeechSettings`, see `SETTINGS`)."""
 
-    wake: float = -8.0
+    wake: float
     """The wake phrase's mean token log-probability at an utterance's start must reach this
     (Whisper). On the development streams commands scored -1.2 to -4.5 clean and down to
     -7.9 at 10 dB; chatter mostly under -7, but up to -4.9 ("hey Jack, are you coming …"):
     the parser and `strong_wake` have the last word on those. -8 rather than -7: on the
     template stream at 10 dB it wakes for 19 more of 308 commands (exact intent 0.474 → 0.497,
     at 20 dB 0.750 → 0.763), and the chatter it also wakes for is ignored."""
-    strong_wake: float = -4.0
+    strong_wake: float
     """A wake this sure is answered "I did not catch that" when nothing heard is usable;
     a weaker one is ignored then (most chatter that wakes gives no usable command)."""
-    repair_wake: float = -6.0
+    repair_wake: float
     """Hypotheses are respelled by sound (`repair.Words.respell`) only after a wake phrase
     this sure: chatter that wakes the robot scores under it, and respelled it reads as a
     command too easily."""
-    reject: float = -0.9
+    reject: float
     """Below this, nothing is chosen."""
-    sure: float = -0.45
+    sure: float
     """Below this (and above reject), the robot asks "Did you say …?" first."""
-    confirm_rules: bool = False
+    confirm_rules: bool
     """Ask "Did you say …?" before drafting any spoken rule."""
+
+    SETTINGS: ClassVar[dict[str, str]] = {
+        "wake": "wake_score", "strong_wake": "strong_wake_score",
+        "repair_wake": "repair_wake_score", "reject": "reject_score", "sure": "sure_score",
+        "confirm_rules": "confirm_rules"}
+    """Each field's name among the speech settings, which hold the defaults."""
+
+    @classmethod
+    def of(cls, speech: SpeechSettings) -> Confidence:
+        """The thresholds the speech settings give."""
+        return cls(**{name: getattr(speech, key) for name, key in cls.SETTINGS.items()})
 
 
 class Listener:
@@ -151,7 +163,7 @@ class Listener:
         """The primary recogniser: it decides whether the robot was addressed."""
         self._spotter: WakeWordSpotter | None = None
         self.segmenter = Segmenter(create_vad(vad))
-        self.confidence = confidence or Confidence()
+        self.confidence = confidence or Confidence.of(SpeechSettings())
         self.awake_until: float | None = None
         """Stream time (s) until which an utterance needs no wake word."""
         self._words: tuple[Vocabulary, Words] | None = None
@@ -167,9 +179,7 @@ class Listener:
         for name in names.split(","):
             options |= SPEECH_BACKENDS.load_class(name.strip(), Recognizer).options(sp)
         return cls(graph, names, settings.wake_word, sp.wake_threshold, vad=sp.vad,
-                   confidence=Confidence(sp.wake_score, sp.strong_wake_score,
-                                         sp.repair_wake_score, sp.reject_score,
-                                         sp.sure_score, sp.confirm_rules), **options)
+                   confidence=Confidence.of(sp), **options)
 
     @property
     def spotter(self) -> WakeWordSpotter:
