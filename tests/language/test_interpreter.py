@@ -59,6 +59,23 @@ def test_pronouns_follow_the_conversation() -> None:
     assert _lits(it.interpret("now pick up the other one")) == {("holding", "red block 2")}
 
 
+@pytest.mark.parametrize("text", [
+    "stack the red block the green block and the blue block",
+    "make a stack of red block green block and blue block",
+    "build a tower of red green and blue",
+    "stack red green and blue",
+])
+def test_a_list_heard_without_commas_is_still_a_list(text: str) -> None:
+    # A transcript of a spoken list has no commas; a head noun or a colour runs into the next.
+    assert _lits(_interp("blocks").interpret(text)) == {
+        ("on", "green block", "red block"), ("on", "blue block", "green block")}
+
+
+def test_a_relation_after_a_head_noun_is_not_a_new_item() -> None:
+    assert _lits(_interp("blocks").interpret("stack the red block on the green block")) == {
+        ("on", "red block", "green block")}
+
+
 @pytest.mark.parametrize(("text", "code", "words"), [
     ("put the purple block on the table", "UNKNOWN_OBJECT", "purple block"),
     ("put the red block on the moon", "UNKNOWN_PLACE", "moon"),

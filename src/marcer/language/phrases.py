@@ -1,11 +1,16 @@
 """Small readings of phrase text the parser shares: source phrases ("from the tray"), heads,
-plurals."""
+plurals, the items of a list."""
 
 from __future__ import annotations
 
 import re
 
+from marcer.language.lexicon import COLORS, KIND_WORDS, SIZE_WORDS
 from marcer.language.reference import Resolver
+
+_STARTS_ITEM = {"the", "a", "an", "my", "your"} | COLORS | set(SIZE_WORDS)
+"""Words that begin another noun phrase when they follow a head noun ("that" would rather
+begin a relative clause)."""
 
 
 def split_source(rest: str) -> tuple[str, str] | None:
@@ -58,3 +63,17 @@ def plural(text: str) -> bool:
                                               "cylinder", "object", "thing", "item", "can",
                                               "one", "brick", "cube", "mug", "snack")
                for w in words) or any(w.endswith("es") and w[:-2] in ("box",) for w in words)
+
+
+def run_on(part: str) -> list[str]:
+    """A list item cut where a reference runs into the next ("the red block the green
+    block", "red block green block", "red green"): a transcript of a spoken list has no
+    commas. An object has one colour, so two colours in a row are two items."""
+    words = part.split()
+    items: list[list[str]] = [[]]
+    for i, w in enumerate(words):
+        prev = words[i - 1] if i else ""
+        if prev in KIND_WORDS and w in _STARTS_ITEM or prev in COLORS and w in COLORS:
+            items.append([])
+        items[-1].append(w)
+    return [" ".join(x) for x in items if x]
