@@ -71,9 +71,12 @@ def test_a_list_heard_without_commas_is_still_a_list(text: str) -> None:
         ("on", "green block", "red block"), ("on", "blue block", "green block")}
 
 
-def test_a_relation_after_a_head_noun_is_not_a_new_item() -> None:
+def test_only_a_list_is_cut_where_references_run_on() -> None:
     assert _lits(_interp("blocks").interpret("stack the red block on the green block")) == {
         ("on", "red block", "green block")}
+    # No "and": "put all" misheard as "bottle" is not a bottle and the fruit.
+    r = _interp("breakfast").interpret("bottle the fruit in the bowl")
+    assert not isinstance(r.intent, GoalIntent) or "juice box" not in str(r.to_json())
 
 
 @pytest.mark.parametrize(("text", "code", "words"), [

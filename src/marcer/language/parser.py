@@ -37,9 +37,9 @@ from marcer.language.patterns import (
 from marcer.language.phrases import (
     has_relation,
     head,
+    list_items,
     plain,
     plural,
-    run_on,
     source_as_relation,
     split_source,
     with_relation,
@@ -427,7 +427,7 @@ class CommandParser:
 
     def _many(self, text: str) -> list[str]:
         text = re.sub(r"^(?:both|all|each) of ", "all ", text.strip())
-        parts = [q for p in re.split(r",? and |, ", text) for q in run_on(p) if q.strip()]
+        parts = list_items(re.split(r",? and |, ", text))
         if len(parts) > 1:
             names: list[str] = []
             kind = None
@@ -458,8 +458,7 @@ class CommandParser:
     def _list_of_objects(self, rest: str) -> bool:
         if any(f" {p} " in f" {rest} " for p in _PLACE_PREPS):
             return False
-        return len([q for p in re.split(r",? and |, ", rest) for q in run_on(p)
-                    if q.strip()]) >= 2
+        return len(list_items(re.split(r",? and |, ", rest))) >= 2
 
     def _target(self, text: str, inherit: str | None) -> Target:
         text = re.sub(r" (?:instead|too|as well|again|please|for now)$", "", text.strip())

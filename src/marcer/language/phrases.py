@@ -65,10 +65,17 @@ def plural(text: str) -> bool:
                for w in words) or any(w.endswith("es") and w[:-2] in ("box",) for w in words)
 
 
-def run_on(part: str) -> list[str]:
-    """A list item cut where a reference runs into the next ("the red block the green
-    block", "red block green block", "red green"): a transcript of a spoken list has no
-    commas. An object has one colour, so two colours in a row are two items."""
+def list_items(parts: list[str]) -> list[str]:
+    """The items of a list already cut at its "and"s and commas, each cut again where a
+    reference runs into the next ("the red block the green block and the blue block", "red
+    green and blue"): a transcript of a spoken list has no commas. Only a list is cut: with
+    no "and", "bottle the fruit" is not two things. An object has one colour, so two colours
+    in a row are two items."""
+    parts = [p.strip() for p in parts if p.strip()]
+    return [q for p in parts for q in _run_on(p)] if len(parts) > 1 else parts
+
+
+def _run_on(part: str) -> list[str]:
     words = part.split()
     items: list[list[str]] = [[]]
     for i, w in enumerate(words):

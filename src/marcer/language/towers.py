@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from marcer.errors import ErrorCode
 from marcer.language.failures import ParseError
 from marcer.language.intents import GoalIntent
-from marcer.language.phrases import run_on
+from marcer.language.phrases import list_items
 from marcer.planning.goals import Goal, Literal
 
 if TYPE_CHECKING:
@@ -36,8 +36,7 @@ def tower(parser: CommandParser, listing: str) -> GoalIntent:
     text = re.sub(r",? from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
     slots: dict[str, str] = {}
     parts: list[str] = []
-    for part in (q for p in re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text)
-                 for q in run_on(p.strip())):
+    for part in list_items(re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text)):
         p = re.sub(r"^(?:the |then |and )", "", part.strip())
         if not p or p == "the":
             continue
