@@ -101,10 +101,10 @@ def wait_for(demo: BackgroundDemo, cond: Any, timeout_s: float, what: str) -> No
 # microphone still skips 10-90 ms of audio when the 2-core machine is short of CPU, and
 # Whisper then may hear "put a green block on the table" or "put down the green block on
 # the table": the same command. This test was an xfail while it compared spellings; it now
-# compares meanings (2026-12-24: 5 of 5 runs alone, 2 of them heard as above, and 4 of 4
-# with 2, 4, 6 and 6 busy processes beside it, at load up to 10, carried out both commands;
-# one took 6.2 s from speech to intent, which is the benchmark's to measure, not this
-# test's).
+# compares meanings (2026-12-24: of 4 runs alone with the spelling compared, 2 failed on
+# it alone, as above; with meanings, 3 of 3 alone and 4 of 4 with 2, 4, 6 and 6 busy
+# processes beside it, at load up to 10, carried out both commands; one took 6.2 s from
+# speech to intent, which is the benchmark's to measure, not this test's).
 def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
         demo: BackgroundDemo, tmp_path: Path) -> None:
     wav = stream_wav(tmp_path)
