@@ -34,3 +34,13 @@ def test_each_suite_reports_its_own_peak_rss(capsys: pytest.CaptureFixture[str])
 def test_a_failing_suite_names_itself_and_its_error() -> None:
     with pytest.raises(RuntimeError, match=r"'no such suite' failed:(.|\n)*KeyError"):
         _run_isolated("no such suite", BenchOptions(quick=True), lambda *args: None)
+
+
+def test_a_setting_a_suite_cannot_use_is_one_line_and_exit_2(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert run_bench(["speech"], as_json=True, quick=True,
+                     extra={"corpus": "dev", "wake_score": "loud"}) == 2
+    out = capsys.readouterr()
+    assert out.out == ""
+    assert "marcer bench speech: --set wake_score=loud: Input should be a valid number" in \
+        out.err and "Traceback" not in out.err

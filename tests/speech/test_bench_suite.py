@@ -68,8 +68,8 @@ def test_quick_speech_suite_reports_every_metric(tmp_path):
 
 
 def test_a_threshold_set_for_the_benchmark_is_checked_by_its_speech_setting():
-    from pydantic import ValidationError
+    from marcer.bench.registry import BenchSettingError
 
-    with pytest.raises(ValidationError, match="wake_score"):
+    with pytest.raises(BenchSettingError, match="wake_score=loud"):
         SUITES["speech"](BenchOptions(quick=True, extra={"corpus": "dev", "wake_score": "loud"}),
                          Progress())

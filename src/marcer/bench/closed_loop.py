@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from marcer.actions import Action
-from marcer.bench.registry import Metric, Progress
+from marcer.bench.registry import BenchSettingError, Metric, Progress
 from marcer.bench.stats import percentile
 from marcer.config import Settings
 from marcer.planning.goals import Goal, Literal
@@ -120,13 +120,13 @@ def _tower(names: list[str]) -> Goal:
 
 
 def parse_tasks(text: str | None) -> list[str]:
-    """A comma-separated task list (None: all); a ValueError names an unknown one."""
+    """A comma-separated task list (None: all); a BenchSettingError names an unknown one."""
     if not text:
         return list(TASKS)
     tasks = [t.strip() for t in text.split(",") if t.strip()]
     unknown = [t for t in tasks if t not in TASKS]
     if unknown:
-        raise ValueError(f"unknown closed-loop task(s) {', '.join(unknown)} "
+        raise BenchSettingError(f"unknown closed-loop task(s) {', '.join(unknown)} "
                          f"(known: {', '.join(TASKS)})")
     return tasks
 

@@ -12,7 +12,7 @@ import statistics
 import time
 
 from marcer.bench import planning_cli
-from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.registry import BenchOptions, BenchSettingError, Metric, Progress, suite
 from marcer.planning.goals import Goal, Literal
 from marcer.planning.planner import TaskPlan, plan_goal
 from marcer.planning.problem import PlanningInput, Thing
@@ -94,7 +94,7 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     parts = str(opts.extra.get("parts", ",".join(PARTS))).split(",")
     unknown = set(parts) - set(PARTS)
     if unknown:
-        raise ValueError(f"planning: unknown parts {sorted(unknown)} (known: {', '.join(PARTS)})")
+        raise BenchSettingError(f"unknown parts {sorted(unknown)} (known: {', '.join(PARTS)})")
     metrics: list[Metric] = []
     if "random" in parts:
         metrics += _random_worlds(opts, progress)

@@ -48,6 +48,10 @@ class Progress:
             self._callback(self.label, self.done, self.total)
 
 
+class BenchSettingError(ValueError):
+    """A suite setting (`--set KEY=VALUE`) that cannot be used; the message names it."""
+
+
 @dataclass(frozen=True)
 class BenchOptions:
     """Settings common to every suite."""

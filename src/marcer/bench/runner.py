@@ -25,7 +25,7 @@ from typing import Any
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from marcer.bench.registry import SUITES, BenchOptions, Metric
+from marcer.bench.registry import SUITES, BenchOptions, BenchSettingError, Metric
 from marcer.bench.registry import Progress as SuiteProgress
 
 Update = Callable[[str, int, int], None]
@@ -60,6 +60,8 @@ def suite_process(request: str) -> None:
             metrics += [Metric("import_rss_mb", round(imported_mb, 1), "MB", RSS_PARAMS),
                         Metric("peak_rss_mb", round(_peak_rss_mb(), 1), "MB", RSS_PARAMS)]
             send("done", [m.to_json() for m in metrics])
+        except BenchSettingError as exc:
+            send("setting", str(exc))
         except BaseException:  # the runner reports it; this process ends either way
             send("error", traceback.format_exc())
 
@@ -79,6 +81,8 @@ def _run_isolated(name: str, opts: BenchOptions, update: Update) -> list[Metric]
                 kind, body = json.loads(line)
                 if kind == "progress":
                     update(*body)
+                elif kind == "setting":
+                    raise BenchSettingError(body)
                 elif kind == "error":
                     raise RuntimeError(f"benchmark suite {name!r} failed:\n{body}")
                 else:
@@ -103,7 +107,8 @@ def _markdown(report: dict[str, Any]) -> str:
 
 def run_bench(names: list[str], *, as_json: bool, quick: bool = False, seed: int = 0,
               extra: dict[str, Any] | None = None) -> int:
-    """Run the named suites (all when none), each in its own process; 2 for an unknown name."""
+    """Run the named suites (all when none), each in its own process; 2 for an unknown name
+    or a setting a suite cannot use."""
     unknown = [n for n in names if n not in SUITES]
     if unknown:
         print(f"marcer bench: unknown suite {unknown[0]!r} (known: {', '.join(sorted(SUITES))})",
@@ -117,6 +122,7 @@ def run_bench(names: list[str], *, as_json: bool, quick: bool = False, seed: int
         "suites": {},
     }
     console = Console(stderr=True)
+    unusable = ""
     with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/"
                   "{task.total}"), TimeElapsedColumn(), console=console, transient=as_json) as bar:
         for name in chosen:
@@ -126,8 +132,15 @@ def run_bench(names: list[str], *, as_json: bool, quick: bool = False, seed: int
                        ) -> None:
                 bar.update(task, description=f"{name}: {label}", completed=done, total=total)
 
-            metrics = _run_isolated(name, opts, update)
+            try:
+                metrics = _run_isolated(name, opts, update)
+            except BenchSettingError as exc:
+                unusable = f"marcer bench {name}: {exc}"
+                break
             report["suites"][name] = {"metrics": [m.to_json() for m in metrics]}
+    if unusable:
+        print(unusable, file=sys.stderr)
+        return 2
     if as_json:
         sys.stdout.write(json.dumps(report) + "\n")
     else:

@@ -37,8 +37,9 @@ from typing import Any
 
 import numpy as np
 import yaml
+from pydantic import ValidationError
 
-from marcer.bench.registry import BenchOptions, Metric, Progress, suite
+from marcer.bench.registry import BenchOptions, BenchSettingError, Metric, Progress, suite
 from marcer.bench.stats import percentile
 from marcer.config import SpeechSettings
 from marcer.language.corpus import Entry, load_corpus, matches
@@ -350,8 +351,7 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     scenes = Scenes()
     options: dict[str, Any] = {"model_path": opts.extra["whisper_model"]} if opts.extra.get(
         "whisper_model") else {}
-    confidence = Confidence.of(SpeechSettings(**{
-        key: opts.extra[key] for key in Confidence.SETTINGS.values() if key in opts.extra}))
+    confidence = Confidence.of(_speech_settings(opts))
     listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
                                                                               "silero")),
                         confidence=confidence, **options)
@@ -376,6 +376,16 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     if opts.extra.get("report"):
         Path(str(opts.extra["report"])).write_text(json.dumps(report, indent=1) + "\n")
     return rows
+
+
+def _speech_settings(opts: BenchOptions) -> SpeechSettings:
+    """The speech settings with the thresholds given by `--set`, checked as in a TOML file."""
+    try:
+        return SpeechSettings(**{key: opts.extra[key] for key in Confidence.SETTINGS.values()
+                                 if key in opts.extra})
+    except ValidationError as exc:
+        raise BenchSettingError("; ".join(f"--set {'.'.join(map(str, e['loc']))}={e['input']}: "
+                                          f"{e['msg']}" for e in exc.errors())) from None
 
 
 def _miss_counts(log: list[dict[str, Any]]) -> dict[str, int]:
