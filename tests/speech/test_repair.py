@@ -112,3 +112,16 @@ def test_repairs_by_sound_rank_behind_what_was_heard_and_are_less_sure(kitchen):
 def test_a_negation_is_never_dropped(kitchen):
     texts = [t for t, _ in candidates(["don't put the mustard in zone 1"], [-0.2], kitchen)]
     assert "put the mustard in zone 1" not in texts
+
+
+def test_an_on_where_only_of_fits_is_also_tried_as_of(kitchen):
+    # tiny.en hears espeak's "of" as "on"; "on" after a place word stays.
+    assert Words.of_for_on("make a stack on the red block and the blue block") == \
+        "make a stack of the red block and the blue block"
+    assert Words.of_for_on("put the cup left on the mug on the top shelf") == \
+        "put the cup left of the mug on the top shelf"
+    assert Words.of_for_on("put the mustard on the top shelf") == \
+        "put the mustard on the top shelf"
+    ranked = [t for t, _ in candidates(["put the cup left on the mug"], [-0.3], kitchen)]
+    assert ranked.index("put the cup left on the mug") < \
+        ranked.index("put the cup left of the mug")

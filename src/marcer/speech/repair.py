@@ -42,6 +42,12 @@ MIN_VERB_PHONES = 3
 """First words this short are not respelled as a verb."""
 MAX_SPAN = 3
 """The most heard words taken together for one known word or name ("mug and shelf")."""
+OF_AFTER = frozenset({"top", "stack", "tower", "pile", "column", "left", "right", "front",
+                      "side", "all", "both", "each", "rest"})
+"""Words after which a heard "on" is tried as "of": tiny.en hears espeak's "of" as "on" ("a
+stack on the red block", "left on the big green block")."""
+OF_FOR_ON_COST = 0.3
+"""The sound cost of that "of" (AH V for AA N: near vowels, near consonant places)."""
 
 
 @dataclass(frozen=True)
@@ -156,6 +162,14 @@ class Words:
                 best, best_c = " ".join([found[0], *words[n:]]), found[1] * n
         return (best, best_c) if best_c < math.inf else (text, 0.0)
 
+    @staticmethod
+    def of_for_on(text: str) -> str:
+        """The text with "of" for each "on" after a word of OF_AFTER ("on top on the" → "on
+        top of the"); the same text when there is none."""
+        words = text.split()
+        return " ".join("of" if w == "on" and i and words[i - 1] in OF_AFTER else w
+                        for i, w in enumerate(words))
+
     def unlooped(self, text: str) -> str:
         """The text before the wake phrase said again inside it (the recogniser looping:
         "put it on the top shelf hey fetch when i put")."""
@@ -245,6 +259,9 @@ def candidates(texts: list[str], scores: list[float], words: Words,
             dropped = rest if len(rest.split()) >= 2 and first not in KEEP_FIRST else ""
             tries += [(respelled, cost), (verb, cost + verb_cost),
                       (dropped, cost + DROP_FIRST_COST)]
+            of = words.of_for_on(respelled)
+            if of != respelled:
+                tries.append((of, cost + OF_FOR_ON_COST))
         for t, cost in tries:
             sure = score - SOUND_PENALTY * cost
             value = base - OOV_PENALTY * words.unknown(t) - SOUND_PENALTY * cost
