@@ -129,7 +129,7 @@ def test_commands_heard_from_the_page_are_carried_out_and_chatter_does_nothing(
     heard = demo.call(lambda s: [(h.chosen, h.error) for h in s.speech.heard])
     # Each command once, in order, and nothing else acted on. Compared by what the words
     # mean, not their spelling: the robot is asked to act, and "put down the green block on
-    # the table" (heard in a run at load 2) is the same command.
+    # the table" (heard in a run with nothing else of ours running) is the same command.
     assert [error for _, error in heard] == [None, None], heard
     assert [meaning(chosen) for chosen, _ in heard] == [meaning(FIRST), meaning(SECOND)], heard
     replies = demo.call(lambda s: list(s.replies))

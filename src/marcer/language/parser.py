@@ -56,6 +56,10 @@ _PICK_TOO = frozenset({"take", "get", "bring", "fetch", "lift", "carry", "grab"}
 _PLACE_PREPS = ("on", "in", "to", "at", "towards", "toward")
 
 
+def _listed(text: str) -> list[str]:
+    """The objects a list names ("the red, the green and the blue block"), one text each."""
+    return list_items(re.split(r",? and |, ", text))
+
 
 @dataclass
 class Target:
@@ -427,7 +431,7 @@ class CommandParser:
 
     def _many(self, text: str) -> list[str]:
         text = re.sub(r"^(?:both|all|each) of ", "all ", text.strip())
-        parts = list_items(re.split(r",? and |, ", text))
+        parts = _listed(text)
         if len(parts) > 1:
             names: list[str] = []
             kind = None
@@ -458,7 +462,7 @@ class CommandParser:
     def _list_of_objects(self, rest: str) -> bool:
         if any(f" {p} " in f" {rest} " for p in _PLACE_PREPS):
             return False
-        return len(list_items(re.split(r",? and |, ", rest))) >= 2
+        return len(_listed(rest)) >= 2
 
     def _target(self, text: str, inherit: str | None) -> Target:
         text = re.sub(r" (?:instead|too|as well|again|please|for now)$", "", text.strip())

@@ -37,7 +37,7 @@ def tower(parser: CommandParser, listing: str) -> GoalIntent:
     slots: dict[str, str] = {}
     parts: list[str] = []
     for part in list_items(re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text)):
-        p = re.sub(r"^(?:the |then |and )", "", part.strip())
+        p = re.sub(r"^(?:the |then |and )", "", part)
         if not p or p == "the":
             continue
         m = re.fullmatch(r"(?P<x>.+?) (?P<role>at the bottom|as the base|as the bottom|"
