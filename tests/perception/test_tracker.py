@@ -167,7 +167,7 @@ def test_without_a_held_object_the_same_detection_becomes_a_new_track() -> None:
     assert "green box" in {d.id for d in out}
 
 
-# -- views that disagree with a block's known size (`_fit_known`) ---------------------------
+# -- views that disagree with a block's known size (`known_size.fit_known`) -------------
 def _view(x: float, y: float, size: tuple[float, float, float], z: float | None = None,
           yaw: float = 0.0, t: float = 0.2) -> Detection:
     return Detection("", "box", "green", (x, y, size[2] / 2 if z is None else z), yaw, size,

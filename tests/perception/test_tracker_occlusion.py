@@ -160,7 +160,7 @@ def test_a_block_measured_into_the_hidden_block_below_it_is_put_on_it(world: Wor
     green = truth["green block"].with_id("")
     out = {d.id: d for d in tr.update([low, green], 0.2, views=[image])}
     # Within 0.1 mm, not exactly: a view cut short of a block of known size now keeps the
-    # believed height it still explains (`_fit_known`), the true one as settled in physics,
+    # believed height it still explains (`fit_known`), the true one as settled in physics,
     # 11 um into the red block, rather than measuring it low and lifting it to the top.
     assert out["blue block"].position[2] == pytest.approx(truth["red block"].top_z + 0.025,
                                                           abs=1e-4)

@@ -23,9 +23,7 @@ view is whole (its known footprint): then it says where across the hand it sits
 (`_regrip`). An object the hand covers (grasping it, or just letting go) keeps its pose.
 The scene's own objects (seeded) keep the scene's sizes: perception moves them, it does not
 resize them, and for a block or box a view that disagrees with that size is read for what
-it shows (`_fit_known`): one cut short (by the arm, or what stands in front) only says the
-object covers what was seen, and one taller than the object (a tower seen from above reads
-as one column) has it on top.
+it shows (`perception.known_size`).
 """
 
 from __future__ import annotations
@@ -37,6 +35,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from marcer.perception.known_size import (
+    FLAT_SIDED,
+    PARTIAL_M,
+    fit_known,
+    footprint_key,
+    shows_whole,
+)
 from marcer.perception.visibility import ROBOT_LABEL, DepthView, covered_by, seen_through
 from marcer.scene.detection import Detection, Vec3
 
@@ -47,16 +52,6 @@ HAND_ABOVE_M = 0.15
 """How high over an object's top the hand still covers it (m)."""
 OVERLAP_M = 0.01
 """How far two believed boxes may interpenetrate before one is put on the other (m)."""
-PARTIAL_M = 0.006
-"""How much smaller than its known footprint an object may look and still be seen whole (m):
-a smaller view is partial, so its yaw is not taken."""
-FLAT_SIDED = ("block", "box")
-"""Kinds whose every view is a box inside the object's box (`_fit_known`)."""
-MOVED_M = 0.02
-"""How far beyond the poses a view allows the belief may lie and still be refined by it
-(m); farther, the object moved and the view is taken as it is."""
-
-
 @dataclass
 class Track:
     """One object the tracker believes in: its latest estimate and motion."""
@@ -87,53 +82,6 @@ class Track:
         """Where the object should be at time_s, moving as it did."""
         dt = min(max(time_s - self.last_seen_s, 0.0), 1.0)
         return np.asarray(self.last.position) + self.velocity * dt
-
-
-def _footprint_key(size: Iterable[float]) -> np.ndarray:
-    """Extents with x and y sorted: the same box reads alike at any yaw."""
-    s = list(size)
-    return np.array([*sorted(s[:2]), s[2]])
-
-
-def _whole(t: Track, d: Detection) -> bool:
-    """Whether a view shows the object's whole known footprint: nothing cut, nothing added."""
-    return not np.any(np.abs(_footprint_key(d.size_m)[:2] - t.size_m[:2]) > PARTIAL_M)
-
-
-def _fit_known(t: Track, d: Detection) -> Detection:
-    """The detection with the pose it gives a flat-sided object of known size: the believed
-    pose moved as little as makes the object cover what was seen (a partial view allows a
-    range of poses; a whole one, just its own; heights within PARTIAL_M), and on top of a
-    column taller than it. A detection farther off than that in x, y is taken as it is: the
-    object moved."""
-    lo, hi, h = (float(v) for v in t.size_m)
-    seen = np.asarray(d.size_m, dtype=float)
-    known_xy = np.array([hi, lo] if seen[0] >= seen[1] else [lo, hi])
-    partial = bool(np.any(known_xy - seen[:2] > PARTIAL_M))
-    # A partial view's own yaw means little: bound it in the believed box's frame instead.
-    yaw = t.last.yaw_deg if partial else d.yaw_deg
-    turn = math.radians(d.yaw_deg - yaw)
-    ac, as_ = abs(math.cos(turn)), abs(math.sin(turn))
-    extent = np.array([ac * seen[0] + as_ * seen[1], as_ * seen[0] + ac * seen[1]])
-    box = np.asarray(t.last.size_m[:2], dtype=float) if partial else known_xy
-    slack = np.maximum(0.0, (box - extent) / 2)
-    # The estimate, not the prediction: a view that allows it keeps it, and the velocity a
-    # partial view's small moves give would otherwise walk a still block away.
-    belief = np.asarray(t.last.position, dtype=float)
-    c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
-    rot = np.array([[c, -s], [s, c]])
-    centre = np.asarray(d.position[:2], dtype=float)
-    local = rot.T @ (belief[:2] - centre)
-    if np.any(np.abs(local) > slack + MOVED_M):
-        return d
-    x, y = centre + rot @ np.clip(local, -slack, slack)
-    z, top, bottom = d.position[2], d.top_z, d.bottom_z
-    if seen[2] > max(lo, hi, h) + PARTIAL_M:  # taller than it stands, however it lies
-        z = top - h / 2
-    elif seen[2] < h - PARTIAL_M:  # cut short: anywhere it still covers what was seen
-        z = float(np.clip(belief[2], top - h / 2 - PARTIAL_M, bottom + h / 2 + PARTIAL_M))
-    return replace(d, position=(float(x), float(y), float(z)),
-                   yaw_deg=yaw)
 
 
 class Tracker:
@@ -174,7 +122,7 @@ class Tracker:
     def seed(self, detections: Iterable[Detection], time_s: float = 0.0) -> None:
         """Start confirmed tracks for known objects (e.g. the scene file's), ids as given."""
         for d in detections:
-            self.tracks[d.id] = Track(d.id, d, size_m=_footprint_key(d.size_m),
+            self.tracks[d.id] = Track(d.id, d, size_m=footprint_key(d.size_m),
                                       last_seen_s=time_s, vouched_s=time_s, known_size=True,
                                       flat_sided=d.kind in FLAT_SIDED)
 
@@ -186,7 +134,7 @@ class Tracker:
             for j, d in enumerate(dets):
                 if d.color != t.last.color:
                     continue
-                dsize = np.abs(_footprint_key(d.size_m) - t.size_m)
+                dsize = np.abs(footprint_key(d.size_m) - t.size_m)
                 dist = float(np.linalg.norm(np.asarray(d.position) - pred))
                 if gated and dist > self.gate_m:
                     continue
@@ -207,7 +155,7 @@ class Tracker:
     def _update_track(self, t: Track, d: Detection, time_s: float) -> None:
         raw = d
         if t.flat_sided and t.id not in self._frozen:
-            d = _fit_known(t, d)
+            d = fit_known(t.size_m, t.last, d)
         dt = time_s - t.last_seen_s
         if dt > 1e-6:
             v = (np.asarray(d.position) - np.asarray(t.last.position)) / dt
@@ -222,7 +170,7 @@ class Tracker:
             yaw = t.last.yaw_deg
             released = self._released.get(t.id)
             if released is not None and t.known_size:
-                if not covered and _whole(t, raw):
+                if not covered and shows_whole(t.size_m, raw):
                     # Where it came to rest across, if the robot hides none of it: the grip
                     # belief is a few mm off, and the release may push it.
                     x, y, yaw = d.position[0], d.position[1], d.yaw_deg
@@ -237,7 +185,7 @@ class Tracker:
             self._released.pop(t.id, None)
         if t.id not in self._frozen and not t.known_size:
             w = max(0.1, 1.0 / t.hits)  # a running mean that settles: sizes do not change
-            t.size_m = (1 - w) * t.size_m + w * _footprint_key(d.size_m)
+            t.size_m = (1 - w) * t.size_m + w * footprint_key(d.size_m)
         # Report the steadier mean size, its x/y in the order this frame measured them.
         lo, hi, h = (float(v) for v in t.size_m)
         size = (hi, lo, h) if d.size_m[0] >= d.size_m[1] else (lo, hi, h)
@@ -340,7 +288,7 @@ class Tracker:
         for j in free:
             d = dets[j]
             tid = d.id or self._new_id(d)
-            self.tracks[tid] = Track(tid, d.with_id(tid), size_m=_footprint_key(d.size_m),
+            self.tracks[tid] = Track(tid, d.with_id(tid), size_m=footprint_key(d.size_m),
                                      last_seen_s=time_s, vouched_s=time_s,
                                      confirmed=self.confirm_hits <= 1)
         self._expire(views, time_s)
@@ -437,7 +385,7 @@ class Tracker:
         the camera makes of its height means nothing."""
         if not held.known_size or held.id not in self._grip or self._hand_now is None:
             return
-        if not _whole(held, d):
+        if not shows_whole(held.size_m, d):
             return
         grip = self._grip[held.id]
         seen = np.asarray(d.position[:2]) - self._hand_now[:2]
