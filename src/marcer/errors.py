@@ -37,6 +37,9 @@ class ErrorCode(StrEnum):
     """A real (or simulated) arm's controller interface failed during a motion: the
     controller aborted or refused it, its joint states went silent, or the arm was not where
     the motion starts (what: which, in words)."""
+    ONE_AT_A_TIME = "ONE_AT_A_TIME"
+    """A pick of several objects at once ("grab the mug and the bowl"): the hand holds one
+    (what: the person's words for them)."""
 
 
 # {what} is the object, place or words involved; sentences stay short enough to speak.
@@ -64,6 +67,7 @@ _SENTENCES: dict[ErrorCode, str] = {
     ErrorCode.HAND_FULL: "I am already holding {what}.",
     ErrorCode.NOT_HOLDING: "I need to hold {what} first.",
     ErrorCode.ROBOT_FAULT: "I stopped the arm: {what}.",
+    ErrorCode.ONE_AT_A_TIME: "I can hold only one thing at a time, not {what}.",
 }
 
 _DEFAULT_WHAT: dict[ErrorCode, str] = {
@@ -89,6 +93,7 @@ _DEFAULT_WHAT: dict[ErrorCode, str] = {
     ErrorCode.HAND_FULL: "something",
     ErrorCode.NOT_HOLDING: "something",
     ErrorCode.ROBOT_FAULT: "its controller reported a fault",
+    ErrorCode.ONE_AT_A_TIME: "several things",
 }
 
 

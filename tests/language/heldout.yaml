@@ -3,6 +3,9 @@
 # tests/language/unseen-conventions.md; frozen: never edit an expectation to match the
 # parser's output without a `note:` beside it that says why.
 #
+# Tuning used only the even entries (the 1st, 3rd, ...: `corpus.heldout_half(..., tuned=True)`);
+# the odd ones are the held-out half, never looked at while changing the parser.
+#
 # Spatial expectations were computed from the scene coordinates (person at x=1.2 facing the
 # robot, person's left = -y; front/closest = largest x, back/far = smallest x; "nearest to
 # you" = nearest the robot at the origin; next to = within 15 cm horizontally).

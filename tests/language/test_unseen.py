@@ -4,12 +4,12 @@ the person did not say."""
 
 from __future__ import annotations
 
-import re
+import functools
 from typing import Any
 
 import pytest
 
-from marcer.errors import _SENTENCES
+from marcer.bench.fuzz import echoed
 from marcer.language.corpus import CorpusRunner, load_corpus
 from marcer.language.interpreter import Interpreter
 from marcer.language.rulegen import draft_rule
@@ -18,13 +18,15 @@ from marcer.scene.spec import load_scene
 from tests.conftest import SCENES
 
 
-@pytest.fixture(scope="module")
-def unseen_outcomes() -> list[Any]:
+@functools.cache
+def outcomes(corpus: str) -> list[Any]:
+    """How each of a frozen corpus's entries went (once per session)."""
     runner = CorpusRunner()
-    return [runner.run(e) for e in load_corpus("unseen")]
+    return [runner.run(e) for e in load_corpus(corpus)]
 
 
-def test_unseen_corpus_is_understood(unseen_outcomes: list[Any]) -> None:
+def test_unseen_corpus_is_understood() -> None:
+    unseen_outcomes = outcomes("unseen")
     assert len(unseen_outcomes) >= 300
     rules = [o for o in unseen_outcomes if o.entry.category.startswith("rule_")]
     assert len(rules) >= 0.4 * len(unseen_outcomes)
@@ -38,28 +40,16 @@ def test_template_corpus_is_a_floor() -> None:
     assert wrong == []
 
 
-def _said(text: str) -> set[str]:
-    return set(re.sub(r"[^a-z0-9 ]+", " ", text.lower().replace("'", " ")).split())
-
-
-_FIXED = _said(" ".join(_SENTENCES.values())) | _said(
-    "which the one on the left right at the back front first second third fourth fifth from or"
-    " that object you named do mean okay")
-
-
-def test_replies_quote_only_the_persons_words(unseen_outcomes: list[Any]) -> None:
+@pytest.mark.parametrize("corpus", ["unseen", "heldout"])
+def test_replies_quote_only_the_persons_words(corpus: str) -> None:
     """Every word of an error reply or question is the person's, a scene name's or one of
     the system's fixed phrases: never the parser's leftovers."""
-    for o in unseen_outcomes:
+    for o in outcomes(corpus):
         reply = o.got["reply"]
-        if not reply:
-            continue
-        spec = load_scene(SCENES / f"{o.entry.scene}.yaml")
-        names = _said(" ".join([*(x.name for x in spec.objects), *(s.name for s in spec.surfaces),
-                                *(z.name for z in spec.zones),
-                                *(lv.name for s in spec.surfaces for lv in s.levels or [])]))
-        extra = _said(reply) - _said(" ".join([o.entry.text, *o.entry.before])) - names - _FIXED
-        assert not extra, (o.entry.text, reply, extra)
+        if reply:
+            spec = load_scene(SCENES / f"{o.entry.scene}.yaml")
+            extra = echoed(reply, [o.entry.text, *o.entry.before], spec)
+            assert not extra, (o.entry.text, reply, extra)
 
 
 def _interp(scene: str) -> Interpreter:
@@ -204,3 +194,29 @@ def test_which_rules_are_on_is_a_question() -> None:
 def test_errors_never_echo_leftovers(text: str, leftover: str) -> None:
     reply = _json("blocks", text)["reply"]
     assert leftover not in reply.replace(f"'{text}'", "") and "''" not in reply
+
+
+@pytest.mark.parametrize(("scene", "text", "what"), [
+    ("blocks", "pick up the red block and the green block", "the red block and the green block"),
+    ("breakfast", "grab the mug and the bowl", "the mug and the bowl"),
+    ("blocks", "pick up all the blocks", "all the blocks"),
+    ("breakfast", "grab both fruits", "both fruits"),
+])
+def test_a_pick_of_several_objects_says_the_hand_holds_one(scene: str, text: str,
+                                                           what: str) -> None:
+    # It used to ask "Which all blocks: ...?", or silently pick only the bowl.
+    out = _json(scene, text)
+    assert out["intent"] is None and out["error"] == "ONE_AT_A_TIME"
+    assert out["reply"] == f"I can hold only one thing at a time, not {what}."
+
+
+@pytest.mark.parametrize(("text", "literals"), [
+    ("pick up the mug and the bowl and put them on the tray",
+     {("on", "mug", "tray"), ("on", "bowl", "tray")}),
+    ("grab both fruits and then put them in zone 2",
+     {("in", "apple", "zone 2"), ("in", "lemon", "zone 2")}),
+    ("grab anything next to the juice box", {("holding", "bowl")}),
+])
+def test_several_taken_then_put_are_one_placement(text: str,
+                                                  literals: set[tuple[str, ...]]) -> None:
+    assert _goal(_json("breakfast", text)) == literals

@@ -25,7 +25,7 @@ from marcer.bench.fuzz_inputs import (
 )
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.bench.stats import percentile
-from marcer.errors import _SENTENCES, ErrorCode
+from marcer.errors import _SENTENCES, ErrorCode, default_what
 from marcer.language.interpreter import Interpreter
 from marcer.language.rulegen import draft_rule
 from marcer.paths import examples_dir
@@ -50,7 +50,7 @@ def said(text: str) -> set[str]:
     return set(re.sub(r"[^a-z0-9 ]+", " ", text.lower().replace("'", " ")).split())
 
 
-FIXED_WORDS = said(" ".join(_SENTENCES.values())) | said(
+FIXED_WORDS = said(" ".join([*_SENTENCES.values(), *map(default_what, _SENTENCES)])) | said(
     "which the one on the left right at the back front first second third fourth fifth from or"
     " that object you named do mean okay")
 """Words the system's own replies may use (its error sentences and questions)."""

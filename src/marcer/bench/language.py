@@ -30,7 +30,14 @@ from typing import Any
 
 from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.bench.stats import percentile
-from marcer.language.corpus import CORPORA, CorpusRunner, Entry, load_corpus, matches
+from marcer.language.corpus import (
+    CORPORA,
+    CorpusRunner,
+    Entry,
+    heldout_half,
+    load_corpus,
+    matches,
+)
 from marcer.scene.graph import SceneGraph
 
 LLM_TYPES = ("goal", "actions", "rule_draft")
@@ -39,13 +46,15 @@ LLM_TYPES = ("goal", "actions", "rule_draft")
 
 @suite("language")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
-    """Exact-intent rate per corpus (`templates`, `unseen`), per category and overall; median
-    and p95 time per utterance. With `--base-url`, a model's scores (see the module)."""
+    """Exact-intent rate per corpus (`templates`, `unseen`, `heldout`, and heldout's half never
+    tuned on as `heldout-untuned`), per category and overall; median and p95 time per
+    utterance. With `--base-url`, a model's scores (see the module)."""
     if opts.extra.get("base_url"):
         return score_model(opts, progress)
     metrics: list[Metric] = []
-    for name in CORPORA:
-        entries = load_corpus(name)
+    corpora = [(name, load_corpus(name)) for name in CORPORA]
+    corpora.append(("heldout-untuned", heldout_half(dict(corpora)["heldout"], tuned=False)))
+    for name, entries in corpora:
         if opts.quick:
             entries = entries[::10]
         metrics += _score(CorpusRunner(), entries, "grammar", progress, name)

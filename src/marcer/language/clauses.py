@@ -7,7 +7,8 @@ import re
 
 from marcer.actions import Action
 from marcer.language.intents import ActionsIntent, GoalIntent, Intent
-from marcer.language.verbs import starts_command
+from marcer.language.phrases import several
+from marcer.language.verbs import Frame, starts_command, verb_at
 from marcer.planning.goals import Goal, Literal
 
 SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after which|"
@@ -16,6 +17,10 @@ SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after 
                        r"followed by|and also|and last|lastly|, next)(?:,\s*|\s)")
 OPENERS = re.compile(r"^(?:and |then |first |firstly |next |finally |lastly |also |start by |"
                       r"to start |begin by |after that |afterwards )+")
+
+PICK_TOO = frozenset({"take", "get", "bring", "fetch", "lift", "carry", "grab"})
+"""Placement verbs that mean a pick when no destination fits ("take the one on top")."""
+
 
 def split_clauses(text: str) -> list[str]:
     """Sequence clauses: "..., then ...", "and after that", "and <verb> ...", ", <verb> ..."."""
@@ -60,3 +65,37 @@ def combine(steps: list[GoalIntent | ActionsIntent]) -> Intent:
         else:
             actions += s.actions
     return ActionsIntent(tuple(actions))
+
+
+def moves_it(following: list[str]) -> bool:
+    """Whether the (next) clause puts "it" somewhere ("and put it on the counter")."""
+    words = OPENERS.sub("", following[0]).split() if following else []
+    found = verb_at(words)
+    return found is not None and found[0].frame in (Frame.PLACE, Frame.PUT_DOWN) and \
+        words[found[1]:found[1] + 1] in (["it"], ["them"], ["that"], ["this"])
+
+
+def put_what_was_taken(clauses: list[str]) -> list[str]:
+    """ "pick up the mug and the bowl and put them on the tray" is one placement of both: the
+    hand cannot hold them together, but the person only said how to carry them."""
+    out: list[str] = []
+    for c in clauses:
+        several = _several_taken(out[-1]) if out and moves_it([c]) else None
+        if several is None:
+            out.append(c)
+            continue
+        words = OPENERS.sub("", c).split()
+        found = verb_at(words)
+        assert found is not None  # _moves_it found the verb
+        out[-1] = " ".join([*words[:found[1]], several, *words[found[1] + 1:]])
+    return out
+
+
+def _several_taken(clause: str) -> str | None:
+    """The objects a pick clause names, when it names several ("grab the mug and the bowl")."""
+    words = OPENERS.sub("", clause).split()
+    found = verb_at(words)
+    if found is None or not (found[0].frame is Frame.PICK or found[0].words in PICK_TOO):
+        return None
+    objects = re.sub(r" (?:up|back|again|away)$", "", " ".join(words[found[1]:]))
+    return objects if several(objects) else None

@@ -39,25 +39,32 @@ class Outcome:
     ms: float
 
 
-CORPORA = ("templates", "unseen")
+CORPORA = ("templates", "unseen", "heldout")
 """`templates`: generated from the parser's own templates (a regression floor); `unseen`:
-written from situations before the parser was built, frozen (tests/language/unseen.yaml)."""
+written from situations before the parser was built, frozen (tests/language/unseen.yaml);
+`heldout`: written the same way once the parser stood, frozen (tests/language/heldout.yaml):
+its even entries were tuned on, its odd ones never (`heldout_half`)."""
 
 
 def corpus_path(name: str) -> Path:
     """Where a corpus lives: the package's data, or the checkout's frozen test set."""
     if name == "templates":
         return Path(str(resources.files("marcer.bench").joinpath("data/language_corpus.yaml")))
-    if name == "unseen":
-        return examples_dir().parent / "tests" / "language" / "unseen.yaml"
+    if name in ("unseen", "heldout"):
+        return examples_dir().parent / "tests" / "language" / f"{name}.yaml"
     raise ValueError(f"unknown language corpus {name!r} (known: {', '.join(CORPORA)})")
 
 
 def load_corpus(name: str = "templates") -> list[Entry]:
-    """A corpus's entries: `templates` (shipped with the package) or `unseen`."""
+    """A corpus's entries: `templates` (shipped with the package), `unseen` or `heldout`."""
     text = corpus_path(name).read_text()
     return [Entry(e["category"], e["scene"], e["text"], e["expect"], tuple(e.get("before", ())))
             for e in yaml.safe_load(text)]
+
+
+def heldout_half(entries: list[Entry], tuned: bool) -> list[Entry]:
+    """The held-out corpus's half that was tuned on (its even entries) or never (its odd)."""
+    return [e for i, e in enumerate(entries) if (i % 2 == 0) == tuned]
 
 
 def _literals(lits: list[list[str]]) -> set[tuple[str, ...]]:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from marcer.errors import ErrorCode, Failure, default_what, sentence
 from marcer.language.admin import parse_admin
+from marcer.language.corrections import other_object_words, with_object
 from marcer.language.failures import ParseError
 from marcer.language.intents import (
     ApprovalIntent,
@@ -74,6 +75,8 @@ class Interpreter:
         """Stage (a)-(c) generation: the grammar's rules by default; with the LLM backend,
         every command that is not an answer, a rule edit, a stop or a question."""
         self.pending: _Pending | None = None
+        self.last_goal: GoalIntent | None = None
+        """The last goal understood, for a follow-up that names another object."""
         self.draft_pending = False
         """Set by the approval session while a draft waits for yes / no / feedback."""
 
@@ -104,6 +107,7 @@ class Interpreter:
             return self._error(out, exc, text, raw)
         if isinstance(out.intent, GoalIntent):
             self._remember_goal(out.intent)
+            self.last_goal = out.intent
         return out
 
     def interpret_approval(self, utterance: str) -> Interpretation:
@@ -131,7 +135,32 @@ class Interpreter:
             found = self.rule_parser(text, raw, self.graph, resolver)
             if found is not None:
                 return found
-        return CommandParser(resolver).parse(text)
+        parser = CommandParser(resolver)
+        try:
+            return parser.parse(text)
+        except ParseError as exc:
+            corrected = self._correction(text, parser) \
+                if exc.code is ErrorCode.NOT_UNDERSTOOD else None
+            if corrected is None:
+                raise
+            return corrected
+
+    def _correction(self, text: str, parser: CommandParser) -> GoalIntent | None:
+        """A noun phrase that takes back the last goal's object ("actually, the other one",
+        "no, the blue one"): the same goal for that object. A bare "the blue one" is not one:
+        a misheard command must not redo the last."""
+        words = other_object_words(text)
+        taken_back = words != text or re.search(r"\bother\b", words) is not None
+        if self.last_goal is None or not taken_back or not words or \
+                starts_command(words.split()) or len(words.split()) > 6 or \
+                words.split()[0] in _NEW_SENTENCE:
+            return None
+        try:
+            name = parser.one(words)
+        except ParseError:
+            return None
+        log.info("%r takes back %s for %s", text, self.last_goal.to_json(), name)
+        return with_object(self.last_goal, name)
 
     def _approval(self, text: str, raw: str) -> ApprovalIntent:
         text = re.sub(r"^(?:oh |well |um |uh |hmm |okay so |so )+", "", text)

@@ -25,6 +25,10 @@ SYNONYMS: list[tuple[str, Any]] = [
     (r"\bpick (.+?) up\b", r"pick up \1"),
     (r"\bcolou?red\b", ""), (r"\bcolou?r\b", ""),
     (r"\bgrey\b", "gray"),
+    # "grab whatever is next to the box", "take whatever's in zone 2": any object there
+    (r"\bwhatever (?:is|happens to be|there is|you find|you see)\b", "anything"),
+    (r"\bwhatever\b(?= (?:on|in|next to|beside|near|by|under|left of|right of)\b)",
+     "anything"),
     (r"\b(zone|rule|block|number|position) (one|two|three|four|five|six|seven|eight|nine|ten)\b",
      lambda m: f"{m.group(1)} {NUMBER_WORDS[m.group(2)]}"),
     (r"\b(?:zone|rule) number (\d)", lambda m: m.group(0).replace(" number", "")),
@@ -35,7 +39,8 @@ FILLERS = ("please", "kindly", "um", "uh", "er", "erm", "hmm", "okay", "ok", "al
            "all right", "right now", "just", "robot", "for me", "thanks", "thank you", "cheers",
            "if you could", "if you can", "if possible", "if you would", "quickly", "carefully",
            "gently", "real quick", "when you get a chance", "right away", "straight away",
-           "at once", "actually", "yo", "oh", "for us")
+           "at once", "actually", "yo", "oh", "for us", "no rush", "no hurry", "take your time",
+           "whenever you can")
 # Requests wrapped around a command, dropped where a clause starts ("could you", "i want you
 # to"): elsewhere the same words mean something ("what can you see").
 LEAD_FILLERS = ("could you", "can you", "would you", "will you", "would you mind",

@@ -12,9 +12,17 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from marcer.actions import HOLDING_CONTAINER, HOLDING_SPONGE, Action, Precondition
+from marcer.actions import Action, Precondition
 from marcer.errors import ErrorCode
-from marcer.language.clauses import OPENERS, combine, split_clauses
+from marcer.language.clauses import (
+    OPENERS,
+    PICK_TOO,
+    combine,
+    moves_it,
+    put_what_was_taken,
+    split_clauses,
+)
+from marcer.language.corrections import new_destination
 from marcer.language.failures import ParseError
 from marcer.language.intents import ActionsIntent, GoalIntent, Intent, StopIntent
 from marcer.language.lexicon import COLORS
@@ -22,11 +30,8 @@ from marcer.language.patterns import (
     COPULA,
     DECLARE_LEAD,
     DECLARE_MODAL,
-    FILL,
     GERUNDS,
     GIVE_WIPE,
-    POUR,
-    POUR_OBJECT,
     READY,
     STOP,
     TOWER_HEAD,
@@ -37,28 +42,22 @@ from marcer.language.patterns import (
 from marcer.language.phrases import (
     has_relation,
     head,
-    list_items,
+    listed,
     plain,
     plural,
+    several,
     source_as_relation,
     split_source,
     with_relation,
 )
+from marcer.language.pour_wipe import pour, wipe
 from marcer.language.queries import parse_query
 from marcer.language.reference import Phrase, ReferenceError_, Resolver, parse_phrase
 from marcer.language.towers import tower, tower_sentence
 from marcer.language.verbs import PARTICLES, Frame, starts_command, verb_at
 from marcer.planning.goals import Goal, Literal
-from marcer.scene.spec import CONTAINER_KINDS
 
-_PICK_TOO = frozenset({"take", "get", "bring", "fetch", "lift", "carry", "grab"})
-"""Placement verbs that mean a pick when no destination fits ("take the one on top")."""
 _PLACE_PREPS = ("on", "in", "to", "at", "towards", "toward")
-
-
-def _listed(text: str) -> list[str]:
-    """The objects a list names ("the red, the green and the blue block"), one text each."""
-    return list_items(re.split(r",? and |, ", text))
 
 
 @dataclass
@@ -99,11 +98,14 @@ class CommandParser:
                 re.search(r"\b(?:it|that|this|them)\b", m.group("rest")):
             self.one(m.group("np"))  # "the juice box, pop that on the tray": "that" is it
             t = m.group("rest")
-        steps = [self._clause(c) for c in split_clauses(t)]
+        clauses = put_what_was_taken(split_clauses(new_destination(t)))
+        steps = [self._clause(c, moved_next=moves_it(clauses[i + 1:i + 2]))
+                 for i, c in enumerate(clauses)]
         return combine(steps)
 
     # -- clauses ------------------------------------------------------------------------------
-    def _clause(self, clause: str) -> GoalIntent | ActionsIntent:
+    def _clause(self, clause: str, moved_next: bool = False) -> GoalIntent | ActionsIntent:
+        """One clause's intent; moved_next: the next clause puts "it" somewhere."""
         c = OPENERS.sub("", clause.strip(" ,")).strip(" ,")
         c = re.sub(r" (?:instead|too|as well|again|please|for now|right now|now)$", "", c)
         words = c.split()
@@ -120,22 +122,22 @@ class CommandParser:
         if m is not None:
             if "rest" in m.groupdict():
                 return self._frame(f"{m.group('rest')} with {m.group('tool')}")
-            return self._wipe(m.group("surface"), m.group("tool"))
+            return wipe(self, m.group("surface"), m.group("tool"))
         found = verb_at(words)
         # "make sure the box is on the shelf", "get the mug onto the tray": a verb that
         # also starts a declarative
         declared = self._declarative(c) if found is None or found[0].words in ("get", "make") \
-            else None
+            and not moved_next else None
         if declared is not None:
             return declared
         if found is not None:
-            return self._frame(c)
+            return self._frame(c, moved_next)
         relations = self._relations(c)
         if relations is not None:
             return relations
         raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
 
-    def _frame(self, c: str) -> GoalIntent | ActionsIntent:
+    def _frame(self, c: str, moved_next: bool = False) -> GoalIntent | ActionsIntent:
         words = c.split()
         found = verb_at(words)
         assert found is not None
@@ -158,22 +160,27 @@ class CommandParser:
                 raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
             return tower(self, m.group("list"))
         if frame is Frame.POUR:
-            return self._pour(rest, fill=verb.words.startswith(("fill", "top")))
+            return pour(self, rest, fill=verb.words.startswith(("fill", "top")))
         if frame is Frame.WIPE:
             m = WIPE.match(rest)
             if m is None:
                 raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
-            return self._wipe(m.group("surface"), m.group("tool"))
+            return wipe(self, m.group("surface"), m.group("tool"))
         if frame is Frame.CLEAR:
             return self._clear(rest)
         if frame is Frame.UNSTACK:
             return self._unstack(rest)
-        return self._move(verb.words, frame, rest, c)
+        return self._move(verb.words, frame, rest, c, moved_next)
 
-    def _move(self, verb: str, frame: Frame, rest: str, c: str) -> GoalIntent:
+    def _move(self, verb: str, frame: Frame, rest: str, c: str,
+              moved_next: bool = False) -> GoalIntent:
         """Placement, pick and put-down frames: where the object goes decides which."""
         if not rest:
             raise ParseError(ErrorCode.NOT_UNDERSTOOD, c)
+        if moved_next and verb in PICK_TOO:
+            # "take the lemon on the tray and put it on the counter": the next clause says
+            # where it goes, so "on the tray" says which lemon
+            return self._pick(rest, prefer_whole=True)
         if frame is Frame.PUT_DOWN or (frame is Frame.PLACE and re.search(r" down$", rest)):
             return self._put_down(rest)
         if split_source(rest) is not None and re.search(r" off(?: of)? ", f" {rest} ") and \
@@ -187,7 +194,7 @@ class CommandParser:
         try:
             return self._pick(rest, prefer_whole=False)
         except ParseError:
-            if verb not in _PICK_TOO:
+            if verb not in PICK_TOO:
                 raise
             try:
                 return self._holding(rest)
@@ -220,6 +227,8 @@ class CommandParser:
 
     def _holding(self, rest: str) -> GoalIntent:
         words = source_as_relation(rest, self.r)
+        if several(words):
+            raise ParseError(ErrorCode.ONE_AT_A_TIME, words, words=words)
         return GoalIntent(Goal((Literal("holding", (self.one(words),)),)))
 
     def _put_down(self, rest: str) -> GoalIntent:
@@ -230,7 +239,7 @@ class CommandParser:
         held = self.g.held()
         obj = held if words in ("it", "that", "this", "that one", "this one") and held else \
             self.one(words)
-        return GoalIntent(Goal((Literal("on", (obj, self._main_table())),)))
+        return GoalIntent(Goal((Literal("on", (obj, self.main_table())),)))
 
     def _unstack(self, rest: str) -> GoalIntent:
         split = split_source(rest)
@@ -253,7 +262,7 @@ class CommandParser:
         return GoalIntent(Goal((Literal("on", (obj, below), negated=True),)))
 
     def _clear(self, rest: str) -> GoalIntent:
-        rest = re.sub(r"^(?:off |out |away |up )", "", rest)
+        rest = re.sub(r"^(?:off |out |away |up )| (?:off|out|away|up)$", "", rest)
         split = split_source(rest)
         if split is not None:
             return self._unstack(rest)
@@ -265,60 +274,6 @@ class CommandParser:
             lits = [Literal(self._pred(place, "on"), (o, place), negated=True) for o in objs]
             return GoalIntent(Goal(tuple(lits) or (Literal("handempty"),)))
         return GoalIntent(Goal((Literal("clear", (self.one(rest),)),)))
-
-    def _pour(self, rest: str, fill: bool) -> ActionsIntent:
-        if fill:
-            m = FILL.match(rest)
-            src_text, dst = (m.group("src") or "" if m else ""), (m.group("dst") if m else rest)
-        else:
-            mo = POUR_OBJECT.match(rest)
-            m = None if mo is not None and self._names_object(
-                re.sub(r"^(?:some of |some |a little of |a bit of )", "", mo.group("src"))) \
-                else POUR.match(rest)
-            if m is not None:
-                src_text, dst = (m.group("src") or m.group("src2") or ""), m.group("dst")
-                if not src_text and self.r.places(dst) == [] and not self._names_object(dst):
-                    m = None
-            if m is None:
-                m = POUR_OBJECT.match(rest)
-                if m is None:
-                    raise ParseError(ErrorCode.NOT_UNDERSTOOD, rest)
-                src_text, dst = m.group("src"), m.group("dst")
-                src_text = re.sub(r"^(?:some of |some |a little of |a bit of )", "", src_text)
-        src_text = re.sub(r"^(?:the )?(?:water|liquid|juice|milk) (?:from|in|out of) ", "",
-                          src_text.strip())
-        target = self.one(dst, kinds=CONTAINER_KINDS)  # first: "pour the juice into it"
-        source = self.held_for(src_text, HOLDING_CONTAINER) if src_text else self._liquid()
-        if source == target:
-            raise ParseError(ErrorCode.SAME_OBJECT, source)
-        home = self.g.support_of(source) or self._main_table()
-        return ActionsIntent((Action("pick", source), Action("pour", target),
-                              Action("place", home)))
-
-    def _names_object(self, text: str) -> bool:
-        """Whether the words name an object (asked without changing what "it" means)."""
-        try:
-            return bool(self.r.candidates(self._phrase(text)))
-        except ReferenceError_:
-            return False
-
-    def _liquid(self) -> str:
-        full = [o.name for o in self.g.spec.objects if o.contains and o.name in self.g.objects()]
-        if len(full) != 1:
-            raise ParseError(ErrorCode.AMBIGUOUS_REFERENCE if full else ErrorCode.UNKNOWN_OBJECT,
-                             "container", full)
-        return full[0]
-
-    def _wipe(self, surface_text: str, tool_text: str | None) -> ActionsIntent:
-        surface_text = re.sub(r" (?:down|off|up|clean)$", "", surface_text.strip())
-        if tool_text and tool_text.strip() in ("it", "that"):
-            tool_text = None
-        surface = self.place(surface_text)
-        if surface is None:
-            raise ParseError(ErrorCode.UNKNOWN_PLACE, surface_text)
-        tool = self.held_for(tool_text or "the sponge", HOLDING_SPONGE)
-        actions = [] if self.g.held() == tool else [Action("pick", tool)]
-        return ActionsIntent((*actions, Action("wipe", surface)))
 
     # -- relations ------------------------------------------------------------------------------
     def _declarative(self, c: str) -> GoalIntent | None:
@@ -431,7 +386,7 @@ class CommandParser:
 
     def _many(self, text: str) -> list[str]:
         text = re.sub(r"^(?:both|all|each) of ", "all ", text.strip())
-        parts = _listed(text)
+        parts = listed(text)
         if len(parts) > 1:
             names: list[str] = []
             kind = None
@@ -462,7 +417,7 @@ class CommandParser:
     def _list_of_objects(self, rest: str) -> bool:
         if any(f" {p} " in f" {rest} " for p in _PLACE_PREPS):
             return False
-        return len(_listed(rest)) >= 2
+        return len(listed(rest)) >= 2
 
     def _target(self, text: str, inherit: str | None) -> Target:
         text = re.sub(r" (?:instead|too|as well|again|please|for now)$", "", text.strip())
@@ -490,7 +445,8 @@ class CommandParser:
                 raise ParseError(ErrorCode.UNKNOWN_PLACE, text) from None
             raise ParseError(exc.code, exc.what, exc.candidates, words=text) from None
 
-    def _main_table(self) -> str:
+    def main_table(self) -> str:
+        """The largest table: where "put it down" puts things."""
         tables = sorted((r for r in self.g.regions.values() if r.kind == "table"),
                         key=lambda r: -r.size[0] * r.size[1])
         if not tables:

@@ -11,7 +11,8 @@ DECLARE_LEAD = re.compile(
     r"(?:to (?:have|get|see|put|make|place|move)|that|for|having|getting)|make sure(?: that)?|"
     r"ensure(?: that)?|see to it that|check that|it would be (?:nice|great|good|lovely|"
     r"ideal|cool) (?:if|to have|to see)|i would be happy if|let us have|have|let|"
-    r"can we have|can we get|could we have|could we get|i would like it if)\s+(?P<rest>.+)$")
+    r"can we have|can we get|could we have|could we get|i would like it if|"
+    r"what (?:i|we) (?:want|need|would like) is(?: for| to have| to see)?)\s+(?P<rest>.+)$")
 DECLARE_MODAL = re.compile(
     r"^(?P<a>.+?) (?:should|must|needs to|need to|has to|have to|ought to|is to|are to|"
     r"is supposed to|are supposed to|can|could|will|would|goes|go|belongs|belong|lives|live)"

@@ -65,6 +65,18 @@ def plural(text: str) -> bool:
                for w in words) or any(w.endswith("es") and w[:-2] in ("box",) for w in words)
 
 
+def several(text: str) -> bool:
+    """Whether the words name more than one object ("the mug and the bowl", "both fruits"),
+    not any one of them ("anything next to the box")."""
+    return len(listed(text)) > 1 or plural(text) and \
+        re.search(r"\b(?:anything|something)\b", text) is None
+
+
+def listed(text: str) -> list[str]:
+    """The objects a list names ("the red, the green and the blue block"), one text each."""
+    return list_items(re.split(r",? and |, ", text))
+
+
 def list_items(parts: list[str]) -> list[str]:
     """The items of a list already cut at its "and"s and commas, each cut again where a
     reference runs into the next ("the red block the green block and the blue block", "red

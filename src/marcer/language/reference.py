@@ -271,6 +271,8 @@ class Resolver:
         if phrase.relation is not None:
             found = self._related(found, *phrase.relation)
         for ext in phrase.extremes:
+            if phrase.ordinal and ext in ("leftmost", "rightmost"):
+                continue  # "the second block from the left": the ordinal counts from there
             found = self._extreme(found, ext)
         return found
 

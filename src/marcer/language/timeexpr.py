@@ -84,12 +84,21 @@ _PASSED: tuple[_Phrase, ...] = tuple((aux, *verb) for aux in ("have", "has")
 # What may follow "wait D" before the next clause, so the caller can drop it with the wait.
 _THEN: tuple[_Phrase, ...] = tuple(c + a + n for c in ((), (",",)) for a in ((), ("and",))
                                   for n in ((), ("then",)))
+ABOUT = ("about", "around", "like", "roughly", "approximately", "maybe", "say")
+"""What may stand between a time word and its amount: "in like forty seconds"."""
+
+
+def _about(*leads: _Phrase) -> tuple[_Phrase, ...]:
+    return tuple(lead + a for lead in leads for a in ((), *((w,) for w in ABOUT)))
+
+
 _DELAYS: _Frames = (
-    ((("in",),), ((), ("time",), ("from", "now"))),
-    ((("after",),), ((), *_PASSED)),
+    (_about(("in",)), ((), ("time",), ("from", "now"))),
+    (_about(("after",)), ((), *_PASSED)),
     ((("once",), ("when",)), _PASSED),
     (((),), (("from", "now"), ("later",))),
-    ((("wait",), ("wait", "for")), _THEN),
+    (_about(("wait",), ("wait", "for"), ("give", "it"), ("give", "me"), ("give", "us"),
+            ("give", "it", "another")), _THEN),
 )
 _PERIODS: _Frames = (((*_EVERY, ("once", "every"), ("once", "each")), ((),)),)
 _DWELLS: _Frames = (

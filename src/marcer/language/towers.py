@@ -19,7 +19,9 @@ if TYPE_CHECKING:
 def tower_sentence(parser: CommandParser, t: str) -> GoalIntent | None:
     """A whole sentence that builds a tower ("build a tower of red, green and blue")."""
     m = re.match(r"^(?:(?:i )?(?:want|would like|need) |(?:build|make|stack|construct|"
-                 r"create|assemble|put together|stack up|pile up) )(?:me |us )?(?:one |a |"
+                 r"create|assemble|put together|stack up|pile up) )(?:me |us )?"
+                 r"(?:(?:all |the )*(?:two |three |four |five )?(?:blocks |of them |them )?"
+                 r"(?:in|as|to make) )?(?:one |a |"
                  r"an )?(?:tall |big |little |small |single )?(?:tower|stack|pile|column)"
                  r"\b(?P<rest>.*)$", t)
     if m is None:
@@ -38,11 +40,13 @@ def tower(parser: CommandParser, listing: str) -> GoalIntent:
     parts: list[str] = []
     for part in list_items(re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text)):
         p = re.sub(r"^(?:the |then |and )", "", part)
+        # In a list said bottom first, "first" and "on that" only say the order.
+        p = re.sub(r" (?:first|to start|at first|on (?:top of )?(?:that|it)|above (?:that|it)|"
+                   r"next)$", "", p)
         if not p or p == "the":
             continue
-        m = re.fullmatch(r"(?P<x>.+?) (?P<role>at the bottom|as the base|as the bottom|"
-                         r"on the bottom|at the base|on top|at the top|as the top|"
-                         r"in the middle)", p)
+        m = re.fullmatch(r"(?P<x>.+?) (?P<role>(?:at|on|as) the (?:very )?(?:bottom|base)|"
+                         r"on top|(?:at|as) the (?:very )?top|in the middle)", p)
         if m is None:
             parts.append(p)
             continue

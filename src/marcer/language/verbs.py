@@ -49,7 +49,8 @@ class Verb:
 _PLACE = ("put", "place", "set", "move", "stack", "bring", "carry", "transfer", "shift", "pop",
           "stick", "plonk", "lay", "position", "relocate", "slide", "stand", "chuck", "toss",
           "throw", "take", "get", "leave", "return", "load", "park", "deposit",
-          "bring back", "put back", "move back", "place back", "set back")
+          "bring back", "put back", "move back", "place back", "set back", "shove", "push",
+          "drag", "nudge", "plop", "dump")
 _PICK = ("pick up", "pick", "grab", "grasp", "lift", "lift up", "hold", "fetch", "seize",
          "collect", "take hold of", "get hold of", "grab hold of", "hand me", "bring me",
          "get me", "pass me", "give me", "snatch", "raise")

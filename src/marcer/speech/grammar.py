@@ -24,7 +24,7 @@ from marcer.language.lexicon import (
     ORDINALS,
     SIZE_WORDS,
 )
-from marcer.language.timeexpr import parse_clock, parse_duration, scan, vocabulary
+from marcer.language.timeexpr import ABOUT, parse_clock, parse_duration, scan, vocabulary
 from marcer.language.verbs import DESTINATION_WORDS, PARTICLES, VERBS, Frame
 from marcer.scene.graph import SceneGraph
 
@@ -162,9 +162,11 @@ NOT_SAID = frozenset({"sec", "secs", "min", "mins", "hr", "hrs", "oclock", "mon"
 """Time words people type but do not say ("9 a m" and "o clock" are said "am", "o'clock")."""
 _TIMES_OF_DAY = ("am", "pm", "in the morning", "in the afternoon", "in the evening", "at night")
 # Frames around a duration D; only those that `timeexpr` reads as the kind named are kept.
-_DELAY_FRAMES = ("(in | after) D [time | from now | (has | have) (passed | gone by | elapsed)]",
-                 "D (from now | later)")
-_WAIT_FRAMES = ("wait [for] D [and] [then]",)
+_ABOUT = "[" + " | ".join(ABOUT) + "]"
+_DELAY_FRAMES = (f"(in | after) {_ABOUT} D [time | from now | (has | have) (passed | gone by | "
+                 "elapsed)]", "D (from now | later)")
+_WAIT_FRAMES = (f"wait [for] {_ABOUT} D [and] [then]",
+                f"give (it | me | us) [another] {_ABOUT} D [and] [then]")
 _PERIOD_FRAMES = ("(every | each | once every | once each) (U | other U | D)", "hourly", "daily")
 _DWELL_FRAMES = ("for [more than | longer than | over | at least] D [or more | or longer]",)
 

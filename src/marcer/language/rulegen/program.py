@@ -25,10 +25,12 @@ LOOP_VAR = "obj"
 
 
 _MOVE_ALL = re.compile(r"^(?:put|move|bring|take|stack|carry|clear out|clear|shift|get|"
-                       r"transfer|set) (?P<what>anything|everything|something|whatever|"
+                       r"transfer|set|grab|pick up|collect|fetch) "
+                       r"(?P<what>anything|everything|something|whatever|"
                        r"all(?: of)?(?: the)?(?: [a-z]+)?|any [a-z]+|every [a-z]+|the [a-z]+s)"
                        r"(?: that is| that's| which is| is| are| that are|)? (?:in|on|from|off) "
-                       r"(?P<src>.+?) (?:on|in|to) (?P<dst>.+)$")
+                       r"(?P<src>.+?)(?:,? and (?:then )?(?:put|place|move|set|bring|stack|drop|"
+                       r"shift|leave) (?:it|them)(?: all)?)? (?:on|in|to) (?P<dst>.+)$")
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ import re
 from dataclasses import dataclass
 
 from marcer.language.lexicon import KIND_WORDS
+from marcer.language.patterns import DECLARE_LEAD
 from marcer.language.reference import Resolver, parse_phrase
 from marcer.language.timeexpr import TimeSpan, scan
 from marcer.language.verbs import starts_command
@@ -20,7 +21,8 @@ from marcer.rules.model import NoTrigger, TimeTrigger, Trigger, ZoneTimeTrigger,
 from marcer.scene.graph import SceneGraph
 
 _MARKERS = ("as soon as", "each time", "every time", "any time", "the moment", "the minute",
-            "the second", "whenever", "anytime", "when", "if", "once", "in case", "after")
+            "the second", "whenever", "anytime", "when", "if", "once", "in case", "after",
+            "should")
 _WHO = (r"(?:i|you|someone|somebody|anyone|anybody|a person|people|we|they|he|she|the user|"
         r"a user)")
 _PUT = (r"(?:put|puts|place|places|drop|drops|leave|leaves|set|sets|move|moves|bring|brings|"
@@ -122,8 +124,11 @@ class TriggerClassifier:
                 continue
             body = i + len(marker.split())
             rest = " ".join(toks[body:])
-            if marker == "after" and not re.match(rf"^{_WHO} ", rest):
+            if marker == "after" and not re.match(
+                    rf"^(?:{_WHO} |.+? (?:has|have) (?:been|sat|stayed|remained|rested) )", rest):
                 continue  # "after 2 minutes" is a delay; "after I put ..." a zone trigger
+            if marker == "should" and i > 0:
+                continue  # only "should the lemon ever ..., ..." opens a condition
             if re.match(r"^(?:you are|you have|that is|it is|you|this is|i am) (?:done|"
                         r"finished|through|ready)\b", rest):
                 continue  # "when you are done with that, ...": a sequence, not a trigger
@@ -137,7 +142,7 @@ class TriggerClassifier:
         before = toks[:i]
         ends = [k for k in range(body + 1, len(toks) + 1)
                 if k == len(toks) or toks[k] == "," or toks[k] == "then"
-                or starts_command(toks[k:])]
+                or starts_command(toks[k:]) or DECLARE_LEAD.match(" ".join(toks[k:]))]
         for k in ends:
             clause = [t for t in toks[body:k] if t != ","]
             after = toks[k:]
