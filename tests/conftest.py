@@ -16,11 +16,10 @@ SCENES = EXAMPLES / "scenes"
 SCENARIOS = EXAMPLES / "scenarios"
 
 SERIAL = ("tests/ui/", "tests/ros/", "tests/speech/", "tests/language/test_llm",
-          "tests/reliability/", "tests/manipulation/test_kitchen.py",
-          "tests/bench/test_ros_suite.py", "tests/bench/test_soak.py")
+          "tests/reliability/", "tests/bench/test_ros_suite.py", "tests/bench/test_soak.py")
 """Tests that race the wall clock (a browser, real-time audio, ROS nodes, a language model
-server, OMPL's one-second limit on the kitchen's tight spots, process kills): `make test`
-runs them alone, after the rest has run in two processes (pytest-xdist)."""
+server, process kills): `make test` runs them alone, after the rest has run in two processes
+(pytest-xdist). The kitchen's tight spots no longer do: OMPL's budget is counted, not timed."""
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:

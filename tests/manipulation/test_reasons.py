@@ -162,8 +162,8 @@ def test_no_path_found_spends_the_budget_and_is_a_motion_planning_failure(
         caplog: pytest.LogCaptureFixture) -> None:
     world, _ = rig
     # The arm starts on the far side of the post: every pre-grasp needs RRTConnect, which is
-    # given no time at all, so each free move fails as a search that found no path.
-    starved = Manipulator(post_scene, timeout_s=0.0)
+    # given no budget at all, so each free move fails as a search that found no path.
+    starved = Manipulator(post_scene, iterations=0)
     try:
         start = _ik(starved, (0.45, -0.32, 0.2))
         moves0 = len(starved.motion.stats.free_move_rrt)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from marcer.errors import ErrorCode, Failure
 from marcer.execution import ExecStatus
 from marcer.manipulation.executor import ExecReport, execute
-from marcer.manipulation.motion import MotionPlanner
+from marcer.manipulation.motion import RRT_ITERATIONS, WALL_CAP_S, MotionPlanner
 from marcer.manipulation.scene import PlanningScene
 from marcer.manipulation.solution import Solution
 from marcer.manipulation.tasks.base import TaskContext, TaskFactory, TaskRequest, TaskState
@@ -53,10 +53,11 @@ class Manipulator:
     """Plans manipulation tasks on a planning copy of the scene; never touches the sim."""
 
     def __init__(self, spec: SceneSpec, layout: Layout | None = None, *, seed: int = 0,
-                 timeout_s: float = 1.0):
+                 timeout_s: float = WALL_CAP_S, iterations: int = RRT_ITERATIONS):
         self.scene = PlanningScene(spec, layout)
         self.layout = self.scene.layout
-        self.motion = MotionPlanner(self.scene, timeout_s=timeout_s, seed=seed)
+        self.motion = MotionPlanner(self.scene, timeout_s=timeout_s, seed=seed,
+                                    iterations=iterations)
         self.memory = TaskState()
 
     def plan(self, request: TaskRequest, state: WorldState, q: list[float],

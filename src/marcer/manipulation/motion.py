@@ -7,6 +7,7 @@ resolution of 0.005 and a 5 mm margin, and a dense re-check of every accepted pa
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from collections.abc import Callable
@@ -30,9 +31,36 @@ MAX_CARTESIAN_JUMP_RAD = 0.2
 _LIMIT_PAD_RAD = 0.01
 UPRIGHT_TOL_DEG = 30.0
 """How far a held upright object may tilt during a free move."""
-CARRY_SIMPLIFY_S = 0.5
-"""OMPL's whole path simplification may take this long on a move that carries an object."""
+RRT_ITERATIONS = 5000
+"""RRTConnect's budget per try, counted in its termination checks (one per extension, about
+5000 a second on the 2-core machine in the kitchen) rather than in seconds, so that a query
+plans the same path, or fails the same way, however loaded the machine is."""
+CARRY_SIMPLIFY_ITERATIONS = 400
+"""The budget of OMPL's whole path simplification on a move that carries an object (it
+finished by itself within 24-94 checks in the examples, about 0.1-0.3 s)."""
+WALL_CAP_S = 10.0
+"""A try stops after this long whatever its budget: only a stalled machine gets there."""
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
+log = logging.getLogger("marcer.manipulation")
+
+
+def budget(checks: int, cap_s: float) -> ob.PlannerTerminationCondition:
+    """OMPL's termination condition: true after `checks` checks, or after cap_s seconds."""
+    t0 = time.perf_counter()
+    spent = 0
+
+    def done() -> bool:
+        nonlocal spent
+        spent += 1
+        if spent > checks:
+            return True
+        if time.perf_counter() - t0 > cap_s:
+            log.warning("OMPL stopped at its wall-clock cap (%.1f s) after %d of %d checks: "
+                        "this search depended on the machine's speed", cap_s, spent, checks)
+            return True
+        return False
+
+    return ob.PlannerTerminationCondition(done)
 
 
 def reseed_ompl(seed: int) -> None:
@@ -89,7 +117,8 @@ class Limits:
 class MotionPlanner:
     """IK, Cartesian moves and OMPL connections for one planning scene."""
 
-    def __init__(self, scene: PlanningScene, timeout_s: float = 1.0, seed: int = 0):
+    def __init__(self, scene: PlanningScene, timeout_s: float = WALL_CAP_S, seed: int = 0,
+                 iterations: int = RRT_ITERATIONS):
         self.scene = scene
         self.seed = seed
         """Each RRTConnect try k is seeded with seed + k: the same query plans the same path."""
@@ -98,6 +127,8 @@ class MotionPlanner:
                              tuple(hi - _LIMIT_PAD_RAD for hi in model.upper_limits))
         self.home = list(model.home)
         self.timeout_s = timeout_s
+        """The wall-clock cap of one RRTConnect try (its budget is `iterations`)."""
+        self.iterations = iterations
         self.stats = MotionStats()
         self.ik_seeds = [list(q) for q in model.ik_seeds]
         self.n_arm = len(model.arm_joints)
@@ -240,7 +271,7 @@ class MotionPlanner:
                 if path is not None and self.dense_ok(path, margin):
                     return answer(densify(path, WAYPOINT_STEP_RAD), detail="RRTConnect")
             return answer(kind=FailureKind.NO_PATH,
-                          detail=f"RRTConnect, {attempts} tries of {self.timeout_s:g} s")
+                          detail=f"RRTConnect, {attempts} tries of {self.iterations} checks")
         finally:
             self.scene.upright_cos = None
             self.stats.free_move_seconds.append(time.perf_counter() - t0)
@@ -282,13 +313,14 @@ class MotionPlanner:
             start[i], goal[i] = q_start[i], q_goal[i]
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
-        if not ss.solve(self.timeout_s) or not ss.haveExactSolutionPath():
+        if not ss.solve(budget(self.iterations, self.timeout_s)) or \
+                not ss.haveExactSolutionPath():
             return None
         if self.scene.attached is not None:
-            # Carrying: the whole simplification (up to CARRY_SIMPLIFY_S). A bent carry path
+            # Carrying: the whole simplification (CARRY_SIMPLIFY_ITERATIONS). A bent carry path
             # turns the wrist back and forth and the object slips round in the fingers until
             # they cannot open at the release (the kitchen's mustard, timed_rules).
-            ss.simplifySolution(CARRY_SIMPLIFY_S)
+            ss.simplifySolution(budget(CARRY_SIMPLIFY_ITERATIONS, self.timeout_s))
             path = ss.getSolutionPath()
         else:
             # A bounded simplification: SimpleSetup.simplifySolution runs its whole pipeline
