@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import time
 from collections.abc import Iterator
 
 import pytest
@@ -11,6 +12,7 @@ import pytest
 from marcer.errors import ErrorCode, Failure, sentence
 from marcer.manipulation import FailureKind, Manipulator, Reason, TaskFailure, TaskRequest
 from marcer.manipulation.geometry import top_down
+from marcer.manipulation.motion import budget
 from marcer.manipulation.reasons import worst
 from marcer.manipulation.stages import ConnectBudget
 from marcer.scene.spec import SceneSpec
@@ -216,6 +218,22 @@ def test_the_same_free_move_plans_the_same_path_whatever_was_planned_before(
     assert other.failure is None
     again = manip.motion.connect(left, right)
     assert again.path == first.path
+
+
+def test_the_search_budget_counts_checks_not_seconds(caplog: pytest.LogCaptureFixture) -> None:
+    # A slow machine gets the same number of checks: OMPL's solve(1.0) gave it fewer.
+    slow = budget(3, cap_s=10.0)
+    answers = []
+    for _ in range(5):
+        time.sleep(0.02)
+        answers.append(slow.eval())
+    assert answers == [False, False, False, True, True]
+    # Only a stalled machine meets the wall-clock cap, and the log says the search was cut.
+    stalled = budget(10**9, cap_s=0.01)
+    time.sleep(0.02)
+    with caplog.at_level(logging.WARNING, logger="marcer.manipulation"):
+        assert stalled.eval()
+    assert "wall-clock cap" in caplog.text
 
 
 def test_an_object_seen_only_by_the_cameras_is_refused_not_planned_for(
