@@ -220,3 +220,16 @@ def test_a_pick_of_several_objects_says_the_hand_holds_one(scene: str, text: str
 def test_several_taken_then_put_are_one_placement(text: str,
                                                   literals: set[tuple[str, ...]]) -> None:
     assert _goal(_json("breakfast", text)) == literals
+
+
+def test_a_relative_clause_is_no_split_point_of_a_placement() -> None:
+    # "the block that is | on the table" used to be tried as a placement of "the block that
+    # is", whose question listed every block; the clause now stays with its noun.
+    out = _json("blocks", "pick up the block that is on the table")
+    assert set(out["intent"]["candidates"]) == {"red block", "yellow block"}
+    assert out["reply"].startswith("Which block that is on the table: ")
+    assert _goal(_json("blocks", "put the block which is on the yellow one on the table")) == \
+        {("on", "green block", "table")}
+    # Nothing stands on the blue block: the reply quotes the words as they were said.
+    assert _json("blocks", "put the block that is on the blue block on the table")["reply"] == \
+        "I cannot see the block that is on the blue block."

@@ -415,5 +415,9 @@ def _ordinal(k: int) -> str:
 
 
 def _plain(phrase: Phrase) -> str:
-    words = [w for w in phrase.text.lower().split() if w not in DETERMINERS]
+    """The phrase as a reply quotes it: without its leading determiners, otherwise as said
+    ("block that is on the blue block", not "block is on blue block")."""
+    words = phrase.text.lower().split()
+    while words and words[0] in DETERMINERS:
+        words = words[1:]
     return " ".join(words) or "object"
