@@ -65,6 +65,30 @@ def test_quick_speech_suite_reports_every_metric(tmp_path):
             assert ("miss" in c) != c.get("exact", False)
             assert c.get("miss", "wake") in {"wake", "bare", "recogniser", "chooser", "parser"}
         assert sum(found["misses"].values()) == sum("miss" in c for c in commands)
+    # The report's choices made again (`--set replay`, no stream heard): with the same
+    # thresholds the same outcomes (within a command: the report keeps scores to 3 places);
+    # with a wake floor no wake phrase reaches, nothing is acted on.
+    again = SUITES["speech"](BenchOptions(quick=True, extra={"replay": str(report)}),
+                             Progress())
+    replayed = {r.params["noise"]: r.value for r in again if r.name == "exact_intent_rate"}
+    assert set(replayed) == set(exact)
+    assert all(abs(replayed[c] - exact[c]) <= 1 / 6 + 1e-9 for c in exact), (replayed, exact)
+    deaf = SUITES["speech"](BenchOptions(quick=True, extra={"replay": str(report),
+                                                            "wake_score": 0.0}), Progress())
+    assert {r.value for r in deaf if r.name in ("exact_intent_rate", "false_wakes_per_minute")} \
+        == {0}
+
+
+def test_a_replay_of_a_report_that_is_not_one_is_refused(tmp_path):
+    from marcer.bench.registry import BenchSettingError
+
+    bad = tmp_path / "old.json"
+    bad.write_text('{"settings": {}, "conditions": {"clean": {"commands": []}}}')
+    with pytest.raises(BenchSettingError, match="not a speech report of this version"):
+        SUITES["speech"](BenchOptions(quick=True, extra={"replay": str(bad)}), Progress())
+    with pytest.raises(BenchSettingError, match="cannot read it"):
+        SUITES["speech"](BenchOptions(quick=True, extra={"replay": str(tmp_path / "none")}),
+                         Progress())
 
 
 def test_a_threshold_set_for_the_benchmark_is_checked_by_its_speech_setting():

@@ -19,7 +19,8 @@ CTranslate2 Whisper folder (as `speech.whisper_model`), and the thresholds by th
 settings' names (wake_score=-8.0, strong_wake_score, repair_wake_score, reject_score,
 sure_score). `--report FILE` writes every command
 heard (n-best, choice, outcome, and which kind of miss it was) and every chatter sentence
-that woke the robot (n-best, choice, whether it answered) as JSON.
+that woke the robot (n-best, choice, whether it answered) as JSON; `--set replay=FILE` makes
+such a report's choices again with the thresholds given (`bench/speech_replay.py`).
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ import yaml
 from pydantic import ValidationError
 
 from marcer.bench.registry import BenchOptions, BenchSettingError, Metric, Progress, suite
+from marcer.bench.speech_replay import read_report, replay
 from marcer.bench.stats import percentile
 from marcer.config import SpeechSettings
 from marcer.language.corpus import Entry, load_corpus, matches
@@ -154,12 +156,18 @@ class Scenes:
         return interp
 
 
+def _corpus(corpus: str) -> list[Entry]:
+    return [Entry("dev", scene, text, {}) for scene, text in DEV] if corpus == "dev" \
+        else load_corpus(corpus)
+
+
+def _by_text(corpus: str) -> dict[tuple[str, str], Entry]:
+    """A corpus's entries by (scene, command as said in the stream: no wake word)."""
+    return {(e.scene, strip_wake_word(e.text)[0]): e for e in _corpus(corpus)}
+
+
 def _entries(opts: BenchOptions) -> list[Entry]:
-    corpus = str(opts.extra.get("corpus", "unseen"))
-    if corpus == "dev":
-        entries = [Entry("dev", scene, text, {}) for scene, text in DEV]
-    else:
-        entries = load_corpus(corpus)
+    entries = _corpus(str(opts.extra.get("corpus", "unseen")))
     n = int(opts.extra.get("commands", 10 if opts.quick else len(entries)))
     step = len(entries) / max(1, min(n, len(entries)))
     return [entries[int(i * step)] for i in range(min(n, len(entries)))]
@@ -352,9 +360,16 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
     options: dict[str, Any] = {"model_path": opts.extra["whisper_model"]} if opts.extra.get(
         "whisper_model") else {}
     confidence = Confidence.of(_speech_settings(opts))
+    report_in = read_report(str(opts.extra["replay"])) if opts.extra.get("replay") else None
     listener = Listener(scenes.graph("blocks"), backend, vad=str(opts.extra.get("vad",
                                                                               "silero")),
                         confidence=confidence, **options)
+    if report_in is not None:
+        corpus = str(report_in["settings"].get("corpus", "unseen"))
+        return replay(report_in, listener, _by_text(corpus), scenes,
+                      lambda text, said, entry: _exact(text, Placed(said, 0, 0, entry), entry,
+                                                       scenes),
+                      {"backend": backend, "corpus": corpus})
     report: dict[str, Any] = {"settings": {k: v for k, v in opts.extra.items()
                                            if k != "report"}, "conditions": {}}
     rows: list[Metric] = []
@@ -371,7 +386,8 @@ def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
                                                  "corpus": opts.extra.get("corpus", "unseen")})
             report["conditions"][condition] = {"misses": _miss_counts(tally.log),
                                                "commands": tally.log,
-                                               "chatter_woke": tally.chatter_log}
+                                               "chatter_woke": tally.chatter_log,
+                                               "chatter_s": round(tally.chatter_s, 2)}
             progress.advance()
     if opts.extra.get("report"):
         Path(str(opts.extra["report"])).write_text(json.dumps(report, indent=1) + "\n")
