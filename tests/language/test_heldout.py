@@ -1,6 +1,6 @@
-"""The parser on the second frozen set, `heldout` (written once the parser stood): its tuned
-half (even entries) is a floor, its never-tuned half says how the parser generalises, and
-each kind of sentence the tuned half showed the parser failing has a test of its own."""
+"""The parser on the frozen sets written once it stood (`heldout`, `heldout2`): their tuned
+halves (even entries) are floors, their never-tuned halves say how the parser generalises,
+and each kind of sentence a tuned half showed the parser failing has a test of its own."""
 
 from __future__ import annotations
 
@@ -12,21 +12,25 @@ from marcer.language.corpus import CorpusRunner, heldout_half, load_corpus
 from tests.language.test_unseen import _goal, _interp, _json
 
 
-def _wrong(tuned: bool) -> list[tuple[str, Any]]:
+def _wrong(corpus: str, tuned: bool) -> list[tuple[str, Any]]:
     runner = CorpusRunner()
-    half = heldout_half(load_corpus("heldout"), tuned=tuned)
+    half = heldout_half(load_corpus(corpus), tuned=tuned)
     assert len(half) == 100
     return [(e.text, o.got) for e in half if not (o := runner.run(e)).exact]
 
 
-def test_the_tuned_half_is_understood() -> None:
-    assert _wrong(tuned=True) == []
+# (corpus, tuned half's misses, never-tuned half's misses) when the tuning ended: floors.
+# heldout: 85 -> 100 tuned, 91 -> 93 never tuned; heldout2: 62 -> 92 tuned, 65 -> 68 never.
+FLOORS = [("heldout", 0, 7), ("heldout2", 8, 32)]
 
 
-def test_the_never_tuned_half_stays_as_well_understood() -> None:
-    # 91 of 100 when the tuning on the other half ended (and 91 before it): a floor.
-    wrong = _wrong(tuned=False)
-    assert len(wrong) <= 9, wrong
+@pytest.mark.parametrize(("corpus", "tuned_misses", "untuned_misses"), FLOORS)
+def test_the_held_out_sets_stay_as_well_understood(corpus: str, tuned_misses: int,
+                                                    untuned_misses: int) -> None:
+    tuned = _wrong(corpus, tuned=True)
+    assert len(tuned) <= tuned_misses, tuned
+    untuned = _wrong(corpus, tuned=False)
+    assert len(untuned) <= untuned_misses, [text for text, _ in untuned]
 
 
 GOALS = [
@@ -57,6 +61,28 @@ GOALS = [
      {("holding", "red block 2")}),
     ("blocks", ["put the red block on the table", "no, the blue one"],
      {("on", "blue block", "table")}),
+    # from heldout2's tuned half
+    ("blocks", ["could you remove the blue block from on top of the red block"],
+     {("not", "on", "blue block", "red block")}),
+    ("blocks", ["I need the top of the yellow block clear"], {("clear", "yellow block")}),
+    ("blocks", ["make a tower that goes, from top to bottom: yellow, red, blue"],
+     {("on", "red block", "blue block"), ("on", "yellow block", "red block")}),
+    ("twins", ["I'd like a four-block tower. red block 1 at the base, then the big green, "
+               "then the small green, and the yellow one on top"],
+     {("on", "big green block", "red block 1"), ("on", "small green block", "big green block"),
+      ("on", "yellow block", "small green block")}),
+    ("blocks", ["first put the green block on the table, next put the yellow block on top of "
+                "the blue one, and finally the red block on the yellow"],
+     {("on", "green block", "table"), ("on", "yellow block", "blue block"),
+      ("on", "red block", "yellow block")}),
+    ("blocks", ["blue block on the table first, then red on top of the green"],
+     {("on", "blue block", "table"), ("on", "red block", "green block")}),
+    ("kitchen", ["could you move any food you see over to the right table"],
+     {("on", o, "right table") for o in ("cheezit", "pringles", "mustard")}),
+    ("twins", ["the biggest block - stack the yellow one on it"],
+     {("on", "yellow block", "big green block")}),
+    ("kitchen", ["put the object furthest to the right in zone 2"], {("in", "glass", "zone 2")}),
+    ("breakfast", ["the cup closest to the robot, put it in zone 3"], {("in", "bowl", "zone 3")}),
 ]
 
 
@@ -95,6 +121,47 @@ RULES = [
      {"class": "time", "every_s": 1200}, [["pick", "it"], ["place", "bottom shelf"]]),
     ("kitchen", "every ten minutes grab anything in zone 2 and then put it on the top shelf",
      {"class": "time", "every_s": 600}, [["pick", "it"], ["place", "top shelf"]]),
+    # from heldout2's tuned half
+    ("kitchen", "the moment the pringles hit zone 1, shift them onto the right table",
+     {"class": "zone", "where": "zone 1", "what": "pringles"},
+     [["pick", "pringles"], ["place", "right table"]]),
+    ("kitchen", "new rule: whenever the glass turns up in zone 1, take it to the dish area",
+     {"class": "zone", "where": "zone 1", "what": "glass"},
+     [["pick", "glass"], ["place", "dish area"]]),
+    ("kitchen", "each and every time an object appears in zone 2, put it onto the top shelf",
+     {"class": "zone", "where": "zone 2", "what": None, "category": None},
+     [["pick", "it"], ["place", "top shelf"]]),
+    ("breakfast", "I want you to move fruit to the tray any time it shows up in zone 2",
+     {"class": "zone", "where": "zone 2", "what": None, "category": "fruit"},
+     [["pick", "it"], ["place", "tray"]]),
+    ("breakfast", "move cups to zone 1 whenever they land in zone 3",
+     {"class": "zone", "where": "zone 3", "what": None, "category": "cup"},
+     [["pick", "it"], ["place", "zone 1"]]),
+    ("kitchen", "once the cheezit has spent two whole minutes in zone 1, give a wave",
+     {"class": "zone_time", "where": "zone 1", "seconds": 120, "what": "cheezit"}, [["wave"]]),
+    ("blocks", "whenever the blue block has been sitting on the table half a minute, stack it "
+     "back on top of the red block",
+     {"class": "zone_time", "where": "table", "seconds": 30, "what": "blue block"},
+     [["pick", "blue block"], ["place", "red block"]]),
+    ("blocks", "set a timer for three minutes, and when it goes off put the blue block on the "
+     "yellow block", {"class": "time", "after_s": 180},
+     [["pick", "blue block"], ["place", "yellow block"]]),
+    ("kitchen", "hey fetch, let's wait six minutes, then move the pringles to zone 2",
+     {"class": "time", "after_s": 360}, [["pick", "pringles"], ["place", "zone 2"]]),
+    ("blocks", "in exactly 1 minute, take the green block and put it on the blue one",
+     {"class": "time", "after_s": 60}, [["pick", "green block"], ["place", "blue block"]]),
+    ("kitchen", "do a wave after a three second pause", {"class": "time", "after_s": 3},
+     [["wave"]]),
+    ("blocks", "repeat this every 10 minutes: put the blue block on the table",
+     {"class": "time", "every_s": 600}, [["pick", "blue block"], ["place", "table"]]),
+    ("breakfast", "periodically - every 25 minutes - put the bowl in zone 2",
+     {"class": "time", "every_s": 1500}, [["pick", "bowl"], ["place", "zone 2"]]),
+    ("breakfast", "at 7:05 a.m. from monday to friday pour juice into the mug",
+     {"class": "time", "at": "07:05", "weekdays": ["mon", "tue", "wed", "thu", "fri"]},
+     [["pick", "juice box"], ["pour", "mug"], ["place", "counter"]]),
+    ("breakfast", "when it's 7:50 am on weekends, put the mug on the tray",
+     {"class": "time", "at": "07:50", "weekdays": ["sat", "sun"]},
+     [["pick", "mug"], ["place", "tray"]]),
 ]
 
 
@@ -107,6 +174,22 @@ def test_kinds_of_rule(scene: str, text: str, trigger: dict[str, Any],
     got = out["intent"]["trigger"]
     assert {k: got.get(k) for k in trigger} == trigger
     assert out["intent"]["actions"] == actions
+
+
+@pytest.mark.parametrize(("scene", "text", "expect"), [
+    ("blocks", "back to the ready position please", {"type": "actions", "actions": [["ready"]]}),
+    ("kitchen", "send the third rule to the end of the list",
+     {"type": "rule_admin", "op": "move", "rule": "3", "value": "bottom"}),
+])
+def test_kinds_of_other_command(scene: str, text: str, expect: dict[str, Any]) -> None:
+    assert _json(scene, text)["intent"] == expect
+
+
+def test_sounds_perfect_approves_a_draft() -> None:
+    it = _interp("breakfast")
+    assert it.interpret("every morning at 7 put the bowl on the tray").intent is not None
+    it.draft_pending = True
+    assert it.interpret("sounds perfect").to_json()["intent"]["answer"] == "yes"
 
 
 def test_should_inside_a_sentence_is_no_trigger() -> None:

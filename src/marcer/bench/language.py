@@ -32,6 +32,7 @@ from marcer.bench.registry import BenchOptions, Metric, Progress, suite
 from marcer.bench.stats import percentile
 from marcer.language.corpus import (
     CORPORA,
+    HELDOUT,
     CorpusRunner,
     Entry,
     heldout_half,
@@ -46,14 +47,15 @@ LLM_TYPES = ("goal", "actions", "rule_draft")
 
 @suite("language")
 def run(opts: BenchOptions, progress: Progress) -> list[Metric]:
-    """Exact-intent rate per corpus (`templates`, `unseen`, `heldout`, and heldout's half never
-    tuned on as `heldout-untuned`), per category and overall; median and p95 time per
-    utterance. With `--base-url`, a model's scores (see the module)."""
+    """Exact-intent rate per corpus (`templates`, `unseen`, `heldout`, `heldout2`, and each
+    held-out set's half never tuned on as `<name>-untuned`), per category and overall; median
+    and p95 time per utterance. With `--base-url`, a model's scores (see the module)."""
     if opts.extra.get("base_url"):
         return score_model(opts, progress)
     metrics: list[Metric] = []
     corpora = [(name, load_corpus(name)) for name in CORPORA]
-    corpora.append(("heldout-untuned", heldout_half(dict(corpora)["heldout"], tuned=False)))
+    corpora += [(f"{name}-untuned", heldout_half(dict(corpora)[name], tuned=False))
+                for name in HELDOUT]
     for name, entries in corpora:
         if opts.quick:
             entries = entries[::10]

@@ -26,7 +26,8 @@ _TAIL = r"(?: (?:again|please|for now|for me|now|as well|too))*$"
 _ADMIN = re.compile(rf"^(?P<op>{_OP}) {_RULE}{_TAIL}")
 _ADMIN_AFTER = re.compile(rf"^(?P<verb>turn|switch|put|set) {_RULE} (?P<part>back on|on|off)"
                           rf"{_TAIL}")
-_MOVE = re.compile(rf"^(?:move|put|place|make|shift|bump) {_RULE} (?:to |at |up to |down to )?"
+_MOVE = re.compile(rf"^(?:move|put|place|make|shift|bump|send|push) {_RULE} "
+                   rf"(?:to |at |up to |down to )?"
                    rf"(?:the )?(?:very )?(?:position )?(?P<to>top|bottom|first|last|front|end|"
                    rf"start|beginning|back|\w+)(?: one| of the list| place| in the list|"
                    rf" rule)*{_TAIL}")

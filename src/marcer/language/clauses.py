@@ -14,7 +14,7 @@ from marcer.planning.goals import Goal, Literal
 SEQUENCE = re.compile(r"(?:,\s*|\s)(?:and )?(?:then|after that|afterwards|after which|"
                        r"once that is done|once you are done|when you are done(?: with that)?|"
                        r"and when you are done(?: with that)?|once done|and finally|finally|"
-                       r"followed by|and also|and last|lastly|, next)(?:,\s*|\s)")
+                       r"followed by|and also|and last|lastly|next(?! to\b))(?:,\s*|\s)")
 OPENERS = re.compile(r"^(?:and |then |first |firstly |next |finally |lastly |also |start by |"
                       r"to start |begin by |after that |afterwards )+")
 

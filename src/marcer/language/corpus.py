@@ -39,31 +39,33 @@ class Outcome:
     ms: float
 
 
-CORPORA = ("templates", "unseen", "heldout")
+HELDOUT = ("heldout", "heldout2")
+"""Written from situations once the parser stood, frozen (tests/language/<name>.yaml): the
+even entries of each were tuned on, the odd ones never (`heldout_half`)."""
+CORPORA = ("templates", "unseen", *HELDOUT)
 """`templates`: generated from the parser's own templates (a regression floor); `unseen`:
 written from situations before the parser was built, frozen (tests/language/unseen.yaml);
-`heldout`: written the same way once the parser stood, frozen (tests/language/heldout.yaml):
-its even entries were tuned on, its odd ones never (`heldout_half`)."""
+then the HELDOUT sets."""
 
 
 def corpus_path(name: str) -> Path:
     """Where a corpus lives: the package's data, or the checkout's frozen test set."""
     if name == "templates":
         return Path(str(resources.files("marcer.bench").joinpath("data/language_corpus.yaml")))
-    if name in ("unseen", "heldout"):
+    if name == "unseen" or name in HELDOUT:
         return examples_dir().parent / "tests" / "language" / f"{name}.yaml"
     raise ValueError(f"unknown language corpus {name!r} (known: {', '.join(CORPORA)})")
 
 
 def load_corpus(name: str = "templates") -> list[Entry]:
-    """A corpus's entries: `templates` (shipped with the package), `unseen` or `heldout`."""
+    """A corpus's entries: `templates` (shipped with the package), `unseen` or a HELDOUT one."""
     text = corpus_path(name).read_text()
     return [Entry(e["category"], e["scene"], e["text"], e["expect"], tuple(e.get("before", ())))
             for e in yaml.safe_load(text)]
 
 
 def heldout_half(entries: list[Entry], tuned: bool) -> list[Entry]:
-    """The held-out corpus's half that was tuned on (its even entries) or never (its odd)."""
+    """A HELDOUT corpus's half that was tuned on (its even entries) or never (its odd)."""
     return [e for i, e in enumerate(entries) if (i % 2 == 0) == tuned]
 
 

@@ -37,7 +37,8 @@ MAX_UTTERANCE_CHARS = 400
 """Longer input is no spoken command (the corpora's longest is 114): the parser's phrase
 matching grows faster than the length, and 10 kB took seconds (found by tests/fuzz)."""
 _YES = re.compile(r"^(?:yes|yeah|yep|yup|sure|ok|okay|correct|right|approve|approved|do it|"
-                  r"sounds good|that's right|that is right|go ahead|confirm|affirmative|"
+                  r"(?:sounds|looks|seems) (?:good|great|perfect|fine|right|ok|okay)|"
+                  r"that's right|that is right|go ahead|confirm|affirmative|"
                   r"perfect|great|exactly|good)(?: .*)?$")
 _NO = re.compile(r"^(?:no|nope|nah|reject|cancel|never mind|nevermind|forget it|don't|do not|"
                  r"discard)(?: (?:thanks|thank you|forget it|cancel it|never mind|no|"

@@ -17,6 +17,7 @@ NUMBER_WORDS = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5,
 
 # Whole phrases rewritten before parsing: the longest first.
 SYNONYMS: list[tuple[str, Any]] = [
+    (r"\b(?:from|off) (?:on )?top of\b", "from"), (r"\bfrom on\b", "from"),
     (r"\bon top of\b", "on"), (r"\bonto\b", "on"), (r"\bupon\b", "on"), (r"\bon to\b", "on"),
     (r"\binside of\b", "in"), (r"\binside\b", "in"), (r"\binto\b", "in"), (r"\bwithin\b", "in"),
     (r"\bunderneath\b", "under"), (r"\bbeneath\b", "under"), (r"\bbelow\b", "under"),
@@ -25,6 +26,16 @@ SYNONYMS: list[tuple[str, Any]] = [
     (r"\bpick (.+?) up\b", r"pick up \1"),
     (r"\bcolou?red\b", ""), (r"\bcolou?r\b", ""),
     (r"\bgrey\b", "gray"),
+    (r"\b(?:furthest|farthest|most) (?:to the |on the )?(left|right)\b", r"\1most"),
+    (r"\beach and every\b", "every"),
+    (r"\b(?:whole|full|entire|solid) (?=(?:seconds?|minutes?|hours?|days?)\b)", ""),
+    (r"\b(?:from )?monday (?:to|through|thru|till|until) friday\b", "on weekdays"),
+    (r"\b(?:from )?saturday (?:to|through|and) sunday\b", "on weekends"),
+    # "when it is 7:50 am": a time of day, not a zone trigger
+    (r"\bwhen it is (?=\d|noon\b|midnight\b)", "at "),
+    # "any food you see": the robot's seeing adds nothing to which objects are meant
+    (r"(?<!\bdo )(?<!\bcan )\b(?:that |which )?you (?:can )?(?:see|find|spot)\b"
+     r"(?= (?:on|in|to|over|onto|and)\b|,)", ""),
     # "grab whatever is next to the box", "take whatever's in zone 2": any object there
     (r"\bwhatever (?:is|happens to be|there is|you find|you see)\b", "anything"),
     (r"\bwhatever\b(?= (?:on|in|next to|beside|near|by|under|left of|right of)\b)",
@@ -36,11 +47,11 @@ SYNONYMS: list[tuple[str, Any]] = [
 
 # Politeness and hedges, dropped wherever they stand.
 FILLERS = ("please", "kindly", "um", "uh", "er", "erm", "hmm", "okay", "ok", "alright",
-           "all right", "right now", "just", "robot", "for me", "thanks", "thank you", "cheers",
+           "all right", "right now", "just", "for me", "thanks", "thank you", "cheers",
            "if you could", "if you can", "if possible", "if you would", "quickly", "carefully",
            "gently", "real quick", "when you get a chance", "right away", "straight away",
            "at once", "actually", "yo", "oh", "for us", "no rush", "no hurry", "take your time",
-           "whenever you can")
+           "whenever you can", "periodically", "regularly")
 # Requests wrapped around a command, dropped where a clause starts ("could you", "i want you
 # to"): elsewhere the same words mean something ("what can you see").
 LEAD_FILLERS = ("could you", "can you", "would you", "will you", "would you mind",
@@ -49,7 +60,10 @@ LEAD_FILLERS = ("could you", "can you", "would you", "will you", "would you mind
                 "go ahead and", "be a dear and", "so", "well", "hey", "also", "try to",
                 "i would like it if you could", "i would appreciate it if you could",
                 "do me a favour and", "do me a favor and", "make sure to", "remember to",
-                "i am asking you to", "your task is to", "the task is to", "now")
+                "i am asking you to", "your task is to", "the task is to", "now", "robot",
+                "let us", "new rule", "a new rule", "here is a rule for you", "here is a rule",
+                "here is a new rule", "make a rule", "create a rule", "set up a rule",
+                "repeat this", "do this")
 
 COLORS = frozenset(NAMED_COLORS)
 KIND_WORDS: dict[str, str] = {
@@ -140,7 +154,9 @@ def normalize(text: str) -> str:
 
     Sentence breaks (". ", ";", "!") become commas: they separate clauses.
     """
-    t = text.lower().replace("’", "'").replace("-", " ")
+    t = re.sub(r"\s[-–—]+\s", " , ", f" {text.lower()} ")  # a spaced dash sets off a clause
+    t = t.replace("’", "'").replace("-", " ")
+    t = re.sub(r"\b([ap])\.\s?m\.?(?=[\s,]|$)", r"\1m", t)  # "7:05 a.m." is no sentence end
     t = re.sub(r"[a-z']+", lambda m: CONTRACTIONS.get(m.group(0), m.group(0)), t)
     t = re.sub(r"(\d)\.(\d)", r"\1<dot>\2", t)
     t = re.sub(r"(\d):(\d)", r"\1<colon>\2", t)

@@ -107,7 +107,7 @@ class CommandParser:
     def _clause(self, clause: str, moved_next: bool = False) -> GoalIntent | ActionsIntent:
         """One clause's intent; moved_next: the next clause puts "it" somewhere."""
         c = OPENERS.sub("", clause.strip(" ,")).strip(" ,")
-        c = re.sub(r" (?:instead|too|as well|again|please|for now|right now|now)$", "", c)
+        c = re.sub(r" (?:instead|too|as well|again|please|for now|right now|now|first)$", "", c)
         words = c.split()
         if words and words[0] in GERUNDS:
             words[0] = GERUNDS[words[0]]
@@ -289,6 +289,10 @@ class CommandParser:
                       r"(?P<x>.+)$", rest)
         if m3 is not None:
             return self._clear(m3.group("x"))
+        m4 = re.match(r"^(?:the top of )?(?P<x>.+?) (?:to be |be |is |are )?(?:clear|empty|free|"
+                      r"cleared|emptied)(?: of everything| of things)?$", rest)
+        if m4 is not None:  # "I need the top of the yellow block clear"
+            return self._clear(m4.group("x"))
         rest = re.sub(r"\b(?:ended|ends|end|ending) up\b", "", COPULA.sub("", rest))
         rest = " ".join(rest.split())
         return self._relations(rest)
@@ -386,6 +390,8 @@ class CommandParser:
 
     def _many(self, text: str) -> list[str]:
         text = re.sub(r"^(?:both|all|each) of ", "all ", text.strip())
+        if text.startswith("any ") and self._phrase(text[4:]).category:
+            text = f"all {text[4:]}"  # "move any food to the right table": all of it
         parts = listed(text)
         if len(parts) > 1:
             names: list[str] = []

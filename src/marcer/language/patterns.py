@@ -26,6 +26,7 @@ GERUNDS = {"putting": "put", "moving": "move", "placing": "place", "stacking": "
             "setting": "set", "bringing": "bring", "wiping": "wipe", "pouring": "pour",
             "clearing": "clear", "building": "build", "waving": "wave", "shifting": "shift"}
 TOWER_HEAD = re.compile(r"^(?:me |us )?(?:one |a |an )?(?:tall |big |little |small |single )?"
+                         r"(?:(?:two|three|four|five|2|3|4|5) (?:block|piece|level|story|storey) )?"
                          r"(?:tower|stack|pile|column)(?: out)?(?: of| with| from| using)?"
                          r"(?: the)?\s*(?P<list>.*)$")
 POUR = re.compile(r"^(?:out )?(?:some |the |a little |a bit of |a drop of |all the |all )?"
@@ -41,7 +42,8 @@ GIVE_WIPE = re.compile(r"^give (?P<surface>.+?) a (?:quick |good |little |proper
                         r"(?P<tool>.+))?$")
 USE_SPONGE = re.compile(r"^(?:use|take|grab) (?P<tool>(?:the |a )?sponge) (?:to|and) "
                          r"(?P<rest>.+)$")
-READY = re.compile(r"^(?:go|head|move|return|get|come|drive)(?: back| home)?(?: to)? (?:your |"
+READY = re.compile(r"^(?:(?:go|head|move|return|get|come|drive)(?: back| home)?(?: to)?|"
+                    r"back to) (?:your |"
                     r"the |its )?(?:home|ready|start|starting|initial|rest|resting|neutral|"
                     r"default|original)(?: pose| position| configuration| spot| point| place)?"
                     r"$|^(?:go|head|come|get) back to where you (?:started|began|were)$")

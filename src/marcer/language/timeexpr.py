@@ -84,7 +84,8 @@ _PASSED: tuple[_Phrase, ...] = tuple((aux, *verb) for aux in ("have", "has")
 # What may follow "wait D" before the next clause, so the caller can drop it with the wait.
 _THEN: tuple[_Phrase, ...] = tuple(c + a + n for c in ((), (",",)) for a in ((), ("and",))
                                   for n in ((), ("then",)))
-ABOUT = ("about", "around", "like", "roughly", "approximately", "maybe", "say")
+ABOUT = ("about", "around", "like", "roughly", "approximately", "maybe", "say", "exactly",
+         "precisely")
 """What may stand between a time word and its amount: "in like forty seconds"."""
 
 
@@ -92,9 +93,14 @@ def _about(*leads: _Phrase) -> tuple[_Phrase, ...]:
     return tuple(lead + a for lead in leads for a in ((), *((w,) for w in ABOUT)))
 
 
+_RINGS: tuple[_Phrase, ...] = tuple(c + a + w for c in ((), (",",)) for a in ((), ("and",))
+                                    for w in (("when", "it", "goes", "off"),
+                                              ("when", "it", "rings")))
 _DELAYS: _Frames = (
     (_about(("in",)), ((), ("time",), ("from", "now"))),
     (_about(("after",)), ((), *_PASSED)),
+    ((("after", "a"),), (("pause",), ("wait",), ("delay",), ("break",))),
+    ((("set", "a", "timer", "for"),), (*_THEN, *_RINGS)),
     ((("once",), ("when",)), _PASSED),
     (((),), (("from", "now"), ("later",))),
     (_about(("wait",), ("wait", "for"), ("give", "it"), ("give", "me"), ("give", "us"),

@@ -22,11 +22,13 @@ def tower_sentence(parser: CommandParser, t: str) -> GoalIntent | None:
                  r"create|assemble|put together|stack up|pile up) )(?:me |us )?"
                  r"(?:(?:all |the )*(?:two |three |four |five )?(?:blocks |of them |them )?"
                  r"(?:in|as|to make) )?(?:one |a |"
-                 r"an )?(?:tall |big |little |small |single )?(?:tower|stack|pile|column)"
-                 r"\b(?P<rest>.*)$", t)
+                 r"an )?(?:tall |big |little |small |single )?(?:(?:two|three|four|five|2|3|4|5) "
+                 r"(?:block|piece|level|story|storey) )?(?:tower|stack|pile|column)"
+                 r"(?: that goes| that looks like| like this| going)?\b(?P<rest>.*)$", t)
     if m is None:
         return None
-    rest = re.sub(r"^\s*(?:out of|of|with|from|using|:)\s*", "", m.group("rest").strip(" ,:"))
+    rest = re.sub(r"^\s*(?:out of|of|with|from(?! (?:the )?(?:top|bottom))|using|:)\s*", "",
+                  m.group("rest").strip(" ,:"))
     return tower(parser, rest)
 
 def tower(parser: CommandParser, listing: str) -> GoalIntent:
@@ -35,7 +37,7 @@ def tower(parser: CommandParser, listing: str) -> GoalIntent:
     text = re.sub(r",? (?:in that order|from the bottom up|from bottom to top|bottom up|"
                   r"in this order)\b", "", text)
     reverse = bool(re.search(r"\bfrom (?:the )?top (?:to (?:the )?bottom|down)\b", text))
-    text = re.sub(r",? from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
+    text = re.sub(r"(?:^|,? )from (?:the )?top (?:to (?:the )?bottom|down)\b", "", text)
     slots: dict[str, str] = {}
     parts: list[str] = []
     for part in list_items(re.split(r",|\band\b|\bthen\b|\bwith\b|\bon top of that\b", text)):

@@ -164,9 +164,10 @@ _TIMES_OF_DAY = ("am", "pm", "in the morning", "in the afternoon", "in the eveni
 # Frames around a duration D; only those that `timeexpr` reads as the kind named are kept.
 _ABOUT = "[" + " | ".join(ABOUT) + "]"
 _DELAY_FRAMES = (f"(in | after) {_ABOUT} D [time | from now | (has | have) (passed | gone by | "
-                 "elapsed)]", "D (from now | later)")
+                 "elapsed)]", "D (from now | later)", "after a D (pause | wait | delay | break)")
 _WAIT_FRAMES = (f"wait [for] {_ABOUT} D [and] [then]",
-                f"give (it | me | us) [another] {_ABOUT} D [and] [then]")
+                f"give (it | me | us) [another] {_ABOUT} D [and] [then]",
+                "set a timer for D [and] [then | when it (goes off | rings)]")
 _PERIOD_FRAMES = ("(every | each | once every | once each) (U | other U | D)", "hourly", "daily")
 _DWELL_FRAMES = ("for [more than | longer than | over | at least] D [or more | or longer]",)
 

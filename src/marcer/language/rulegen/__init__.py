@@ -8,11 +8,12 @@ the rules sandbox before it is shown.
 from __future__ import annotations
 
 import logging
+import re
 
 from marcer.errors import ErrorCode
 from marcer.language.failures import ParseError
 from marcer.language.intents import RuleDraftIntent
-from marcer.language.reference import Resolver
+from marcer.language.reference import Resolver, parse_phrase
 from marcer.language.rulegen.describe import describe
 from marcer.language.rulegen.program import (
     LoopSource,
@@ -76,7 +77,16 @@ def _refused(rule: str, reason: str) -> None:
 def _subject_from_action(parse: TriggerParse, graph: SceneGraph,
                          resolver: Resolver) -> TriggerParse:
     """ "move the cheezit to the top shelf whenever it shows up in zone 1": "it" in the
-    trigger is the object the action moves."""
+    trigger is the object the action moves; "move fruit to the tray any time it shows up in
+    zone 2": any object of the kind or category the action names."""
+    several = _moved_kind(parse.action_text, graph)
+    if several is not None:
+        category, action = several
+        t = parse.trigger
+        assert isinstance(t, ZoneTrigger)
+        trigger = ZoneTimeTrigger(where=t.where, category=category, seconds=t.seconds) \
+            if isinstance(t, ZoneTimeTrigger) else ZoneTrigger(where=t.where, category=category)
+        return TriggerParse(trigger, action)
     actions, _ = parse_actions(parse.action_text, graph, Resolver(graph), None)
     named = next((a.target for a in actions if a.op == "pick" and a.target in graph.objects()),
                  None)
@@ -87,6 +97,24 @@ def _subject_from_action(parse: TriggerParse, graph: SceneGraph,
     trigger = ZoneTimeTrigger(where=t.where, what=named, seconds=t.seconds) \
         if isinstance(t, ZoneTimeTrigger) else ZoneTrigger(where=t.where, what=named)
     return TriggerParse(trigger, parse.action_text, named)
+
+
+_MOVE_WHAT = re.compile(r"^(?P<verb>(?:pick up|\w+)) (?P<what>.+?) (?P<rest>(?:on|in|to|over to|"
+                        r"back to|back on|back in) .+)$")
+
+
+def _moved_kind(action: str, graph: SceneGraph) -> tuple[str, str] | None:
+    """(category or kind, the action with "it") when the action moves every object of a
+    kind or category ("move cups to zone 1"), else None."""
+    m = _MOVE_WHAT.match(action)
+    if m is None:
+        return None
+    phrase = parse_phrase(m.group("what"), graph)
+    group = phrase.category or phrase.kind
+    if group is None or phrase.name or phrase.colors or \
+            len(Resolver(graph).candidates(phrase)) < 2:
+        return None
+    return group, f"{m.group('verb')} it {m.group('rest')}"
 
 
 def _loop_words(loop: LoopSource, graph: SceneGraph) -> str:

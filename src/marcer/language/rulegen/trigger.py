@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from marcer.language.lexicon import KIND_WORDS
 from marcer.language.patterns import DECLARE_LEAD
 from marcer.language.reference import Resolver, parse_phrase
-from marcer.language.timeexpr import TimeSpan, scan
+from marcer.language.timeexpr import TimeSpan, parse_duration, scan
 from marcer.language.verbs import starts_command
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.scene.graph import SceneGraph
@@ -42,7 +42,9 @@ _VERBISH = frozenset({"is", "are", "gets", "get", "goes", "go", "lands", "land",
                       "lying", "lies", "comes", "come", "was", "were", "being", "getting",
                       "ever", "back", "found", "seen", "detected", "spotted", "kept",
                       "down", "again", "there", "anywhere", "somewhere", "inside", "winds",
-                      "wound", "pops", "popped", "turned"})
+                      "wound", "pops", "popped", "turned", "hit", "hits", "reach", "reaches",
+                      "reached", "spent", "spends", "spend", "waited", "waits", "lingers",
+                      "lingered", "entered", "gone"})
 _ANY_WORDS = frozenset({"something", "anything", "an object", "any object", "a thing",
                         "anything at all", "stuff", "things", "objects", "any thing",
                         "some object", "an item", "any item", "something new", "whatever",
@@ -172,11 +174,17 @@ class TriggerClassifier:
                 seconds = span.seconds
                 words = words[:span.start] + words[span.end:]
                 break
+        else:
+            bare = _bare_duration(words)  # "has spent two minutes in zone 1"
+            if bare is not None:
+                seconds, (i, j) = bare
+                words = words[:i] + words[j:]
         while words and words[-1] in ("again", "now", "anymore", "please", "still", "or",
                                       "longer", "more", "so"):
             words = words[:-1]
         for j in range(len(words) - 1, -1, -1):
-            if words[j] not in ("in", "on", "at", "into", "onto", "inside", "to", "within"):
+            if words[j] not in ("in", "on", "at", "into", "onto", "inside", "to", "within",
+                                "hit", "hits", "reach", "reaches", "enter", "enters"):
                 continue
             where = self._place(" ".join(words[j + 1:]))
             if where is None:
@@ -234,6 +242,17 @@ class TriggerClassifier:
         if phrase.colors and len(phrase.colors) == 1:
             return None, phrase.colors[0], False
         return None, (phrase.kind or None), False
+
+
+def _bare_duration(words: list[str]) -> tuple[float, tuple[int, int]] | None:
+    """A duration said without "for" in a trigger clause, and where it stands (the longest
+    first: "half a minute", not "a minute")."""
+    for i in range(len(words)):
+        for j in range(len(words), i, -1):
+            seconds = parse_duration(" ".join(words[i:j]))
+            if seconds:
+                return seconds, (i, j)
+    return None
 
 
 def _leading_wait(action: str) -> tuple[float, str] | None:
