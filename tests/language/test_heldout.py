@@ -83,6 +83,9 @@ GOALS = [
      {("on", "yellow block", "big green block")}),
     ("kitchen", ["put the object furthest to the right in zone 2"], {("in", "glass", "zone 2")}),
     ("breakfast", ["the cup closest to the robot, put it in zone 3"], {("in", "bowl", "zone 3")}),
+    # "robot" is dropped only where it addresses the robot, at a clause's start or end
+    ("blocks", ["put the red block on the table robot"], {("on", "red block", "table")}),
+    ("blocks", ["robot, put the red block on the table"], {("on", "red block", "table")}),
 ]
 
 

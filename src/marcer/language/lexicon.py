@@ -168,6 +168,8 @@ def normalize(text: str) -> str:
     t = " " + " ".join(t.split()) + " "
     for f in sorted(FILLERS, key=len, reverse=True):
         t = t.replace(f" {f} ", " ")
+    # The robot addressed at a clause's end ("... on the table, robot"), not "the robot".
+    t = re.sub(r"(?<! the)(?<! a) robot(?= , | $)", "", t)
     leads = "|".join(re.escape(f) for f in sorted(LEAD_FILLERS, key=len, reverse=True))
     lead = re.compile(rf"(^ | , | and | then )(?:{leads}) ")
     while (m := lead.search(t)) is not None:
