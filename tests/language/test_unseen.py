@@ -230,6 +230,9 @@ def test_a_relative_clause_is_no_split_point_of_a_placement() -> None:
     assert out["reply"].startswith("Which block that is on the table: ")
     assert _goal(_json("blocks", "put the block which is on the yellow one on the table")) == \
         {("on", "green block", "table")}
+    # "that" alone is the object, not a clause left open (the skip once lost this one).
+    assert _goal(_json("breakfast", "the juice box, could you pop that on the tray?")) == \
+        {("on", "juice box", "tray")}
     # Nothing stands on the blue block: the reply quotes the words as they were said.
     assert _json("blocks", "put the block that is on the blue block on the table")["reply"] == \
         "I cannot see the block that is on the blue block."

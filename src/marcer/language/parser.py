@@ -326,7 +326,8 @@ class CommandParser:
             while len(a_words) > 1 and a_words[-1] in PARTICLES and a_words[-2] != "the":
                 a_words = a_words[:-1]
             a_text, b_text = " ".join(a_words), " ".join(words[i + 1:])
-            if not a_text or a_words[-1] in ("that", "which", "who", "is", "are"):
+            if not a_text or len(a_words) > 1 and a_words[-1] in ("that", "which", "who", "is",
+                                                                   "are"):
                 continue  # "the block that is | on the table": the clause is not done
             try:
                 objs = self._many(a_text)
