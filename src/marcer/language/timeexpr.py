@@ -393,6 +393,16 @@ def parse_duration(text: str) -> float | None:
     return said[0] if said and said[1] == len(t) else None
 
 
+def find_duration(words: list[str]) -> tuple[float, int, int] | None:
+    """The first duration in the words, wherever it stands ("has spent two minutes in zone
+    1"): its seconds, first word and end."""
+    for i in range(len(words)):
+        found = _duration(words, i)
+        if found is not None and found[0]:
+            return found[0], i, found[1]
+    return None
+
+
 def parse_clock(text: str) -> str | None:
     """ "HH:MM" (24 h), when the whole text is a clock time ("quarter to eight"), else None."""
     t = text.split()

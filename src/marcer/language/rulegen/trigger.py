@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from marcer.language.lexicon import KIND_WORDS
 from marcer.language.patterns import DECLARE_LEAD
 from marcer.language.reference import Resolver, parse_phrase
-from marcer.language.timeexpr import TimeSpan, parse_duration, scan
+from marcer.language.timeexpr import TimeSpan, find_duration, scan
 from marcer.language.verbs import starts_command
 from marcer.rules.model import NoTrigger, TimeTrigger, Trigger, ZoneTimeTrigger, ZoneTrigger
 from marcer.scene.graph import SceneGraph
@@ -175,9 +175,9 @@ class TriggerClassifier:
                 words = words[:span.start] + words[span.end:]
                 break
         else:
-            bare = _bare_duration(words)  # "has spent two minutes in zone 1"
+            bare = find_duration(words)  # said without "for": "has spent two minutes in"
             if bare is not None:
-                seconds, (i, j) = bare
+                seconds, i, j = bare
                 words = words[:i] + words[j:]
         while words and words[-1] in ("again", "now", "anymore", "please", "still", "or",
                                       "longer", "more", "so"):
@@ -242,17 +242,6 @@ class TriggerClassifier:
         if phrase.colors and len(phrase.colors) == 1:
             return None, phrase.colors[0], False
         return None, (phrase.kind or None), False
-
-
-def _bare_duration(words: list[str]) -> tuple[float, tuple[int, int]] | None:
-    """A duration said without "for" in a trigger clause, and where it stands (the longest
-    first: "half a minute", not "a minute")."""
-    for i in range(len(words)):
-        for j in range(len(words), i, -1):
-            seconds = parse_duration(" ".join(words[i:j]))
-            if seconds:
-                return seconds, (i, j)
-    return None
 
 
 def _leading_wait(action: str) -> tuple[float, str] | None:
