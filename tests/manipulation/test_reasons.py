@@ -232,8 +232,8 @@ def test_the_search_budget_counts_checks_not_seconds(caplog: pytest.LogCaptureFi
     stalled = budget(10**9, cap_s=0.01)
     time.sleep(0.02)
     with caplog.at_level(logging.WARNING, logger="marcer.manipulation"):
-        assert stalled.eval()
-    assert "wall-clock cap" in caplog.text
+        assert stalled.eval() and stalled.eval()
+    assert caplog.text.count("wall-clock cap") == 1
 
 
 def test_an_object_seen_only_by_the_cameras_is_refused_not_planned_for(

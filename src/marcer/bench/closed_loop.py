@@ -127,7 +127,7 @@ def parse_tasks(text: str | None) -> list[str]:
     unknown = [t for t in tasks if t not in TASKS]
     if unknown:
         raise BenchSettingError(f"unknown closed-loop task(s) {', '.join(unknown)} "
-                         f"(known: {', '.join(TASKS)})")
+                                f"(known: {', '.join(TASKS)})")
     return tasks
 
 

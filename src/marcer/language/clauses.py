@@ -67,9 +67,13 @@ def combine(steps: list[GoalIntent | ActionsIntent]) -> Intent:
     return ActionsIntent(tuple(actions))
 
 
-def moves_it(following: list[str]) -> bool:
-    """Whether the (next) clause puts "it" somewhere ("and put it on the counter")."""
-    words = OPENERS.sub("", following[0]).split() if following else []
+PICK_TAIL = re.compile(r" (?:up|back|again|away)$")
+"""Words that end a pick's object phrase and add nothing ("pick the mug up again")."""
+
+
+def moves_it(clause: str) -> bool:
+    """Whether the clause puts "it" somewhere ("and put it on the counter")."""
+    words = OPENERS.sub("", clause).split()
     found = verb_at(words)
     return found is not None and found[0].frame in (Frame.PLACE, Frame.PUT_DOWN) and \
         words[found[1]:found[1] + 1] in (["it"], ["them"], ["that"], ["this"])
@@ -80,13 +84,13 @@ def put_what_was_taken(clauses: list[str]) -> list[str]:
     hand cannot hold them together, but the person only said how to carry them."""
     out: list[str] = []
     for c in clauses:
-        several = _several_taken(out[-1]) if out and moves_it([c]) else None
+        several = _several_taken(out[-1]) if out and moves_it(c) else None
         if several is None:
             out.append(c)
             continue
         words = OPENERS.sub("", c).split()
         found = verb_at(words)
-        assert found is not None  # _moves_it found the verb
+        assert found is not None  # moves_it found the verb
         out[-1] = " ".join([*words[:found[1]], several, *words[found[1] + 1:]])
     return out
 
@@ -97,5 +101,5 @@ def _several_taken(clause: str) -> str | None:
     found = verb_at(words)
     if found is None or not (found[0].frame is Frame.PICK or found[0].words in PICK_TOO):
         return None
-    objects = re.sub(r" (?:up|back|again|away)$", "", " ".join(words[found[1]:]))
+    objects = PICK_TAIL.sub("", " ".join(words[found[1]:]))
     return objects if several(objects) else None

@@ -16,6 +16,7 @@ from marcer.actions import Action, Precondition
 from marcer.errors import ErrorCode
 from marcer.language.clauses import (
     OPENERS,
+    PICK_TAIL,
     PICK_TOO,
     combine,
     moves_it,
@@ -99,7 +100,7 @@ class CommandParser:
             self.one(m.group("np"))  # "the juice box, pop that on the tray": "that" is it
             t = m.group("rest")
         clauses = put_what_was_taken(split_clauses(new_destination(t)))
-        steps = [self._clause(c, moved_next=moves_it(clauses[i + 1:i + 2]))
+        steps = [self._clause(c, moved_next=i + 1 < len(clauses) and moves_it(clauses[i + 1]))
                  for i, c in enumerate(clauses)]
         return combine(steps)
 
@@ -205,7 +206,7 @@ class CommandParser:
     # -- frames ---------------------------------------------------------------------------------
     def _pick(self, rest: str, prefer_whole: bool) -> GoalIntent:
         """ "grab A" (holding), "take A to B" / "put A on B" (placement), "take A off B"."""
-        rest = re.sub(r" (?:up|back|again|away)$", "", rest)
+        rest = PICK_TAIL.sub("", rest)
         if re.fullmatch(r"(?:it|that|this|them|that one|this one) (?:down|up)", rest):
             rest = rest.split()[0]
         if prefer_whole:

@@ -25,10 +25,12 @@ GERUNDS = {"putting": "put", "moving": "move", "placing": "place", "stacking": "
             "taking": "take", "getting": "get", "picking": "pick", "grabbing": "grab",
             "setting": "set", "bringing": "bring", "wiping": "wipe", "pouring": "pour",
             "clearing": "clear", "building": "build", "waving": "wave", "shifting": "shift"}
-TOWER_HEAD = re.compile(r"^(?:me |us )?(?:one |a |an )?(?:tall |big |little |small |single )?"
-                         r"(?:(?:two|three|four|five|2|3|4|5) (?:block|piece|level|story|storey) )?"
-                         r"(?:tower|stack|pile|column)(?: out)?(?: of| with| from| using)?"
-                         r"(?: the)?\s*(?P<list>.*)$")
+TOWER_NOUN = (r"(?:one |a |an )?(?:tall |big |little |small |single )?"
+              r"(?:(?:two|three|four|five|2|3|4|5) (?:block|piece|level|story|storey) )?"
+              r"(?:tower|stack|pile|column)")
+"""The noun phrase that names a tower ("a tall tower", "a four-block stack")."""
+TOWER_HEAD = re.compile(rf"^(?:me |us )?{TOWER_NOUN}(?: out)?(?: of| with| from| using)?"
+                        r"(?: the)?\s*(?P<list>.*)$")
 POUR = re.compile(r"^(?:out )?(?:some |the |a little |a bit of |a drop of |all the |all )?"
                    r"(?:(?:water|liquid|juice|milk|coffee|tea|drink)s? )?(?:(?:from|out of) "
                    r"(?P<src>.+?) )?(?:in|on) (?P<dst>.+?)(?: (?:from|out of|using|with) "

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 from marcer.errors import ErrorCode
 from marcer.language.failures import ParseError
 from marcer.language.intents import GoalIntent
+from marcer.language.patterns import TOWER_NOUN
 from marcer.language.phrases import list_items
 from marcer.planning.goals import Goal, Literal
 
@@ -21,9 +22,7 @@ def tower_sentence(parser: CommandParser, t: str) -> GoalIntent | None:
     m = re.match(r"^(?:(?:i )?(?:want|would like|need) |(?:build|make|stack|construct|"
                  r"create|assemble|put together|stack up|pile up) )(?:me |us )?"
                  r"(?:(?:all |the )*(?:two |three |four |five )?(?:blocks |of them |them )?"
-                 r"(?:in|as|to make) )?(?:one |a |"
-                 r"an )?(?:tall |big |little |small |single )?(?:(?:two|three|four|five|2|3|4|5) "
-                 r"(?:block|piece|level|story|storey) )?(?:tower|stack|pile|column)"
+                 rf"(?:in|as|to make) )?{TOWER_NOUN}"
                  r"(?: that goes| that looks like| like this| going)?\b(?P<rest>.*)$", t)
     if m is None:
         return None

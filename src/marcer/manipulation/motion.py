@@ -57,6 +57,7 @@ def budget(checks: int, cap_s: float) -> ob.PlannerTerminationCondition:
         if time.perf_counter() - t0 > cap_s:
             log.warning("OMPL stopped at its wall-clock cap (%.1f s) after %d of %d checks: "
                         "this search depended on the machine's speed", cap_s, spent, checks)
+            spent = checks  # spent: OMPL may ask again before it stops, and is told once
             return True
         return False
 
